@@ -1,0 +1,54 @@
+#pragma once
+/// @file metrics.h
+/// Per-iteration metrics: the same names in the proto, the CLI's JSON Lines and the logs
+/// (ARCHITECTURE.md §4).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace remesh::pipeline {
+
+/// Accuracy against an analytic reference surface (normals/curvatures from our own fits).
+struct ReferenceMetrics {
+  double ref_dist_max = 0, ref_dist_rms = 0;
+  double ref_normal_err_max = 0;       ///< max |n_fit - n_exact|
+  double ref_mean_curv_err_max = 0;    ///< max |H_fit - H_exact|
+  double ref_gauss_curv_err_max = 0;   ///< max |K_fit - K_exact|
+};
+
+/// Extra fields of the mean-curvature-flow stage.
+struct EvolveMetrics {
+  double time = 0, volume = 0, area = 0, min_edge = 0;
+  std::optional<double> radius_err;  ///< with a sphere reference: max | |x| - r(t) |
+};
+
+struct IterationMetrics {
+  std::string stage;  ///< "input", "untangle", "optimize", "adapt", "refine", "evolve", "summary"
+  int iteration = 0;
+  int64_t vertices = 0, faces = 0;
+  double min_angle_deg = 0, max_angle_deg = 0;
+  int valence_min = 0, valence_max = 0;
+  int64_t folded = 0;
+  double energy = 0;
+  double max_displacement = 0;
+  double dist_to_input_max = 0, dist_to_input_rms = 0;  ///< to the WALF of the job's input
+  double elapsed_s = 0;
+  std::optional<ReferenceMetrics> ref;
+  std::optional<EvolveMetrics> evolve;
+};
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0;
+  int iterations = 0;
+};
+
+/// One JSON object on one line (no trailing newline); optional groups only when present.
+std::string to_json(const IterationMetrics& m);
+/// The summary line: the metrics plus "status" and "timings".
+std::string to_json(const IterationMetrics& m, const std::string& status,
+                    const std::vector<StageTiming>& timings);
+
+}  // namespace remesh::pipeline

@@ -1,0 +1,69 @@
+#pragma once
+/// @file pipeline.h
+/// The job pipeline (ARCHITECTURE.md §3): the only module that knows all stages. The CLI's
+/// `run`, the server's workers and the tests all drive it through run_pipeline().
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/mesh/tri_mesh.h"
+#include "core/pipeline/metrics.h"
+#include "core/util/cancel.h"
+
+namespace remesh::pipeline {
+
+enum class Projection { walf, linear, walton, none };
+enum class RefineOrder { none, quadratic, cubic };
+
+Projection parse_projection(std::string_view s);   ///< @throws InvalidInput naming "projection"
+std::string_view projection_name(Projection p);
+RefineOrder parse_refine(std::string_view s);      ///< @throws InvalidInput naming "refine"
+
+struct JobOptions {
+  int optimize_iterations = 0;   ///< outer iterations of variational optimization (with flips)
+  bool untangle = false;         ///< force untangling (it also runs when folds are found)
+  bool adapt = false;            ///< split/collapse towards the target edge length
+  double target_edge = 0;        ///< absolute target edge length h (adapt)
+  double target_edge_rel = 0;    ///< or h = this x the input's mean edge length
+  RefineOrder refine = RefineOrder::none;  ///< 6- or 10-node output
+  int degree = 2;                ///< fitting degree 1..6
+  Projection projection = Projection::walf;
+  std::string reference;         ///< analytic reference spec ("" = none), see shapes
+  double evolve_time = 0;        ///< mean-curvature flow end time (0 = no evolve stage)
+  double evolve_dt = 0;          ///< time step (0 = automatic, 0.1 h_min^2)
+  int adapt_every = 5;           ///< evolve: adapt/optimize every K steps
+  int max_iterations = 1000;     ///< cap on the total iterations of all stages (limit)
+};
+
+/// Checks every option; @throws InvalidInput naming the parameter and the allowed range.
+void validate_options(const JobOptions& options);
+
+/// 6-/10-node elements of a refined (curved) mesh: nodes per element in Gmsh/VTK order.
+struct HighOrderMesh {
+  int order = 1;
+  std::vector<Vec3> nodes;
+  std::vector<std::vector<int>> elements;
+  double min_jacobian = 0;  ///< minimum scaled Jacobian found at nodes and quadrature points
+};
+
+struct JobResult {
+  TriMesh mesh;
+  std::vector<IterationMetrics> history;  ///< every iteration, as passed to the callback
+  IterationMetrics summary;
+  std::vector<StageTiming> timings;
+  std::optional<HighOrderMesh> refined;
+  std::vector<std::string> warnings;
+};
+
+using ProgressCallback = std::function<void(const IterationMetrics&)>;
+
+/// Runs the job's stages on `mesh`. The callback receives the metrics of the input
+/// (stage "input") and of every iteration; `cancel` is polled between iterations.
+/// @throws InvalidInput (bad options, bad mesh), TopologyError (non-manifold), Cancelled,
+///         LimitExceeded.
+JobResult run_pipeline(TriMesh mesh, const JobOptions& options,
+                       const ProgressCallback& progress = {}, const CancelToken* cancel = nullptr);
+
+}  // namespace remesh::pipeline

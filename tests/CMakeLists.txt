@@ -1,0 +1,16 @@
+# remesh_add_test(NAME src...): one gtest executable, discovered by ctest.
+function(remesh_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE remesh::core remesh::warnings GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    REMESH_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data/real"
+    REMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Each area lists its own tests in tests/<area>/tests.cmake.
+foreach(area mesh util geometry io quality shapes fitting differential ops optimize untangle adapt refine pipeline cli service)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/tests.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/tests.cmake)
+  endif()
+endforeach()
