@@ -5,4 +5,6 @@ add_library(remesh::warnings ALIAS remesh_warnings)
 # (it pushes a default-constructed Eigen vector), reported from system headers after inlining.
 target_compile_options(remesh_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>
+  # Designated initializers with default member initializers are the house style for Options.
+  -Wno-missing-field-initializers
   $<$<BOOL:${REMESH_WERROR}>:-Werror>)

@@ -1,0 +1,63 @@
+#include <cmath>
+#include <string>
+
+#include "core/pipeline/pipeline.h"
+#include "core/util/errors.h"
+
+namespace remesh::pipeline {
+
+Projection parse_projection(std::string_view s) {
+  if (s == "walf") return Projection::walf;
+  if (s == "linear") return Projection::linear;
+  if (s == "walton") return Projection::walton;
+  if (s == "none") return Projection::none;
+  throw InvalidInput("projection: unknown value '" + std::string(s) +
+                     "' (expected walf, linear, walton or none)");
+}
+
+std::string_view projection_name(Projection p) {
+  switch (p) {
+    case Projection::walf: return "walf";
+    case Projection::linear: return "linear";
+    case Projection::walton: return "walton";
+    case Projection::none: return "none";
+  }
+  return "?";
+}
+
+RefineOrder parse_refine(std::string_view s) {
+  if (s == "quadratic") return RefineOrder::quadratic;
+  if (s == "cubic") return RefineOrder::cubic;
+  if (s == "none" || s.empty()) return RefineOrder::none;
+  throw InvalidInput("refine: unknown value '" + std::string(s) +
+                     "' (expected quadratic or cubic)");
+}
+
+void validate_options(const JobOptions& o) {
+  auto fail = [](const std::string& m) { throw InvalidInput(m); };
+  if (o.degree < 1 || o.degree > 6)
+    fail("degree: " + std::to_string(o.degree) + " is out of range (1..6)");
+  if (o.optimize_iterations < 0)
+    fail("optimize: iteration count " + std::to_string(o.optimize_iterations) +
+         " must not be negative");
+  if (o.max_iterations < 1) fail("max_iterations: must be at least 1");
+  if (o.optimize_iterations > o.max_iterations)
+    fail("optimize: " + std::to_string(o.optimize_iterations) + " iterations exceed the limit of " +
+         std::to_string(o.max_iterations));
+  if (!std::isfinite(o.target_edge) || o.target_edge < 0)
+    fail("target_edge: must be a finite length >= 0");
+  if (!std::isfinite(o.target_edge_rel) || o.target_edge_rel < 0)
+    fail("target_edge_rel: must be a finite factor >= 0");
+  if (o.target_edge > 0 && o.target_edge_rel > 0)
+    fail("target_edge and target_edge_rel: give only one of them");
+  if (o.target_edge_rel > 0 && (o.target_edge_rel < 1e-3 || o.target_edge_rel > 1e3))
+    fail("target_edge_rel: " + std::to_string(o.target_edge_rel) + " is out of range (0.001..1000)");
+  if (o.adapt && o.target_edge == 0 && o.target_edge_rel == 0)
+    fail("adapt: needs target_edge or target_edge_rel");
+  if (!std::isfinite(o.evolve_time) || o.evolve_time < 0)
+    fail("evolve: end time must be finite and >= 0");
+  if (!std::isfinite(o.evolve_dt) || o.evolve_dt < 0) fail("dt: must be finite and >= 0");
+  if (o.adapt_every < 1) fail("adapt_every: must be at least 1");
+}
+
+}  // namespace remesh::pipeline

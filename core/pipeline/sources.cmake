@@ -1,0 +1,4 @@
+target_sources(remesh_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/metrics.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/options.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pipeline.cpp)

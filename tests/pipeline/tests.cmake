@@ -1,0 +1,1 @@
+remesh_add_test(pipeline_test ${CMAKE_CURRENT_LIST_DIR}/metrics_test.cpp)

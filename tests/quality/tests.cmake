@@ -1,0 +1,1 @@
+remesh_add_test(quality_test ${CMAKE_CURRENT_LIST_DIR}/quality_test.cpp)
