@@ -5,8 +5,25 @@
 /// with our own checks). Every decoder rejects what a 2-manifold half-edge mesh cannot
 /// represent with InvalidInput/TopologyError naming the element (OBJ: the line number).
 ///
+/// OBJ: `v` and `f` (forms `v`, `v/vt`, `v//vn`, `v/vt/vn`, negative = relative indices) are
+/// read; polygons are fan-triangulated (counted in DecodeReport); `vt vn vp o g s l p usemtl
+/// mtllib` and unknown statements are ignored; CRLF and a missing final newline are accepted.
+/// Vertices are kept in file order, also unreferenced ones (counted as isolated_vertices).
+/// Written OBJ uses the shortest decimal that reads back as the same double (exact round trip).
+///
 /// Draco note: edgebreaker encoding may drop degenerate faces and reorders vertices and
 /// faces; compute metrics on the decoded mesh and never compare by index across a round trip.
+/// Draco stores positions as float32 (positions only are written): "lossless"
+/// (draco_quantization_bits = 0) means exact at float32, and decoding yields the doubles of
+/// those float values. With q bits the error per axis is at most half a step,
+/// 0.5 * extent / (2^q - 1). Draco point clouds are rejected (not a triangle mesh).
+///
+/// PLY/OFF/STL are parsed by OpenMesh (float32 positions for PLY/STL) into a triangle soup and
+/// then built with the same checks as OBJ (OpenMesh itself would silently duplicate vertices of
+/// non-manifold faces and drop degenerate ones). STL has no shared vertices: exact duplicate
+/// positions are welded (counted in DecodeReport::vertices_welded).
+///
+/// OpenMesh's log/error streams (omlog, omout, omerr) are disabled on first use of this module.
 
 #include <cstdint>
 #include <string>
@@ -21,7 +38,7 @@ enum class MeshFormat { obj, draco, ply, off, stl };
 /// Format from a file name's extension (.obj .drc .ply .off .stl, case-insensitive).
 /// @throws InvalidInput naming the path when the extension is unknown.
 MeshFormat format_from_path(std::string_view path);
-/// "obj", "draco", ...; and back (@throws InvalidInput on an unknown name).
+/// "obj", "draco", ...; and back (@throws InvalidInput on an unknown name; "drc" is accepted).
 std::string_view format_name(MeshFormat f);
 MeshFormat parse_format(std::string_view name);
 
@@ -33,6 +50,9 @@ struct DecodeOptions {
 struct DecodeReport {
   int64_t polygons_triangulated = 0;  ///< OBJ faces with more than 3 vertices, fan-triangulated
   int64_t faces_read = 0;             ///< triangles after triangulation
+  int64_t vertices_read = 0;          ///< vertices of the mesh (after STL welding)
+  int64_t isolated_vertices = 0;      ///< vertices no face references (kept in the mesh)
+  int64_t vertices_welded = 0;        ///< STL: corners merged into an equal earlier position
 };
 
 struct EncodeOptions {
@@ -41,13 +61,18 @@ struct EncodeOptions {
   bool binary = true;               ///< PLY/STL binary output
 };
 
-/// Decodes a mesh from bytes. @throws InvalidInput (what and where), LimitExceeded.
+/// Decodes a mesh from bytes.
+/// @throws InvalidInput (what and where), TopologyError (non-manifold / inconsistently
+///         oriented face, named with its OBJ line or face number), LimitExceeded (checked
+///         before the mesh arrays are allocated for OBJ; after Draco's own decode for Draco).
 TriMesh decode_mesh(std::string_view bytes, MeshFormat format, const DecodeOptions& options = {},
                     DecodeReport* report = nullptr);
-/// Encodes a mesh (no deleted elements) to bytes. @throws InvalidInput on bad options.
+/// Encodes a mesh (no deleted elements) to bytes.
+/// @throws InvalidInput on bad options (the parameter named) or a mesh with deleted elements.
 std::string encode_mesh(const TriMesh& mesh, MeshFormat format, const EncodeOptions& options = {});
 
-/// File wrappers: format from the extension. @throws InvalidInput (path named) on I/O errors.
+/// File wrappers: format from the extension. @throws InvalidInput (path named) on I/O errors;
+/// decode errors are rethrown with the path prefixed (same exception type).
 TriMesh read_mesh_file(const std::string& path, const DecodeOptions& options = {},
                        DecodeReport* report = nullptr);
 void write_mesh_file(const TriMesh& mesh, const std::string& path,

@@ -7,6 +7,7 @@
 /// H is the average of the principal curvatures.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -31,7 +32,22 @@ class ImplicitSurface {
   virtual Eigen::AlignedBox3d bounding_box() const = 0;
   /// The spec string that parses back to this surface, e.g. "torus:R=1,r=0.3".
   virtual std::string spec() const = 0;
+  /// For surfaces star-shaped with respect to the origin: the point where the ray from the
+  /// origin in direction (sin t cos p, sin t sin p, cos t) meets the surface (used by
+  /// latlong_mesh). std::nullopt (the default) for surfaces that are not star-shaped.
+  virtual std::optional<Vec3> radial_point(double theta, double phi) const;
 };
+
+/// Goldman's mean curvature (average of the principal curvatures, outward normal grad F/|grad F|,
+/// H = -1/r on a sphere) of the level set through a point with gradient g and Hessian h.
+double goldman_mean_curvature(const Vec3& g, const Eigen::Matrix3d& h);
+/// Goldman's Gaussian curvature g^T adj(h) g / |g|^4.
+double goldman_gauss_curvature(const Vec3& g, const Eigen::Matrix3d& h);
+
+/// The generic closest point of ALGORITHMS.md §10: 3 gradient steps q <- q - F grad F/|grad F|^2,
+/// then Newton on the Lagrange system q - p + lambda grad F(q) = 0, F(q) = 0 until |dq| < 1e-14
+/// (at most 20 steps). @throws SolverError if the iteration produces a non-finite point.
+Vec3 generic_closest_point(const ImplicitSurface& surface, const Vec3& p);
 
 /// Parses "sphere:r=1", "torus:R=1,r=0.3", "ellipsoid:a=1,b=2,c=3", "harmonic:eps=0.5"
 /// (parameters optional, defaults as shown). @throws InvalidInput naming the bad part.
