@@ -74,15 +74,21 @@ ENV REMESH_LISTEN=0.0.0.0:50051 \
     REMESH_MAX_MESH_BYTES="" \
     REMESH_MAX_VERTICES="" \
     REMESH_JOB_TIME_LIMIT="" \
+    REMESH_MAX_ITERATIONS="" \
+    REMESH_MAX_STREAMS="" \
+    REMESH_DRAIN_TIMEOUT="" \
+    REMESH_SHUTDOWN_GRACE="" \
     REMESH_TLS_CERT="" \
     REMESH_TLS_KEY="" \
     REMESH_AUTH_TOKEN_FILE=""
 # 50051: gRPC (Remesh, GetServerInfo, health, reflection; TLS + token when configured).
 # 50052: plaintext health-only listener for the kubelet's native gRPC probe.
 EXPOSE 50051 50052
-# The server drains on SIGTERM (stop accepting, finish or cancel jobs, exit 0). It is PID 1
-# (entrypoint.sh execs it). Give `podman stop -t` / terminationGracePeriodSeconds more than
-# the job time limit.
+# The server drains on SIGTERM: health NOT_SERVING, no new jobs, waits up to
+# REMESH_DRAIN_TIMEOUT (server default 10 s) for running jobs, cancels the rest, closes RPCs
+# after REMESH_SHUTDOWN_GRACE (default 3 s), exits 0. It is PID 1 (entrypoint.sh execs it).
+# For jobs to finish on stop: drain timeout >= job time limit, and `podman stop -t` /
+# terminationGracePeriodSeconds > drain timeout + shutdown grace.
 STOPSIGNAL SIGTERM
 # Kept by `docker build` and by `podman build --format docker` (the OCI format has no
 # HEALTHCHECK). Kubernetes ignores it and uses the probes in docker/k8s/.

@@ -30,7 +30,11 @@ services:
       REMESH_MAX_QUEUE: "16"
       REMESH_MAX_MESH_BYTES: "1073741824"   # 1 GiB upload cap
       REMESH_MAX_VERTICES: "20000000"
-      REMESH_JOB_TIME_LIMIT: "600"          # seconds; stop_grace_period must exceed it
+      REMESH_JOB_TIME_LIMIT: "600"          # seconds
+      # On SIGTERM: wait up to REMESH_DRAIN_TIMEOUT for running jobs (= the job time limit, so
+      # they finish), then close RPCs after REMESH_SHUTDOWN_GRACE; stop_grace_period > both.
+      REMESH_DRAIN_TIMEOUT: "600"
+      REMESH_SHUTDOWN_GRACE: "5"
       # TLS and a bearer token: mount the files (e.g. the secrets below) and set
       # REMESH_TLS_CERT: /run/secrets/remesh-tls-cert
       # REMESH_TLS_KEY: /run/secrets/remesh-tls-key
@@ -43,7 +47,7 @@ services:
       start_period: 10s
     # remesh-server is PID 1 and drains on SIGTERM: finish or cancel running jobs, exit 0.
     stop_signal: SIGTERM
-    stop_grace_period: 630s                 # job time limit (600 s) + 30 s margin
+    stop_grace_period: 630s                 # drain 600 s + grace 5 s + margin
     restart: unless-stopped
     read_only: true
     tmpfs:

@@ -220,6 +220,7 @@ t_run=$SECONDS; t_run_ns=$(date +%s%N)
 podman run -d --name "$NAME" \
   -p 127.0.0.1::50051 -p 127.0.0.1::50052 \
   -e REMESH_WORKERS=2 -e REMESH_MAX_QUEUE=8 -e REMESH_JOB_TIME_LIMIT=$JOB_LIMIT \
+  -e REMESH_DRAIN_TIMEOUT=$JOB_LIMIT -e REMESH_SHUTDOWN_GRACE=3 \
   --memory 2g --pids-limit 512 \
   "$IMAGE" >/dev/null || die "podman run failed"
 host_port() { podman port "$NAME" "$1/tcp" | head -1 | sed 's/.*://'; }
@@ -307,7 +308,7 @@ fi
 
 # ------------------------------------------------------- 7. SIGTERM, clean exit 0
 t=$SECONDS
-podman stop -t $((JOB_LIMIT + 10)) "$NAME" >/dev/null || die "podman stop failed"
+podman stop -t $((JOB_LIMIT + 15)) "$NAME" >/dev/null || die "podman stop failed"
 STOP_SECS=$((SECONDS - t))
 rc=$(podman inspect --format '{{.State.ExitCode}}' "$NAME")
 if [[ $rc != 0 ]]; then

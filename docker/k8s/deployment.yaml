@@ -28,9 +28,9 @@ spec:
         app.kubernetes.io/component: server
         app.kubernetes.io/part-of: remesh
     spec:
-      # Longer than the longest job: REMESH_JOB_TIME_LIMIT (600 s) + preStop (5 s) + margin
-      # for the drain/shutdown grace. On SIGTERM the server stops accepting, lets running
-      # jobs finish (or cancels them at the limit) and exits 0.
+      # Longer than the longest job: preStop (5 s) + REMESH_DRAIN_TIMEOUT (600 s, = the job
+      # time limit) + REMESH_SHUTDOWN_GRACE (5 s) + margin. On SIGTERM the server stops
+      # accepting, lets running jobs finish (cancels them at the drain timeout) and exits 0.
       terminationGracePeriodSeconds: 660
       enableServiceLinks: false
       securityContext:
@@ -70,6 +70,13 @@ spec:
               value: "20000000"
             - name: REMESH_JOB_TIME_LIMIT
               value: "600"
+            # On SIGTERM the server stops taking jobs, waits up to the drain timeout for the
+            # running ones (= the job time limit, so they finish), then closes RPCs after the
+            # shutdown grace. terminationGracePeriodSeconds covers preStop + drain + grace.
+            - name: REMESH_DRAIN_TIMEOUT
+              value: "600"
+            - name: REMESH_SHUTDOWN_GRACE
+              value: "5"
             # TLS + bearer token (recommended beyond a trusted network): mount the Secret
             # below and uncomment.
             # - name: REMESH_TLS_CERT
@@ -92,8 +99,8 @@ spec:
             periodSeconds: 2
             timeoutSeconds: 2
             failureThreshold: 30
-          # Ready = the Remesh service is SERVING (NOT_SERVING while draining or while the
-          # queue stays full), so new connections go to other replicas.
+          # Ready = the Remesh service is SERVING; the server sets it NOT_SERVING when it
+          # starts draining, so the pod leaves the endpoints and new jobs go elsewhere.
           readinessProbe:
             grpc:
               port: 50052
@@ -103,7 +110,9 @@ spec:
             failureThreshold: 2
             successThreshold: 1
           # Live = the process answers its overall health ("" service); only a wedged
-          # process fails it, a busy one does not.
+          # process fails it, a busy one does not. (The kubelet stops liveness probes once
+          # the pod terminates, so the drain's NOT_SERVING does not restart it.) A failed
+          # liveness kills after 30 s, not after the long pod grace (Kubernetes >= 1.25).
           livenessProbe:
             grpc:
               port: 50052
@@ -111,6 +120,7 @@ spec:
             periodSeconds: 10
             timeoutSeconds: 5
             failureThreshold: 3
+            terminationGracePeriodSeconds: 30
           # Give the endpoints controller and the clients' DNS/round_robin a moment to drop
           # this pod before the server stops accepting.
           lifecycle:

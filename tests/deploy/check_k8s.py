@@ -24,6 +24,9 @@ except ImportError:  # pragma: no cover
     sys.exit(77)
 
 SKIP = 77
+# remesh-server's --drain-timeout and --shutdown-grace defaults (server/main.cc), seconds.
+SERVER_DRAIN_DEFAULT = 10
+SERVER_GRACE_DEFAULT = 3
 failures = []
 
 
@@ -235,7 +238,7 @@ def check_k8s(k8s_dir, df):
         check_probe("startupProbe", c["startupProbe"], health_port)
     check_resources("Deployment", c.get("resources", {}) or {})
 
-    # Grace period > the longest job (+ preStop).
+    # Grace period > preStop + drain (>= the longest job) + shutdown grace.
     grace = pod.get("terminationGracePeriodSeconds")
     limit = env.get("REMESH_JOB_TIME_LIMIT")
     if check(isinstance(grace, int), "Deployment: terminationGracePeriodSeconds must be set") and \
@@ -244,8 +247,17 @@ def check_k8s(k8s_dir, df):
         cmd = (((c.get("lifecycle") or {}).get("preStop") or {}).get("exec") or {}).get("command") or []
         if len(cmd) == 2 and cmd[0] == "sleep":
             pre = int(cmd[1])
-        check(grace > int(limit) + pre,
-              f"Deployment: terminationGracePeriodSeconds {grace} must exceed job time limit {limit} + preStop {pre}")
+        drain = float(env.get("REMESH_DRAIN_TIMEOUT", SERVER_DRAIN_DEFAULT))
+        sgrace = float(env.get("REMESH_SHUTDOWN_GRACE", SERVER_GRACE_DEFAULT))
+        check(drain >= float(limit),
+              f"Deployment: REMESH_DRAIN_TIMEOUT {drain} < job time limit {limit}: running jobs would be cut on rollout")
+        check(grace > pre + drain + sgrace,
+              f"Deployment: terminationGracePeriodSeconds {grace} must exceed preStop {pre} + drain {drain}"
+              f" + shutdown grace {sgrace} (job time limit {limit})")
+        lp = c.get("livenessProbe") or {}
+        if "terminationGracePeriodSeconds" in lp:
+            check(0 < lp["terminationGracePeriodSeconds"] < grace,
+                  "Deployment: livenessProbe.terminationGracePeriodSeconds must be > 0 and < the pod's")
 
     # Non-root, and the same uid as the image's USER.
     psc, csc = pod.get("securityContext", {}) or {}, c.get("securityContext", {}) or {}
@@ -329,7 +341,11 @@ def check_compose(path, df):
     try:
         grace = duration(svc.get("stop_grace_period", "10s"))
         limit = float(env.get("REMESH_JOB_TIME_LIMIT", 0))
-        check(grace > limit, f"compose.yaml: stop_grace_period {grace}s must exceed the job time limit {limit}s")
+        drain = float(env.get("REMESH_DRAIN_TIMEOUT", SERVER_DRAIN_DEFAULT))
+        sgrace = float(env.get("REMESH_SHUTDOWN_GRACE", SERVER_GRACE_DEFAULT))
+        check(drain >= limit, f"compose.yaml: REMESH_DRAIN_TIMEOUT {drain} < job time limit {limit}")
+        check(grace > drain + sgrace,
+              f"compose.yaml: stop_grace_period {grace}s must exceed drain {drain}s + shutdown grace {sgrace}s")
     except ValueError as e:
         check(False, f"compose.yaml: {e}")
     lim = (((svc.get("deploy") or {}).get("resources") or {}).get("limits")) or {}
@@ -359,6 +375,9 @@ MUTATIONS = [
     ("k8s/pdb.yaml", "matchLabels:\n      app.kubernetes.io/name: remesh-server", "matchLabels:\n      app.kubernetes.io/name: nope"),
     ("k8s/kustomization.yaml", "  - hpa.yaml\n", ""),
     ("compose.yaml", "stop_grace_period: 630s", "stop_grace_period: 10s"),
+    ("compose.yaml", 'REMESH_DRAIN_TIMEOUT: "600"', 'REMESH_DRAIN_TIMEOUT: "30"'),
+    ("k8s/deployment.yaml", "value: \"600\"\n            - name: REMESH_SHUTDOWN_GRACE",
+     "value: \"10\"\n            - name: REMESH_SHUTDOWN_GRACE"),
     ("compose.yaml", "\"remesh-client\", \"health\"", "\"true\", \"x\""),
     ("Dockerfile", "STOPSIGNAL SIGTERM", "STOPSIGNAL SIGKILL"),
     ("Dockerfile", "EXPOSE 50051 50052", "EXPOSE 50051"),
