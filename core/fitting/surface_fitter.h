@@ -77,8 +77,13 @@ class SurfaceFitter {
   const VertexFit& fit(VertexHandle v) const;
   FitStats stats() const;
 
-  /// Fitted unit normal at a vertex of the reference mesh.
+  /// Fitted unit normal at a vertex of the reference mesh (§3, from the fit's gradient).
   Vec3 normal(VertexHandle v) const;
+  /// Normal used as the fit's frame axis w and for the locate() projection (§1.1: the
+  /// area-weighted normal, or the fitted normal of the previous refinement pass).
+  Vec3 frame_normal(VertexHandle v) const;
+  /// Mean edge length of the reference mesh.
+  double mean_edge_length() const;
   /// Normal and curvatures at a vertex of the reference mesh.
   Differential differential(VertexHandle v) const;
 

@@ -1,0 +1,6 @@
+remesh_add_test(fitting_unit_test
+  ${CMAKE_CURRENT_LIST_DIR}/local_fit_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/stencil_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/curvature_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/surface_fitter_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/robustness_test.cpp)
