@@ -1,1 +1,1 @@
-target_sources(remesh_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/tri_mesh.cpp)
+target_sources(remesh_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/tri_mesh.cpp ${CMAKE_CURRENT_LIST_DIR}/validate.cpp)
