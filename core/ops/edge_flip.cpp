@@ -1,0 +1,158 @@
+#include "core/ops/edge_flip.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "core/quality/quality.h"
+
+namespace remesh::ops {
+namespace {
+
+struct Quad {
+  VertexHandle a, b, c, d;
+};
+
+Quad quad_of(const TriMesh& mesh, EdgeHandle e) {
+  const auto h = mesh.halfedge_handle(e, 0);
+  const auto o = mesh.halfedge_handle(e, 1);
+  return {mesh.from_vertex_handle(h), mesh.to_vertex_handle(h),
+          mesh.to_vertex_handle(mesh.next_halfedge_handle(h)),
+          mesh.to_vertex_handle(mesh.next_halfedge_handle(o))};
+}
+
+double angle_at(const Vec3& p, const Vec3& q, const Vec3& r) {  // angle at p in (p, q, r)
+  const Vec3 u = q - p, w = r - p;
+  return std::atan2(u.cross(w).norm(), u.dot(w));
+}
+
+int effective_valence(const TriMesh& mesh, VertexHandle v, int delta) {
+  const int ideal = mesh.is_boundary(v) ? 4 : 6;
+  return static_cast<int>(mesh.valence(v)) + delta + (6 - ideal);
+}
+
+}  // namespace
+
+bool is_flip_valid(const TriMesh& mesh, EdgeHandle e, const FlipPolicy& policy) {
+  if (mesh.status(e).deleted() || mesh.is_boundary(e)) return false;  // rule 1
+  if (policy.may_flip && !policy.may_flip(e)) return false;
+  const Quad q = quad_of(mesh, e);
+  if (q.c == q.d) return false;
+  for (auto w : mesh.vv_range(q.c))
+    if (w == q.d) return false;  // rule 2: (c, d) exists
+  if (mesh.valence(q.a) <= 3 || mesh.valence(q.b) <= 3) return false;  // rule 3
+  if (!mesh.is_flip_ok(e)) return false;
+  // Rule 4: no fold.
+  const Vec3 &a = mesh.point(q.a), &b = mesh.point(q.b), &c = mesh.point(q.c),
+             &d = mesh.point(q.d);
+  const Vec3 n1 = (b - a).cross(c - a), n2 = (a - b).cross(d - b);
+  if (!(n1.norm() > 0) || !(n2.norm() > 0)) {
+    // A degenerate old triangle: use the other one's normal alone.
+    if (!(n1.norm() > 0) && !(n2.norm() > 0)) return false;
+  }
+  Vec3 nbar = (n1.norm() > 0 ? Vec3(n1.normalized()) : Vec3::Zero()) +
+              (n2.norm() > 0 ? Vec3(n2.normalized()) : Vec3::Zero());
+  if (!(nbar.norm() > 0)) return false;
+  nbar.normalize();
+  const double min_area = 1e-12 * (b - a).squaredNorm();
+  const Vec3 m1 = (d - c).cross(b - c);  // (c, d, b)
+  const Vec3 m2 = (c - d).cross(a - d);  // (d, c, a)
+  if (!(m1.dot(nbar) > 0) || !(m2.dot(nbar) > 0)) return false;
+  if (!(m1.norm() > min_area) || !(m2.norm() > min_area)) return false;
+  // Strict convexity in the plane normal to nbar: segment cd crosses segment ab.
+  auto orient = [&](const Vec3& p, const Vec3& r, const Vec3& s) {
+    return (r - p).cross(s - p).dot(nbar);
+  };
+  const double oc = orient(a, b, c), od = orient(a, b, d);
+  const double oa = orient(c, d, a), ob = orient(c, d, b);
+  return oc * od < 0 && oa * ob < 0;
+}
+
+FlipMeasure flip_measure(const TriMesh& mesh, EdgeHandle e, FlipCriterion criterion) {
+  const Quad q = quad_of(mesh, e);
+  FlipMeasure m;
+  switch (criterion) {
+    case FlipCriterion::valence: {
+      const std::array<int, 4> before = {effective_valence(mesh, q.a, 0),
+                                         effective_valence(mesh, q.b, 0),
+                                         effective_valence(mesh, q.c, 0),
+                                         effective_valence(mesh, q.d, 0)};
+      const std::array<int, 4> after = {before[0] - 1, before[1] - 1, before[2] + 1,
+                                        before[3] + 1};
+      auto range = [](const std::array<int, 4>& v) {
+        return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+      };
+      auto sumsq = [](const std::array<int, 4>& v) {
+        double s = 0;
+        for (int x : v) s += (x - 6) * (x - 6);
+        return s;
+      };
+      m.before = range(before), m.after = range(after);
+      m.before2 = sumsq(before), m.after2 = sumsq(after);
+      break;
+    }
+    case FlipCriterion::energy: {
+      const Vec3 &a = mesh.point(q.a), &b = mesh.point(q.b), &c = mesh.point(q.c),
+                 &d = mesh.point(q.d);
+      m.before = quality::triangle_energy(a, b, c) + quality::triangle_energy(b, a, d);
+      m.after = quality::triangle_energy(c, d, b) + quality::triangle_energy(d, c, a);
+      break;
+    }
+    case FlipCriterion::angle: {
+      const Vec3 &a = mesh.point(q.a), &b = mesh.point(q.b), &c = mesh.point(q.c),
+                 &d = mesh.point(q.d);
+      m.before = angle_at(c, a, b) + angle_at(d, b, a);
+      m.after = angle_at(a, d, c) + angle_at(b, c, d);
+      break;
+    }
+  }
+  return m;
+}
+
+bool flip_improves(const TriMesh& mesh, EdgeHandle e, FlipCriterion criterion) {
+  const auto m = flip_measure(mesh, e, criterion);
+  if (criterion == FlipCriterion::valence)
+    return m.after < m.before || (m.after == m.before && m.after2 < m.before2);
+  return m.after < m.before - 1e-12;
+}
+
+bool try_flip(TriMesh& mesh, EdgeHandle e, FlipCriterion criterion, const FlipPolicy& policy) {
+  if (!is_flip_valid(mesh, e, policy) || !flip_improves(mesh, e, criterion)) return false;
+  mesh.flip(e);
+  return true;
+}
+
+FlipPassResult flip_pass(TriMesh& mesh, const FlipPassOptions& options) {
+  FlipPassResult r;
+  const size_t ne = mesh.n_edges();
+  std::vector<char> queued(ne, 1);
+  std::vector<EdgeHandle> queue;
+  queue.reserve(ne);
+  for (auto e : mesh.edges()) queue.push_back(e);
+  std::vector<EdgeHandle> next;
+  while (!queue.empty()) {
+    if (r.passes >= options.max_passes) {
+      r.capped = true;
+      break;
+    }
+    ++r.passes;
+    next.clear();
+    for (auto e : queue) queued[e.idx()] = 0;
+    for (auto e : queue) {
+      if (!try_flip(mesh, e, options.criterion, options.policy)) continue;
+      ++r.flips;
+      // The four outer edges of the quadrilateral (the flipped edge is now c-d).
+      const auto h = mesh.halfedge_handle(e, 0), o = mesh.halfedge_handle(e, 1);
+      for (auto g : {mesh.next_halfedge_handle(h), mesh.prev_halfedge_handle(h),
+                     mesh.next_halfedge_handle(o), mesh.prev_halfedge_handle(o)}) {
+        const auto oe = mesh.edge_handle(g);
+        if (!queued[oe.idx()]) queued[oe.idx()] = 1, next.push_back(oe);
+      }
+    }
+    std::swap(queue, next);
+  }
+  return r;
+}
+
+}  // namespace remesh::ops

@@ -1,0 +1,128 @@
+// ALGORITHMS.md §12 item 6: flip validity and criteria; §5.3 passes.
+#include "core/ops/edge_flip.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/quality/quality.h"
+#include "tests/optimize/planar_meshes.h"
+
+namespace remesh::ops {
+namespace {
+
+TriMesh octahedron() {
+  std::vector<Vec3> p = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<std::array<int, 3>> f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                       {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  return mesh_from_arrays(p, f);
+}
+
+EdgeHandle edge_between(const TriMesh& m, int a, int b) {
+  for (auto h : m.voh_range(VertexHandle(a)))
+    if (m.to_vertex_handle(h).idx() == b) return m.edge_handle(h);
+  return EdgeHandle();
+}
+
+struct QuadIds {
+  int a, b, c, d;
+};
+QuadIds quad_ids(const TriMesh& m, EdgeHandle e) {
+  const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+  return {m.from_vertex_handle(h).idx(), m.to_vertex_handle(h).idx(),
+          m.to_vertex_handle(m.next_halfedge_handle(h)).idx(),
+          m.to_vertex_handle(m.next_halfedge_handle(o)).idx()};
+}
+
+TEST(EdgeFlip, RejectsExistingEdge) {
+  auto m = octahedron();
+  // Flip 0-2 by hand so that 4-5 exists; then 1-3 (opposite vertices 4, 5) must be refused.
+  m.flip(edge_between(m, 0, 2));
+  const auto e = edge_between(m, 1, 3);
+  ASSERT_TRUE(e.is_valid());
+  const auto q = quad_ids(m, e);
+  ASSERT_TRUE((q.c == 4 && q.d == 5) || (q.c == 5 && q.d == 4));
+  EXPECT_GT(m.valence(VertexHandle(1)), 3u);
+  EXPECT_GT(m.valence(VertexHandle(3)), 3u);
+  EXPECT_FALSE(is_flip_valid(m, e));
+}
+
+TEST(EdgeFlip, RejectsConcaveQuadAndBoundaryEdges) {
+  auto m = testing_meshes::jittered_grid(4, 0.0);
+  // Diagonal (1,1)-(2,2): a = 6, b = 12, c = 7, d = 11 (grid ids j*5+i).
+  const auto e = edge_between(m, 6, 12);
+  ASSERT_TRUE(e.is_valid());
+  EXPECT_TRUE(is_flip_valid(m, e));
+  // Pull b into the triangle (a, c, d): the quad a, d, b, c becomes concave at b.
+  m.set_point(VertexHandle(12), Vec3(1.3, 1.3, 0));
+  EXPECT_FALSE(is_flip_valid(m, e));
+  // Boundary edges never flip; a policy can forbid any edge.
+  const auto be = edge_between(m, 0, 1);
+  ASSERT_TRUE(m.is_boundary(be));
+  EXPECT_FALSE(is_flip_valid(m, be));
+  auto m2 = testing_meshes::jittered_grid(4, 0.0);
+  const auto e2 = edge_between(m2, 6, 12);
+  EXPECT_FALSE(is_flip_valid(m2, e2, {.may_flip = [](EdgeHandle) { return false; }}));
+}
+
+// Each criterion strictly decreases its own measure, measured on the mesh after the flip.
+TEST(EdgeFlip, EachCriterionStrictlyDecreasesItsMeasure) {
+  for (auto crit : {FlipCriterion::valence, FlipCriterion::energy, FlipCriterion::angle}) {
+    auto m = testing_meshes::jittered_grid(10, 0.3, 5, /*alternate=*/true);
+    int checked = 0;
+    for (auto e : m.edges()) {
+      if (!is_flip_valid(m, e) || !flip_improves(m, e, crit)) continue;
+      const auto before = flip_measure(m, e, crit);
+      TriMesh copy = m;
+      copy.flip(e);
+      // After the flip the same edge handle is c-d; flipping it back restores a-b, so the
+      // measure of the flipped edge "before" equals the old "after".
+      const auto after = flip_measure(copy, e, crit);
+      EXPECT_NEAR(after.before, before.after, 1e-12);
+      EXPECT_TRUE(before.after < before.before ||
+                  (crit == FlipCriterion::valence && before.after == before.before &&
+                   before.after2 < before.before2));
+      if (crit != FlipCriterion::valence) {
+        EXPECT_LT(after.before, before.before);
+      }
+      ++checked;
+    }
+    EXPECT_GT(checked, 5);
+  }
+}
+
+TEST(EdgeFlip, PassesTerminateAndImprove) {
+  auto m = testing_meshes::jittered_grid(12, 0.3, 9, /*alternate=*/true);
+  auto irregular = [](const TriMesh& mesh) {  // interior vertices with valence outside 5..7
+    int n = 0;
+    for (auto v : mesh.vertices())
+      if (!mesh.is_boundary(v) && (mesh.valence(v) < 5 || mesh.valence(v) > 7)) ++n;
+    return n;
+  };
+  const auto q0 = quality::quality_report(m);
+  const int irregular_before = irregular(m);
+  const auto rv = flip_pass(m, {.criterion = FlipCriterion::valence});
+  const int irregular_after = irregular(m);
+  const auto q1 = quality::quality_report(m);
+  const auto re = flip_pass(m, {.criterion = FlipCriterion::energy});
+  const auto q2 = quality::quality_report(m);
+  // After the energy pass no valid edge improves the energy any more.
+  for (auto e : m.edges()) EXPECT_FALSE(is_flip_valid(m, e) && flip_improves(m, e, FlipCriterion::energy));
+  const auto ra = flip_pass(m, {.criterion = FlipCriterion::angle});
+  std::printf("valence flips %lld (%d passes): valence %d..%d -> %d..%d, irregular %d -> %d\n",
+              static_cast<long long>(rv.flips), rv.passes, q0.valence_min, q0.valence_max,
+              q1.valence_min, q1.valence_max, irregular_before, irregular_after);
+  std::printf("energy flips %lld: E %.3f -> %.3f; angle flips %lld\n",
+              static_cast<long long>(re.flips), q1.energy, q2.energy,
+              static_cast<long long>(ra.flips));
+  EXPECT_GT(rv.flips, 0);
+  EXPECT_FALSE(rv.capped);
+  EXPECT_LT(irregular_after, irregular_before / 4);
+  EXPECT_LE(q2.energy, q1.energy);
+  EXPECT_EQ(q2.folded, 0);
+  EXPECT_EQ(m.n_vertices(), static_cast<size_t>(13 * 13));
+  EXPECT_EQ(m.n_faces(), static_cast<size_t>(2 * 12 * 12));
+}
+
+}  // namespace
+}  // namespace remesh::ops
