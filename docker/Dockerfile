@@ -93,7 +93,7 @@ STOPSIGNAL SIGTERM
 # Kept by `docker build` and by `podman build --format docker` (the OCI format has no
 # HEALTHCHECK). Kubernetes ignores it and uses the probes in docker/k8s/.
 HEALTHCHECK --interval=10s --timeout=5s --start-period=10s --retries=3 \
-  CMD remesh-client health --server "127.0.0.1:${REMESH_HEALTH_PORT:-50052}" || exit 1
+  CMD remesh-client health --server "127.0.0.1:${REMESH_HEALTH_PORT:-50052}" --timeout 3 || exit 1
 LABEL org.opencontainers.image.title="remesh-server" \
       org.opencontainers.image.description="High-order surface remeshing gRPC service" \
       org.opencontainers.image.licenses="see LICENSE"

@@ -40,7 +40,7 @@ services:
       # REMESH_TLS_KEY: /run/secrets/remesh-tls-key
       # REMESH_AUTH_TOKEN_FILE: /run/secrets/remesh-token
     healthcheck:
-      test: ["CMD", "remesh-client", "health", "--server", "127.0.0.1:50052"]
+      test: ["CMD", "remesh-client", "health", "--server", "127.0.0.1:50052", "--timeout", "3"]
       interval: 10s
       timeout: 5s
       retries: 3

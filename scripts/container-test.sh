@@ -215,9 +215,17 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
+# Podman 4.3 tries to create systemd timers for the image's HEALTHCHECK and logs an error when
+# there is no systemd (harmless: `podman healthcheck run` works without them). Such stderr
+# goes to a file, shown only on failure.
+quiet_podman() {  # quiet_podman ARGS...: podman with stderr kept in $WORK/podman.err
+  podman "$@" 2>"$WORK/podman.err" && return 0
+  local rc=$?; grep -v 'systemd connection' "$WORK/podman.err" >&2 || true; return "$rc"
+}
+
 JOB_LIMIT=120
 t_run=$SECONDS; t_run_ns=$(date +%s%N)
-podman run -d --name "$NAME" \
+quiet_podman run -d --name "$NAME" --health-interval disable \
   -p 127.0.0.1::50051 -p 127.0.0.1::50052 \
   -e REMESH_WORKERS=2 -e REMESH_MAX_QUEUE=8 -e REMESH_JOB_TIME_LIMIT=$JOB_LIMIT \
   -e REMESH_DRAIN_TIMEOUT=$JOB_LIMIT -e REMESH_SHUTDOWN_GRACE=3 \
@@ -230,7 +238,7 @@ log "container $NAME: gRPC 127.0.0.1:$PORT, health 127.0.0.1:$HPORT"
 
 healthy=0
 for _ in $(seq 1 300); do
-  if "$CLIENT" health --server "127.0.0.1:$PORT" >"$WORK/health.out" 2>&1; then healthy=1; break; fi
+  if "$CLIENT" health --server "127.0.0.1:$PORT" --timeout 1 >"$WORK/health.out" 2>&1; then healthy=1; break; fi
   [[ $(podman inspect --format '{{.State.Running}}' "$NAME") == true ]] || break
   sleep 0.1
 done
@@ -240,9 +248,9 @@ if ((!healthy)); then
   die "server did not become healthy"
 fi
 log "healthy $HEALTHY_MS ms after podman run: $(tr '\n' ' ' <"$WORK/health.out")"
-"$CLIENT" health --server "127.0.0.1:$HPORT" >/dev/null 2>&1 \
+"$CLIENT" health --server "127.0.0.1:$HPORT" --timeout 2 >/dev/null 2>&1 \
   || die "plaintext health port (container 50052) does not answer"
-"$CLIENT" info --server "127.0.0.1:$PORT" >"$WORK/info.out" 2>&1 || die "info failed: $(cat "$WORK/info.out")"
+"$CLIENT" info --server "127.0.0.1:$PORT" --timeout 5 >"$WORK/info.out" 2>&1 || die "info failed: $(cat "$WORK/info.out")"
 log "info: $(tr '\n' ' ' <"$WORK/info.out" | cut -c1-200)"
 podman healthcheck run "$NAME" >/dev/null 2>&1 || die "the image's HEALTHCHECK failed"
 [[ $(podman exec "$NAME" id -u) == 10001 ]] || die "server does not run as uid 10001"
@@ -308,7 +316,7 @@ fi
 
 # ------------------------------------------------------- 7. SIGTERM, clean exit 0
 t=$SECONDS
-podman stop -t $((JOB_LIMIT + 15)) "$NAME" >/dev/null || die "podman stop failed"
+quiet_podman stop -t $((JOB_LIMIT + 15)) "$NAME" >/dev/null || die "podman stop failed"
 STOP_SECS=$((SECONDS - t))
 rc=$(podman inspect --format '{{.State.ExitCode}}' "$NAME")
 if [[ $rc != 0 ]]; then
