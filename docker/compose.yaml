@@ -19,8 +19,8 @@ services:
     # 50051: gRPC (Remesh, GetServerInfo, health, reflection); 50052: plaintext health only.
     # Loopback only; publish on 0.0.0.0 only together with TLS + an auth token (see below).
     ports:
-      - "127.0.0.1:50051:50051"
-      - "127.0.0.1:50052:50052"
+      - "127.0.0.1:${REMESH_PORT:-50051}:50051"
+      - "127.0.0.1:${REMESH_HEALTH_HOST_PORT:-50052}:50052"
     # Limits of the service (docker/entrypoint.sh maps them to remesh-server flags; empty =
     # the server's default). Keep REMESH_WORKERS <= the CPU limit below.
     environment:
@@ -40,7 +40,7 @@ services:
       # REMESH_TLS_KEY: /run/secrets/remesh-tls-key
       # REMESH_AUTH_TOKEN_FILE: /run/secrets/remesh-token
     healthcheck:
-      test: ["CMD", "remesh-client", "health", "--server", "127.0.0.1:50052", "--timeout", "3"]
+      test: ["CMD-SHELL", "remesh-client health --server 127.0.0.1:50052 --timeout 3 || exit 1"]
       interval: 10s
       timeout: 5s
       retries: 3
@@ -55,8 +55,11 @@ services:
     cap_drop: [ALL]
     security_opt:
       - no-new-privileges:true
+    # Listing ulimits replaces the engine's defaults: give both (hosts without
+    # CAP_SYS_RESOURCE, like this project's CI machine, refuse podman's larger nproc default).
     ulimits:
       nofile: {soft: 20000, hard: 20000}
+      nproc: {soft: 4096, hard: 4096}
     deploy:
       resources:
         limits:
