@@ -20,11 +20,15 @@ ARG BASE=docker.io/library/debian:bookworm-slim
 ############################################################################ build stage
 FROM ${BASE} AS build
 ARG JOBS=2
-# Unit tests run in the image build only when RUN_TESTS=1. CTEST_ARGS picks the subset; the
-# default skips the tests that need files outside the build context (../shared/data, docker/)
-# or python3 and the long service/convergence tests. Give CTEST_ARGS="" to run them all.
+# Unit tests: with RUN_TESTS=1 the build compiles the test executables in TEST_TARGETS (a
+# fast subset of tests/; building every test would double the compile time) and runs them
+# with ctest. CTEST_ARGS drops what cannot pass in an image build: tests that read
+# ../shared/data (outside the build context), the deploy test (needs docker/ and python3)
+# and the placeholders ctest keeps for the test executables not built. RUN_TESTS=0 builds
+# only the two binaries.
 ARG RUN_TESTS=1
-ARG CTEST_ARGS="-E deploy_yaml|service|convergence|bench -LE slow --timeout 300"
+ARG TEST_TARGETS="mesh_test quality_test shapes_test io_test ops_test"
+ARG CTEST_ARGS="-E RealMeshes|_NOT_BUILT|deploy_yaml --timeout 300"
 ENV DEBIAN_FRONTEND=noninteractive
 # The -dev package list lives in one place, scripts/deps.sh; its layer is cached until the
 # script changes.
@@ -42,10 +46,11 @@ COPY client/ /src/client/
 COPY tests/  /src/tests/
 COPY bench/  /src/bench/
 WORKDIR /src
-RUN BUILD_TESTS=OFF; [ "$RUN_TESTS" = 1 ] && BUILD_TESTS=ON; \
+RUN targets="remesh-server remesh-client"; BUILD_TESTS=OFF; \
+    if [ "$RUN_TESTS" = 1 ]; then BUILD_TESTS=ON; targets="$targets $TEST_TARGETS"; fi; \
     cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DREMESH_BUILD_BENCH=OFF \
           -DREMESH_BUILD_TESTS=$BUILD_TESTS \
- && cmake --build /build -j"$JOBS"
+ && cmake --build /build -j"$JOBS" --target $targets
 RUN if [ "$RUN_TESTS" = 1 ]; then \
       ctest --test-dir /build --output-on-failure -j"$JOBS" $CTEST_ARGS; \
     fi

@@ -186,7 +186,12 @@ log "base image $BASE_IMAGE ready (${BASE_SECS}s)"
 TARGET=prebuilt; [[ $MODE == full ]] && TARGET=runtime
 t=$SECONDS
 log "podman build --target $TARGET -> $IMAGE"
-build_args=(--format docker --layers --runtime runc
+# Builder containers left by an interrupted earlier build (none while another build runs).
+if ! pgrep -f '^podman build' >/dev/null; then
+  podman ps -a --external --format '{{.ID}} {{.Names}}' \
+    | awk '$2 ~ /-working-container$/ {print $1}' | xargs -r podman rm -f >/dev/null 2>&1 || true
+fi
+build_args=(--format docker --layers --force-rm --runtime runc
             --build-arg "BASE=$BASE_IMAGE" --build-arg "JOBS=$(nproc)"
             -f docker/Dockerfile --ignorefile docker/Dockerfile.dockerignore
             --target "$TARGET" -t "$IMAGE")
