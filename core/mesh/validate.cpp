@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <numeric>
 #include <string>
 #include <unordered_map>
@@ -68,14 +68,22 @@ std::string face_str(int f, const std::array<int, 3>& t) {
 
 const char* to_string(IssueKind kind) {
   switch (kind) {
-    case IssueKind::kNonFiniteCoordinate: return "non-finite coordinate";
-    case IssueKind::kIndexOutOfRange: return "index out of range";
-    case IssueKind::kDegenerateFace: return "degenerate face";
-    case IssueKind::kDuplicateFace: return "duplicate face";
-    case IssueKind::kNonManifoldEdge: return "non-manifold edge";
-    case IssueKind::kNonManifoldVertex: return "non-manifold vertex";
-    case IssueKind::kInconsistentOrientation: return "inconsistent orientation";
-    case IssueKind::kIsolatedVertex: return "isolated vertex";
+    case IssueKind::kNonFiniteCoordinate:
+      return "non-finite coordinate";
+    case IssueKind::kIndexOutOfRange:
+      return "index out of range";
+    case IssueKind::kDegenerateFace:
+      return "degenerate face";
+    case IssueKind::kDuplicateFace:
+      return "duplicate face";
+    case IssueKind::kNonManifoldEdge:
+      return "non-manifold edge";
+    case IssueKind::kNonManifoldVertex:
+      return "non-manifold vertex";
+    case IssueKind::kInconsistentOrientation:
+      return "inconsistent orientation";
+    case IssueKind::kIsolatedVertex:
+      return "isolated vertex";
   }
   return "unknown";
 }
@@ -117,7 +125,8 @@ ValidationReport validate_soup(const std::vector<Vec3>& points,
   const auto n64 = static_cast<uint64_t>(std::max(nv, 1));
   for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
     const auto& t = faces[f];
-    const auto out_of_range = std::find_if(t.begin(), t.end(), [nv](int i) { return i < 0 || i >= nv; });
+    const auto out_of_range =
+        std::find_if(t.begin(), t.end(), [nv](int i) { return i < 0 || i >= nv; });
     if (out_of_range != t.end()) {
       out.add(IssueKind::kIndexOutOfRange, f,
               face_str(f, t) + ": vertex index " + str(*out_of_range) + " out of range [0, " +
@@ -128,7 +137,8 @@ ValidationReport validate_soup(const std::vector<Vec3>& points,
     for (int i : t) referenced[i] = true;
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
       const int rep = t[0] == t[1] || t[0] == t[2] ? t[0] : t[1];
-      out.add(IssueKind::kDegenerateFace, f, face_str(f, t) + ": repeated vertex index " + str(rep));
+      out.add(IssueKind::kDegenerateFace, f,
+              face_str(f, t) + ": repeated vertex index " + str(rep));
       continue;
     }
     auto s = t;
@@ -159,8 +169,9 @@ ValidationReport validate_soup(const std::vector<Vec3>& points,
   for (int f : good)
     for (int e = 0; e < 3; ++e) {
       const int a = faces[f][e], b = faces[f][(e + 1) % 3];
-      hes.push_back({static_cast<uint64_t>(std::min(a, b)) * n64 + static_cast<uint64_t>(std::max(a, b)),
-                     f, a < b});
+      hes.push_back(
+          {static_cast<uint64_t>(std::min(a, b)) * n64 + static_cast<uint64_t>(std::max(a, b)), f,
+           a < b});
     }
   std::sort(hes.begin(), hes.end(), [](const HalfEdge& x, const HalfEdge& y) {
     return x.key != y.key ? x.key < y.key : x.face < y.face;
@@ -179,9 +190,9 @@ ValidationReport validate_soup(const std::vector<Vec3>& points,
       on_boundary[a] = on_boundary[b] = true;
     } else if (k == 2 && hes[i].forward == hes[i + 1].forward) {
       out.add(IssueKind::kInconsistentOrientation, hes[i].face,
-              "faces " + str(hes[i].face) + " and " + str(hes[i + 1].face) +
-                  " traverse edge (" + str(hes[i].forward ? a : b) + ", " +
-                  str(hes[i].forward ? b : a) + ") in the same direction",
+              "faces " + str(hes[i].face) + " and " + str(hes[i + 1].face) + " traverse edge (" +
+                  str(hes[i].forward ? a : b) + ", " + str(hes[i].forward ? b : a) +
+                  ") in the same direction",
               hes[i + 1].face);
     } else if (k > 2) {
       std::string list;

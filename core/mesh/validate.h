@@ -36,10 +36,10 @@ struct Issue {
 };
 
 struct ValidationReport {
-  std::vector<Issue> issues;  ///< the first ValidateOptions::max_issues issues found
-  size_t n_issues = 0;        ///< all issues found (stored or not)
-  size_t n_errors = 0;        ///< issues with is_error(kind)
-  size_t n_warnings = 0;      ///< the rest
+  std::vector<Issue> issues;              ///< the first ValidateOptions::max_issues issues found
+  size_t n_issues = 0;                    ///< all issues found (stored or not)
+  size_t n_errors = 0;                    ///< issues with is_error(kind)
+  size_t n_warnings = 0;                  ///< the rest
   std::array<size_t, 8> count_by_kind{};  ///< indexed by IssueKind
 
   int n_vertices = 0;        ///< all vertices, isolated ones included
@@ -49,7 +49,7 @@ struct ValidationReport {
   int n_boundary_loops = 0;  ///< connected components of the boundary edges
   int n_components = 0;      ///< edge-connected components of the faces
   int euler_characteristic = 0;  ///< V - E + F, V = vertices used by faces (isolated excluded)
-  bool closed = false;       ///< at least one face and no boundary edge
+  bool closed = false;           ///< at least one face and no boundary edge
 
   /// No errors (warnings allowed).
   bool ok() const { return n_errors == 0; }

@@ -88,8 +88,8 @@ class MarchingTets {
  private:
   int64_t index(int64_t i, int64_t j, int64_t k) const { return i + n_[0] * (j + n_[1] * k); }
   Vec3 node(int64_t i, int64_t j, int64_t k) const {
-    return origin_ + g_ * Vec3(static_cast<double>(i), static_cast<double>(j),
-                               static_cast<double>(k));
+    return origin_ +
+           g_ * Vec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
   }
   Vec3 node(int64_t idx) const {
     return node(idx % n_[0], (idx / n_[0]) % n_[1], idx / (n_[0] * n_[1]));
@@ -99,8 +99,8 @@ class MarchingTets {
   // The vertex where grid edge (a, b) crosses F = 0, created once per grid edge.
   int crossing(int64_t a, int64_t b) {
     if (a > b) std::swap(a, b);
-    const uint64_t key = static_cast<uint64_t>(a) * static_cast<uint64_t>(values_.size()) +
-                         static_cast<uint64_t>(b);
+    const uint64_t key =
+        static_cast<uint64_t>(a) * static_cast<uint64_t>(values_.size()) + static_cast<uint64_t>(b);
     const auto [it, inserted] = edge_vertex_.try_emplace(key, static_cast<int>(pts_->size()));
     if (inserted) {
       const double fa = values_[a], fb = values_[b];
@@ -251,7 +251,8 @@ TriMesh latlong_mesh(const ImplicitSurface& surface, int n_theta, int n_phi) {
       faces.push_back({ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)});
       faces.push_back({ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
     }
-  for (int j = 0; j < n_phi; ++j) faces.push_back({ring(n_theta - 1, j), south, ring(n_theta - 1, j + 1)});
+  for (int j = 0; j < n_phi; ++j)
+    faces.push_back({ring(n_theta - 1, j), south, ring(n_theta - 1, j + 1)});
   return mesh_from_arrays(pts, faces);
 }
 
@@ -272,8 +273,8 @@ TriMesh icosphere(int level, double radius) {
   for (int l = 0; l < level; ++l) {
     std::unordered_map<uint64_t, int> mid;
     const auto midpoint = [&](int a, int b) {
-      const uint64_t key = (static_cast<uint64_t>(std::min(a, b)) << 32) |
-                           static_cast<uint64_t>(std::max(a, b));
+      const uint64_t key =
+          (static_cast<uint64_t>(std::min(a, b)) << 32) | static_cast<uint64_t>(std::max(a, b));
       const auto [it, inserted] = mid.try_emplace(key, static_cast<int>(pts.size()));
       if (inserted) pts.push_back((pts[a] + pts[b]).normalized());
       return it->second;

@@ -21,6 +21,11 @@ TriMesh icosphere(int level, double radius = 1.0);
 
 /// Marching-tetrahedra mesh of the surface on a grid of spacing g (origin shifted by 0.1234 g),
 /// welded, zero-area triangles dropped, oriented outward, vertices replaced by closest points.
+/// Each grid edge gives at most one vertex, so the result is a closed 2-manifold; triangles near
+/// grid nodes where F is almost 0 can be tiny (areas ~1e-12 g^2) but are never degenerate.
+/// @pre spacing well below the smallest feature (e.g. < r/2 for a torus): a coarser grid can
+///      resolve a different topology. @throws InvalidInput for spacing <= 0,
+///      LimitExceeded for grids above 4e8 nodes, SolverError if the result is not closed.
 TriMesh marching_mesh(const ImplicitSurface& surface, double spacing);
 
 /// Moves every vertex by amplitude * U(0,1) * (random unit vector), then back onto the surface

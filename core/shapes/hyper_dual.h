@@ -5,10 +5,9 @@
 /// (to rounding) in one evaluation (Fike & Alonso 2011). Used for the gradients and Hessians of
 /// the analytic reference surfaces (ALGORITHMS.md §10).
 
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
-
-#include <Eigen/Core>
 
 namespace remesh::shapes {
 

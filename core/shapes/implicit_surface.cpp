@@ -1,11 +1,10 @@
 #include "core/shapes/implicit_surface.h"
 
+#include <Eigen/LU>
 #include <charconv>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <Eigen/LU>
 
 #include "core/shapes/reference_surfaces.h"
 #include "core/util/errors.h"

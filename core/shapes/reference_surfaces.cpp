@@ -57,8 +57,8 @@ std::string fmt(double v) {
 
 void require_positive(const char* shape, const char* name, double v) {
   if (!std::isfinite(v) || v <= 0.0)
-    throw InvalidInput(std::string(shape) + ": " + name + " must be a finite positive radius (got " +
-                       fmt(v) + ")");
+    throw InvalidInput(std::string(shape) + ": " + name +
+                       " must be a finite positive radius (got " + fmt(v) + ")");
 }
 
 }  // namespace

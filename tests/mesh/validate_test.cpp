@@ -1,13 +1,14 @@
 // Mesh validation: one case per problem kind (kind and named element), summary counts,
 // issue cap, require_valid's exception types.
 
-#include <cmath>
-#include <limits>
+#include "core/mesh/validate.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/mesh/validate.h"
+#include <cmath>
+#include <limits>
+
 #include "core/util/errors.h"
 
 namespace remesh {
@@ -31,7 +32,9 @@ void expect_single(const ValidationReport& r, IssueKind kind, int element, int o
   ASSERT_EQ(r.issues.size(), 1u);
   EXPECT_EQ(r.issues[0].kind, kind) << r.issues[0].message;
   EXPECT_EQ(r.issues[0].element, element) << r.issues[0].message;
-  if (other != -1) EXPECT_EQ(r.issues[0].other, other) << r.issues[0].message;
+  if (other != -1) {
+    EXPECT_EQ(r.issues[0].other, other) << r.issues[0].message;
+  }
   EXPECT_EQ(r.count(kind), 1u);
 }
 
@@ -267,8 +270,8 @@ TEST(ValidateMesh, ProblemsNameTheElement) {
   expect_single(r, IssueKind::kIsolatedVertex, 4);
   EXPECT_TRUE(r.ok());
 
-  const TriMesh flat =
-      mesh_from_arrays({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}}, {{0, 1, 3}, {1, 2, 3}, {0, 2, 1}});
+  const TriMesh flat = mesh_from_arrays({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}},
+                                        {{0, 1, 3}, {1, 2, 3}, {0, 2, 1}});
   r = validate(flat);
   EXPECT_EQ(r.count(IssueKind::kDegenerateFace), 1u);
   EXPECT_EQ(r.issues[0].element, 2);

@@ -1,12 +1,13 @@
 // Test-shape generators (ALGORITHMS.md §10.4): counts, closed 2-manifolds with the right Euler
 // characteristic, outward orientation, vertices on the surface; recorded quality numbers.
 
-#include <cmath>
-#include <cstdio>
+#include "core/shapes/generators.h"
 
 #include <gtest/gtest.h>
 
-#include "core/shapes/generators.h"
+#include <cmath>
+#include <cstdio>
+
 #include "core/shapes/reference_surfaces.h"
 #include "core/util/errors.h"
 #include "tests/shapes/mesh_checks.h"
@@ -58,14 +59,19 @@ TEST(LatLong, HarmonicFortyByFortyMatchesSection10_4) {
   // Every face is outward: positive dot of its normal with the exact normal.
   for (auto f : m.faces()) {
     const Vec3 c = (m.point(m.to_vertex_handle(m.halfedge_handle(f))) +
-                    m.point(m.from_vertex_handle(m.halfedge_handle(f)))) / 2;
+                    m.point(m.from_vertex_handle(m.halfedge_handle(f)))) /
+                   2;
     EXPECT_GT(test::face_cross(m, f).dot(s.normal(c)), 0.0);
   }
   // Vertex (i, j) is X(theta_i, phi_j).
-  EXPECT_LT((m.point(VertexHandle(1 + 4 * 40 + 7)) - s.parametrization(5 * M_PI / 40, 2 * M_PI * 7 / 40)).norm(), 1e-15);
+  EXPECT_LT(
+      (m.point(VertexHandle(1 + 4 * 40 + 7)) - s.parametrization(5 * M_PI / 40, 2 * M_PI * 7 / 40))
+          .norm(),
+      1e-15);
   const auto [lo, hi] = angle_range_deg(m);
-  std::printf("[ record ] harmonic eps=0.5 40x40 lat-long: min angle %.2f deg, max angle %.2f deg\n",
-              lo, hi);
+  std::printf(
+      "[ record ] harmonic eps=0.5 40x40 lat-long: min angle %.2f deg, max angle %.2f deg\n", lo,
+      hi);
   EXPECT_NEAR(lo, 8.7, 0.1);
   EXPECT_NEAR(hi, 98.4, 0.1);
 }
@@ -75,8 +81,8 @@ TEST(LatLong, SphereAndEllipsoid) {
   const TriMesh m = latlong_mesh(sphere, 40, 40);
   expect_valid_closed(m, sphere, 2);
   const auto [lo, hi] = angle_range_deg(m);
-  std::printf("[ record ] unit sphere 40x40 lat-long: min angle %.2f deg, max angle %.2f deg\n",
-              lo, hi);
+  std::printf("[ record ] unit sphere 40x40 lat-long: min angle %.2f deg, max angle %.2f deg\n", lo,
+              hi);
   EXPECT_NEAR(lo, 8.8, 0.1);
   EXPECT_NEAR(hi, 94.5, 0.1);
   const Ellipsoid ell(1, 2, 3);
@@ -129,8 +135,9 @@ void check_levels(const ImplicitSurface& s, double g1, int chi) {
     const TriMesh m = marching_mesh(s, g);
     expect_valid_closed(m, s, chi);
     const double h = mean_edge_length(m);
-    std::printf("[ record ] %s marching g=%.4g: V=%zu F=%zu mean edge %.5f (%.3f g), min area %.3g\n",
-                s.spec().c_str(), g, m.n_vertices(), m.n_faces(), h, h / g, min_face_area(m));
+    std::printf(
+        "[ record ] %s marching g=%.4g: V=%zu F=%zu mean edge %.5f (%.3f g), min area %.3g\n",
+        s.spec().c_str(), g, m.n_vertices(), m.n_faces(), h, h / g, min_face_area(m));
     if (k > 0) {
       EXPECT_GT(prev / h, 1.8);
       EXPECT_LT(prev / h, 2.2);
@@ -162,8 +169,10 @@ TEST(Perturb, IsReproducibleAndStaysOnTheSurface) {
   for (auto v : a.vertices()) moved = std::max(moved, (a.point(v) - m.point(v)).norm());
   EXPECT_LE(moved, g * (1 + 1e-9));
   EXPECT_GT(moved, 0.5 * g);
-  std::printf("[ record ] ellipsoid(1,2,3) marching g=0.2 perturbed by amplitude g (seed 2012): "
-              "%d folded of %zu faces\n", count_folds(a), a.n_faces());
+  std::printf(
+      "[ record ] ellipsoid(1,2,3) marching g=0.2 perturbed by amplitude g (seed 2012): "
+      "%d folded of %zu faces\n",
+      count_folds(a), a.n_faces());
 }
 
 // ALGORITHMS.md §10.4's folded ellipsoid. The marching-tetrahedra mesh has many tiny triangles
@@ -178,9 +187,10 @@ TEST(Perturb, FoldedEllipsoidOfSection10_4) {
   perturb(m, s, amplitude, seed);
   const int folds = count_folds(m);
   const auto [lo, hi] = angle_range_deg(m);
-  std::printf("[ record ] folded ellipsoid: ellipsoid(1,2,3) marching g=0.2 (%zu faces, %d folded), "
-              "perturb(amplitude=%.3g, seed=%u): %d folded, angles %.3g..%.4g deg\n",
-              m.n_faces(), folds0, amplitude, seed, folds, lo, hi);
+  std::printf(
+      "[ record ] folded ellipsoid: ellipsoid(1,2,3) marching g=0.2 (%zu faces, %d folded), "
+      "perturb(amplitude=%.3g, seed=%u): %d folded, angles %.3g..%.4g deg\n",
+      m.n_faces(), folds0, amplitude, seed, folds, lo, hi);
   EXPECT_EQ(folds0, 0);
   EXPECT_EQ(folds, 48);  // fixed seed: reproducible (std::mt19937 raw output)
 }

@@ -1,9 +1,9 @@
 // parse_reference: accepted forms, round trip of spec(), and the error table.
 
-#include <string>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "core/shapes/implicit_surface.h"
 #include "core/shapes/reference_surfaces.h"
@@ -30,9 +30,9 @@ TEST(ParseReference, DefaultsAndExplicitParameters) {
 }
 
 TEST(ParseReference, SpecRoundTrips) {
-  for (const char* spec : {"sphere:r=0.1", "torus:R=1,r=0.3", "ellipsoid:a=1,b=2,c=3",
-                           "harmonic:eps=0.5", "sphere:r=0.30000000000000004",
-                           "ellipsoid:a=1e-05,b=123456.789,c=3"}) {
+  for (const char* spec :
+       {"sphere:r=0.1", "torus:R=1,r=0.3", "ellipsoid:a=1,b=2,c=3", "harmonic:eps=0.5",
+        "sphere:r=0.30000000000000004", "ellipsoid:a=1e-05,b=123456.789,c=3"}) {
     const auto s = parse_reference(spec);
     EXPECT_EQ(s->spec(), spec);
     EXPECT_EQ(parse_reference(s->spec())->spec(), s->spec());

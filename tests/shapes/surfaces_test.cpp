@@ -1,10 +1,10 @@
 // Reference surfaces: hyper-dual derivatives vs closed forms, Goldman curvatures vs the closed
 // forms of ALGORITHMS.md §10.1-10.3, closest points.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "core/shapes/hyper_dual.h"
 #include "core/shapes/implicit_surface.h"
@@ -22,7 +22,10 @@ Vec3 random_unit(std::mt19937& rng) {
 
 TEST(HyperDual, DerivativesOfAProductAndQuotient) {
   // f = x^2 y / z + sqrt(x y z) at (1.3, 0.7, 2.1).
-  const auto f = [](const auto& x) { using std::sqrt; return x[0] * x[0] * x[1] / x[2] + sqrt(x[0] * x[1] * x[2]); };
+  const auto f = [](const auto& x) {
+    using std::sqrt;
+    return x[0] * x[0] * x[1] / x[2] + sqrt(x[0] * x[1] * x[2]);
+  };
   const Vec3 p(1.3, 0.7, 2.1);
   const auto d = derivatives3(f, p);
   const double x = p[0], y = p[1], z = p[2], s = std::sqrt(x * y * z);
@@ -136,7 +139,8 @@ TEST(Curvatures, EllipsoidMatchesSection10_2) {
       for (double p = 0.0; p < 2 * kPi; p += 0.47) {
         const Vec3 x = *s.radial_point(t, p);
         ASSERT_LT(std::abs(s.value(x)), 1e-14);
-        const double sq = x[0] * x[0] / (a2 * a2) + x[1] * x[1] / (b2 * b2) + x[2] * x[2] / (c2 * c2);
+        const double sq =
+            x[0] * x[0] / (a2 * a2) + x[1] * x[1] / (b2 * b2) + x[2] * x[2] / (c2 * c2);
         const double K = 1 / (a2 * b2 * c2 * sq * sq);
         const double H = (x.squaredNorm() - a2 - b2 - c2) / (2 * a2 * b2 * c2 * std::pow(sq, 1.5));
         EXPECT_NEAR(s.mean_curvature(x), H, 1e-10);
@@ -190,14 +194,14 @@ TEST(ClosestPoint, AllSurfacesSatisfyTheOptimalityConditions) {
   const Torus torus(1, 0.3);
   for (int k = 0; k < 200; ++k) {
     const double t = ang(rng), p = az(rng);
-    for (const ImplicitSurface* s : {static_cast<const ImplicitSurface*>(&sphere),
-                                     static_cast<const ImplicitSurface*>(&ell),
-                                     static_cast<const ImplicitSurface*>(&harm)}) {
+    for (const ImplicitSurface* s :
+         {static_cast<const ImplicitSurface*>(&sphere), static_cast<const ImplicitSurface*>(&ell),
+          static_cast<const ImplicitSurface*>(&harm)}) {
       const Vec3 x = *s->radial_point(t, p);
       expect_closest(*s, x + off(rng) * random_unit(rng));
     }
-    const Vec3 x(std::cos(p) * (1 + 0.3 * std::cos(2 * t)), std::sin(p) * (1 + 0.3 * std::cos(2 * t)),
-                 0.3 * std::sin(2 * t));
+    const Vec3 x(std::cos(p) * (1 + 0.3 * std::cos(2 * t)),
+                 std::sin(p) * (1 + 0.3 * std::cos(2 * t)), 0.3 * std::sin(2 * t));
     expect_closest(torus, x + 0.2 * off(rng) * random_unit(rng));
   }
 }
@@ -211,8 +215,7 @@ TEST(ClosestPoint, GenericMethodAgreesWithClosedForms) {
     const Vec3 ps = 2.0 * u * (0.8 + 0.004 * k);
     EXPECT_LT((generic_closest_point(sphere, ps) - sphere.closest_point(ps)).norm(), 1e-13);
     const Vec3 c = Vec3(u[0], u[1], 0).normalized();
-    const Vec3 pt =
-        c + 0.3 * (0.6 + 0.008 * k) * (std::cos(k) * c + std::sin(k) * Vec3::UnitZ());
+    const Vec3 pt = c + 0.3 * (0.6 + 0.008 * k) * (std::cos(k) * c + std::sin(k) * Vec3::UnitZ());
     EXPECT_LT((generic_closest_point(torus, pt) - torus.closest_point(pt)).norm(), 1e-13);
   }
 }
