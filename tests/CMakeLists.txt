@@ -5,7 +5,7 @@ function(remesh_add_test name)
   target_compile_definitions(${name} PRIVATE
     REMESH_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data/real"
     REMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 # Each area lists its own tests in tests/<area>/tests.cmake.
