@@ -14,10 +14,11 @@
 #     ~30 s) or, with REMESH_CONTAINER_BUILD=full, target `runtime` (compiles in the image);
 #  5. runs the image on 127.0.0.1 (random published ports), waits for health with the host's
 #     build/bin/remesh-client, checks the image's HEALTHCHECK, non-root user, PID 1;
-#  6. submits jobs through the published port (a generated icosphere OBJ, and
-#     ../shared/data/real/spot.obj when present), checks the result and the metrics files;
-#  7. podman stop (SIGTERM) and checks that the server exited 0; the container is always
-#     removed (trap).
+#  6. submits a job through the published port (a generated icosphere OBJ), checks the
+#     result and the metrics files;
+#  7. starts a second job (../shared/data/real/spot.obj when present), sends SIGTERM with
+#     `podman stop` while it runs, checks that the job still completes (drain) and that the
+#     server exited 0; the container is always removed (trap).
 #
 # Environment:
 #   REMESH_CONTAINER_BUILD=prebuilt|full   which image to build (default prebuilt)
@@ -200,8 +201,7 @@ podman build "${build_args[@]}" . >"$CONF_DIR/build.log" 2>&1 \
 BUILD_SECS=$((SECONDS - t))
 IMAGE_SIZE=$(podman image inspect --format '{{.Size}}' "$IMAGE")
 log "image built in ${BUILD_SECS}s, $((IMAGE_SIZE / 1000000)) MB"
-# Drop older untagged images of previous runs (the layer cache of the current one stays).
-podman image prune -f >/dev/null 2>&1 || true
+# No `podman image prune` here: the build stage's layer cache consists of untagged images.
 [[ $STOP_AFTER == build ]] && { log "stopping after the image build"; exit 0; }
 
 # ------------------------------------------------------------------- 5. run + health
@@ -296,40 +296,62 @@ icosphere() {
 }
 icosphere >"$WORK/icosphere.obj"
 
-submit() {  # submit NAME IN [job options]: runs a job through the container, checks the output
-  local name=$1 in=$2; shift 2
-  local out=$WORK/$name.out.obj metrics=$WORK/$name.metrics.jsonl t=$SECONDS
-  "$CLIENT" submit "$in" "$out" --server "127.0.0.1:$PORT" --metrics "$metrics" --quiet "$@" \
-      >"$WORK/$name.log" 2>&1 \
-    || { cat "$WORK/$name.log"; podman logs "$NAME" 2>&1 | tail -20; die "job $name failed"; }
+check_result() {  # check_result NAME: the result and metrics files of job NAME
+  local name=$1 out=$WORK/$1.out.obj metrics=$WORK/$1.metrics.jsonl nv nf
   [[ -s $out ]] || die "job $name: no result file"
-  local nv nf
   nv=$(grep -c '^v ' "$out" || true); nf=$(grep -c '^f ' "$out" || true)
   ((nv > 0 && nf > 0)) || die "job $name: result has $nv vertices, $nf faces"
   [[ -s $metrics ]] || die "job $name: no metrics file"
-  # JSON Lines: every line an object; the last one is the summary.
-  grep -qv '^[[:space:]]*{.*}[[:space:]]*$' "$metrics" && die "job $name: metrics are not JSON Lines"
-  log "job $name ok in $((SECONDS - t))s: $nv vertices, $nf faces, $(wc -l <"$metrics") metrics lines; last: $(tail -1 "$metrics" | cut -c1-160)"
+  # JSON Lines: every line one object; the last one is the summary.
+  if grep -qv '^[[:space:]]*{.*}[[:space:]]*$' "$metrics"; then die "job $name: metrics are not JSON Lines"; fi
+  RESULT="$nv vertices, $nf faces, $(wc -l <"$metrics") metrics lines; last: $(tail -1 "$metrics" | cut -c1-160)"
 }
-submit icosphere "$WORK/icosphere.obj" --optimize 3
-SPOT=$ROOT/../shared/data/real/spot.obj
-if [[ -r $SPOT ]]; then
-  submit spot "$SPOT" --optimize 2
-else
-  log "no $SPOT: real-mesh job skipped"
-fi
-
-# ------------------------------------------------------- 7. SIGTERM, clean exit 0
+submit() {  # submit NAME IN [job options]: runs a job through the published port
+  local name=$1 in=$2; shift 2
+  "$CLIENT" submit "$in" "$WORK/$name.out.obj" --server "127.0.0.1:$PORT" \
+      --metrics "$WORK/$name.metrics.jsonl" --quiet "$@" >"$WORK/$name.log" 2>&1
+}
+job_failed() {
+  cat "$WORK/$1.log"; podman logs "$NAME" 2>&1 | grep -v 'systemd connection' | tail -20
+  die "job $1 failed"
+}
 t=$SECONDS
+submit icosphere "$WORK/icosphere.obj" --optimize 3 || job_failed icosphere
+check_result icosphere
+log "job icosphere ok in $((SECONDS - t))s: $RESULT"
+
+# ------------------------------------------ 7. SIGTERM with a job in flight, exit 0
+# A second job runs while `podman stop` sends SIGTERM: the server stops taking jobs, drains
+# (REMESH_DRAIN_TIMEOUT), so the job still completes, and then exits 0.
+SPOT=$ROOT/../shared/data/real/spot.obj
+if [[ -r $SPOT ]]; then DRAIN_IN=$SPOT; DRAIN_OPTS=(--optimize 3)
+else DRAIN_IN=$WORK/icosphere.obj; DRAIN_OPTS=(--optimize 10); log "no $SPOT: drain job uses the icosphere"; fi
+t=$SECONDS
+submit drain "$DRAIN_IN" "${DRAIN_OPTS[@]}" & job_pid=$!
+# Stop once the job is running (its first metrics line is written), at most after 30 s.
+for _ in $(seq 1 300); do
+  [[ -s $WORK/drain.metrics.jsonl ]] && break
+  kill -0 "$job_pid" 2>/dev/null || break
+  sleep 0.1
+done
+t_stop=$SECONDS
 quiet_podman stop -t $((JOB_LIMIT + 15)) "$NAME" >/dev/null || die "podman stop failed"
-STOP_SECS=$((SECONDS - t))
+STOP_SECS=$((SECONDS - t_stop))
+wait "$job_pid" || job_failed drain
+check_result drain
+# Was the job still running when SIGTERM came? (server log: shutdown before the job's line)
+in_flight=no
+podman logs "$NAME" 2>&1 | grep -E '"event":"(shutdown|job)"' | tail -2 | head -1 | grep -q '"shutdown"' \
+  && in_flight=yes
+log "job drain (${DRAIN_IN##*/}) ok in $((SECONDS - t))s, in flight at SIGTERM: $in_flight: $RESULT"
 rc=$(podman inspect --format '{{.State.ExitCode}}' "$NAME")
 if [[ $rc != 0 ]]; then
-  podman logs "$NAME" 2>&1 | tail -30
+  podman logs "$NAME" 2>&1 | grep -v 'systemd connection' | tail -30
   die "server exited $rc after SIGTERM (expected 0)"
 fi
 log "podman stop (SIGTERM): exit code 0 after ${STOP_SECS}s"
 
 echo "[container-test] PASS: mode=$MODE base=${BASE_SECS}s build=${BUILD_SECS}s" \
-     "size=$((IMAGE_SIZE / 1000000))MB start-to-healthy=${HEALTHY_MS}ms stop=${STOP_SECS}s" \
+     "size=$((IMAGE_SIZE / 1000000))MB start-to-healthy=${HEALTHY_MS}ms" \
+     "stop=${STOP_SECS}s(drain in flight: $in_flight)" \
      "total=$((SECONDS - T0))s"
