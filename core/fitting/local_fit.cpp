@@ -72,13 +72,18 @@ int LocalFit::factor(const double* u, const double* v, const double* w, int m, i
   // Weighted Vandermonde matrix, column-major with leading dimension m0.
   double uf[kMaxDegree + 1], vf[kMaxDegree + 1];
   const int pmin = interp_ ? 1 : 0;
+  // Weights normalised to max 1 (neutral for the least-squares solution): keeps the
+  // safeguard's absolute threshold in data units instead of units of eps^{-d/2}.
+  double wmax = 0;
+  for (int i = 0; i < m0; ++i) wmax = std::max(wmax, std::abs(w[i]));
+  const double winv = wmax > 0 && std::isfinite(wmax) ? 1.0 / wmax : 1.0;
   for (int i = 0; i < m0; ++i) {
-    w_[i] = w[i];
+    w_[i] = w[i] * winv;
     scaled_powers(u[i], d, uf);
     scaled_powers(v[i], d, vf);
     int c = 0;
     for (int p = pmin; p <= d; ++p)
-      for (int j = p; j >= 0; --j) a_[i + (c++) * m0] = w[i] * uf[j] * vf[p - j];
+      for (int j = p; j >= 0; --j) a_[i + (c++) * m0] = w_[i] * uf[j] * vf[p - j];
   }
   // Column scaling.
   for (int c = 0; c < n; ++c) {

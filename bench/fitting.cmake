@@ -1,0 +1,1 @@
+remesh_add_bench(fitting_bench ${CMAKE_CURRENT_LIST_DIR}/fitting_bench.cpp)
