@@ -1,0 +1,275 @@
+#include "core/adapt/adapt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
+
+#include "core/util/errors.h"
+
+namespace remesh::adapt {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+/// Lengths and angles of the (one or two) triangles incident to an edge.
+struct EdgeStats {
+  double len = 0;
+  double lmax = 0, lmin = 0;          // over all edges of the incident triangles
+  double opp_angle[2] = {-1, -1};     // angle opposite the edge in each triangle (-1: none)
+  double face_lmax[2] = {0, 0};       // longest edge of each triangle
+};
+
+double angle_at(const Vec3& apex, const Vec3& p, const Vec3& q) {
+  const Vec3 u = p - apex, v = q - apex;
+  return std::atan2(u.cross(v).norm(), u.dot(v));
+}
+
+EdgeStats edge_stats(const TriMesh& mesh, EdgeHandle e) {
+  EdgeStats s;
+  s.len = mesh.calc_edge_length(e);
+  s.lmax = s.lmin = s.len;
+  for (int side = 0; side < 2; ++side) {
+    const HalfedgeHandle h = mesh.halfedge_handle(e, side);
+    if (mesh.is_boundary(h)) continue;
+    const HalfedgeHandle hn = mesh.next_halfedge_handle(h);
+    const HalfedgeHandle hp = mesh.next_halfedge_handle(hn);
+    const double l1 = mesh.calc_edge_length(hn), l2 = mesh.calc_edge_length(hp);
+    s.face_lmax[side] = std::max({s.len, l1, l2});
+    s.lmax = std::max({s.lmax, l1, l2});
+    s.lmin = std::min({s.lmin, l1, l2});
+    s.opp_angle[side] = angle_at(mesh.point(mesh.to_vertex_handle(hn)),
+                                 mesh.point(mesh.from_vertex_handle(h)),
+                                 mesh.point(mesh.to_vertex_handle(h)));
+  }
+  return s;
+}
+
+bool wants_split(const EdgeStats& s, const AdaptThresholds& t) {
+  if (s.len >= s.lmax && s.len > t.L) return true;  // absolute longness
+  const double big = std::max(s.opp_angle[0], s.opp_angle[1]);
+  return s.len > t.l && big > t.theta_l && s.lmin >= t.s;  // relative longness
+}
+
+bool wants_contract(const EdgeStats& s, const AdaptThresholds& t, double l_mesh) {
+  for (int side = 0; side < 2; ++side)  // absolute small angle
+    if (s.opp_angle[side] >= 0 && s.opp_angle[side] < t.theta_s && s.face_lmax[side] < t.l)
+      return true;
+  if (s.len < t.r * s.lmax) return true;                 // relative shortness
+  if (s.len <= s.lmin && s.lmax < t.S) return true;      // absolute small triangle
+  return s.lmax < t.R * l_mesh && s.lmax < t.l;          // relative small triangle
+}
+
+using LazyPlacer = std::function<const PointPlacer&()>;
+
+int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlacer& placer) {
+  std::vector<std::pair<double, EdgeHandle>> cand;
+  for (EdgeHandle e : mesh.edges()) {
+    const EdgeStats s = edge_stats(mesh, e);
+    if (wants_split(s, t)) cand.emplace_back(s.len, e);
+  }
+  if (cand.empty()) return 0;
+  std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
+    return x.first > y.first || (x.first == y.first && x.second.idx() < y.second.idx());
+  });
+  const PointPlacer& pl = placer();
+  auto modified = OpenMesh::makeTemporaryProperty<FaceHandle, bool>(mesh);
+  for (FaceHandle f : mesh.faces()) modified[f] = false;
+  int64_t n = 0;
+  for (const auto& [len, e] : cand) {
+    bool skip = false;
+    for (int side = 0; side < 2; ++side) {
+      const FaceHandle f = mesh.face_handle(mesh.halfedge_handle(e, side));
+      if (f.is_valid() && modified[f]) skip = true;
+    }
+    if (skip) continue;
+    const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
+    const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
+    const Vec3 p = pl.edge_point(a, b, 0.5);
+    const VertexHandle m = mesh.split(e, p);
+    for (FaceHandle f : mesh.vf_range(m)) modified[f] = true;
+    ++n;
+  }
+  return n;
+}
+
+std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresholds& t,
+                                               const LazyPlacer& placer,
+                                               const std::function<bool(VertexHandle)>& fixed) {
+  double l_mesh = 0;
+  std::vector<std::pair<double, EdgeHandle>> cand;
+  for (EdgeHandle e : mesh.edges()) l_mesh = std::max(l_mesh, mesh.calc_edge_length(e));
+  for (EdgeHandle e : mesh.edges()) {
+    if (mesh.is_boundary(e)) continue;
+    const EdgeStats s = edge_stats(mesh, e);
+    if (wants_contract(s, t, l_mesh)) cand.emplace_back(s.len, e);
+  }
+  if (cand.empty()) return {0, 0};
+  std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
+    return x.first < y.first || (x.first == y.first && x.second.idx() < y.second.idx());
+  });
+  const PointPlacer& pl = placer();
+  auto modified = OpenMesh::makeTemporaryProperty<VertexHandle, bool>(mesh);
+  for (VertexHandle v : mesh.vertices()) modified[v] = false;
+  int64_t live = static_cast<int64_t>(mesh.n_vertices());
+  int64_t n = 0, rejected = 0;
+  auto is_fixed = [&](VertexHandle v) { return mesh.is_boundary(v) || (fixed && fixed(v)); };
+  for (const auto& [len0, e] : cand) {
+    if (mesh.status(e).deleted() || mesh.is_boundary(e)) continue;
+    HalfedgeHandle h = mesh.halfedge_handle(e, 0);
+    const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
+    if (modified[a] || modified[b]) continue;
+    if (!wants_contract(edge_stats(mesh, e), t, l_mesh)) continue;
+    const bool fa = is_fixed(a), fb = is_fixed(b);
+    if ((fa && fb) || live <= 4) continue;
+    std::vector<HalfedgeHandle> tries;
+    Vec3 p;
+    if (fa) {
+      tries = {mesh.opposite_halfedge_handle(h)};  // b -> a, keep a's position
+      p = mesh.point(a);
+    } else if (fb) {
+      tries = {h};
+      p = mesh.point(b);
+    } else {
+      tries = {h, mesh.opposite_halfedge_handle(h)};
+      p = pl.edge_point(a, b, 0.5);
+    }
+    bool done = false;
+    for (HalfedgeHandle hc : tries) {
+      if (!collapse_valid(mesh, hc, p, t)) continue;
+      const VertexHandle keep = mesh.to_vertex_handle(hc);
+      mesh.collapse(hc);
+      mesh.set_point(keep, p);
+      modified[keep] = true;
+      --live;
+      ++n;
+      done = true;
+      break;
+    }
+    if (!done) ++rejected;
+  }
+  return {n, rejected};
+}
+
+Vec3 face_normal_with(const TriMesh& mesh, FaceHandle f, VertexHandle moved_a, VertexHandle moved_b,
+                      const Vec3& p) {
+  std::array<Vec3, 3> x;
+  int i = 0;
+  for (VertexHandle v : mesh.fv_range(f)) x[i++] = (v == moved_a || v == moved_b) ? p : mesh.point(v);
+  return (x[1] - x[0]).cross(x[2] - x[0]);
+}
+
+}  // namespace
+
+AdaptThresholds resolve_thresholds(const AdaptOptions& o) {
+  if (!(std::isfinite(o.h) && o.h > 0))
+    throw InvalidInput("adapt: h (target edge length) must be finite and > 0");
+  AdaptThresholds t;
+  t.l = o.h;
+  t.L = o.long_abs > 0 ? o.long_abs : 1.5 * o.h;
+  t.s = o.long_min_short > 0 ? o.long_min_short : o.h * std::sqrt(0.005 / 0.07);
+  t.theta_l = o.large_angle_deg * kDeg;
+  t.theta_s = o.small_angle_deg * kDeg;
+  t.r = o.rel_short;
+  t.R = o.rel_small;
+  t.S = o.small_abs > 0 ? o.small_abs : o.rel_small * o.h;
+  t.normal_cos = o.normal_cos;
+  return t;
+}
+
+bool link_condition(const TriMesh& mesh, HalfedgeHandle h) {
+  const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
+  std::vector<int> la, opp;
+  for (VertexHandle v : mesh.vv_range(a)) la.push_back(v.idx());
+  std::sort(la.begin(), la.end());
+  if (!mesh.is_boundary(h)) opp.push_back(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx());
+  const HalfedgeHandle o = mesh.opposite_halfedge_handle(h);
+  if (!mesh.is_boundary(o)) opp.push_back(mesh.to_vertex_handle(mesh.next_halfedge_handle(o)).idx());
+  size_t common = 0;
+  for (VertexHandle v : mesh.vv_range(b)) {
+    if (!std::binary_search(la.begin(), la.end(), v.idx())) continue;
+    if (std::find(opp.begin(), opp.end(), v.idx()) == opp.end()) return false;
+    ++common;
+  }
+  return common == opp.size();
+}
+
+bool collapse_valid(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p, const AdaptThresholds& t) {
+  const EdgeHandle e = mesh.edge_handle(h);
+  // OpenMesh declares is_collapse_ok non-const although it only reads the mesh.
+  if (mesh.is_boundary(e) || !const_cast<TriMesh&>(mesh).is_collapse_ok(h)) return false;
+  if (!link_condition(mesh, h)) return false;
+  const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
+  const VertexHandle c = mesh.to_vertex_handle(mesh.next_halfedge_handle(h));
+  const VertexHandle d =
+      mesh.to_vertex_handle(mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(h)));
+  if (mesh.valence(c) <= 3 || mesh.valence(d) <= 3) return false;
+  const FaceHandle f0 = mesh.face_handle(h), f1 = mesh.opposite_face_handle(h);
+  const double min_area = 1e-12 * t.l * t.l;
+  for (VertexHandle v : {a, b}) {
+    for (FaceHandle f : mesh.vf_range(v)) {
+      if (f == f0 || f == f1) continue;
+      const Vec3 n_old = mesh.calc_face_normal(f);
+      const Vec3 n_new = face_normal_with(mesh, f, a, b, p);
+      const double area = n_new.norm();
+      if (!(area > min_area)) return false;
+      if (n_new.dot(n_old) < t.normal_cos * area * n_old.norm()) return false;
+    }
+    for (VertexHandle w : mesh.vv_range(v)) {
+      if (w == a || w == b) continue;
+      if ((mesh.point(w) - p).norm() > t.L) return false;
+    }
+  }
+  return true;
+}
+
+int64_t split_pass(TriMesh& mesh, const AdaptThresholds& t, const PointPlacer& placer) {
+  return split_pass_impl(mesh, t, [&]() -> const PointPlacer& { return placer; });
+}
+
+std::pair<int64_t, int64_t> contract_pass(TriMesh& mesh, const AdaptThresholds& t,
+                                          const PointPlacer& placer,
+                                          const std::function<bool(VertexHandle)>& is_fixed) {
+  return contract_pass_impl(mesh, t, [&]() -> const PointPlacer& { return placer; }, is_fixed);
+}
+
+AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options, const PointPlacerFactory& factory) {
+  const AdaptThresholds t = resolve_thresholds(options);
+  const PointPlacerFactory make =
+      factory ? factory : placer_factory(options.placement, options.degree);
+  AdaptResult res;
+  mesh.garbage_collection();
+  for (int round = 0; round < options.max_rounds; ++round) {
+    ++res.rounds;
+    int64_t changes = 0;
+    std::unique_ptr<PointPlacer> placer;
+    auto lazy = [&]() -> const PointPlacer& {
+      if (!placer) placer = make(mesh);
+      return *placer;
+    };
+    if (options.split) {
+      const int64_t n = split_pass_impl(mesh, t, lazy);
+      res.n_splits += n;
+      changes += n;
+      mesh.garbage_collection();
+      placer.reset();
+    }
+    if (options.contract) {
+      const auto [n, rej] = contract_pass_impl(mesh, t, lazy, options.is_fixed);
+      res.n_collapses += n;
+      res.n_rejected += rej;
+      changes += n;
+      mesh.garbage_collection();
+      placer.reset();
+    }
+    if (changes == 0) {
+      res.converged = true;
+      break;
+    }
+  }
+  return res;
+}
+
+}  // namespace remesh::adapt

@@ -1,0 +1,81 @@
+#pragma once
+/// @file adapt.h
+/// Mesh adaptation by edge split and edge contraction (ALGORITHMS.md §6; paper §3.3,
+/// criteria of Jiao et al. [9]). Every new or merged point is placed by a PointPlacer built
+/// on the mesh as it was at the start of the pass (WALF by default), so adaptation keeps the
+/// geometry to the placer's order of accuracy.
+
+#include <cstdint>
+#include <functional>
+#include <utility>
+
+#include "core/adapt/point_placer.h"
+#include "core/mesh/tri_mesh.h"
+
+namespace remesh::adapt {
+
+/// Parameters; every length/angle left at 0 takes its §6.2 default relative to h.
+struct AdaptOptions {
+  double h = 0;                 ///< target edge length (required, > 0)
+  int degree = 2;               ///< WALF fitting degree for the default placer
+  Placement placement = Placement::walf;  ///< default placer (when no factory is given)
+  int max_rounds = 10;          ///< split + contract rounds (stops early without change)
+  double long_abs = 0;          ///< L: absolute longness (default 1.5 h)
+  double long_min_short = 0;    ///< s: min shortest edge for relative longness (0.267 h)
+  double large_angle_deg = 145; ///< theta_l: large opposite angle (relative longness)
+  double small_angle_deg = 15;  ///< theta_s: small opposite angle (absolute small angle)
+  double rel_short = 0.25;      ///< r: relative shortness fraction
+  double rel_small = 0.45;      ///< R: relative small-triangle fraction
+  double small_abs = 0;         ///< S: absolute small-triangle threshold (default R h)
+  double normal_cos = 0.8660254037844386;  ///< min n_new . n_old for contraction (cos 30)
+  bool split = true;            ///< run the split pass
+  bool contract = true;         ///< run the contraction pass
+  /// Vertices that must not move (never removed; a contraction onto them keeps their
+  /// position). Boundary vertices are always treated as fixed. Called with handles of the
+  /// current mesh, which garbage collection renumbers: base it on a vertex property.
+  std::function<bool(VertexHandle)> is_fixed;
+};
+
+/// Thresholds of §6.2 resolved from AdaptOptions (all absolute).
+struct AdaptThresholds {
+  double l, L, s, theta_l, theta_s, r, R, S, normal_cos;
+};
+/// @throws InvalidInput if h is not finite and positive.
+AdaptThresholds resolve_thresholds(const AdaptOptions& options);
+
+struct AdaptResult {
+  int64_t n_splits = 0;
+  int64_t n_collapses = 0;
+  int64_t n_rejected = 0;  ///< contraction candidates rejected by the validity checks
+  int rounds = 0;          ///< rounds run
+  bool converged = false;  ///< the last round changed nothing
+};
+
+/// Splits and contracts edges of `mesh` towards the target length (§6.3): per round, a split
+/// pass (decreasing length) then a contraction pass (increasing length), each with a placer
+/// built on the current mesh. The mesh is garbage-collected at the end of each pass (vertex
+/// and face handles are not preserved across the call).
+/// @param factory builds the placer for each pass; empty => placer_factory(options.placement,
+///        options.degree).
+/// @pre closed or bordered 2-manifold triangle mesh.
+/// @throws InvalidInput for bad options.
+AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options, const PointPlacerFactory& factory = {});
+
+/// One split pass (exposed for tests and custom loops). @return number of splits.
+int64_t split_pass(TriMesh& mesh, const AdaptThresholds& t, const PointPlacer& placer);
+/// One contraction pass. @return (collapses, rejected candidates).
+std::pair<int64_t, int64_t> contract_pass(TriMesh& mesh, const AdaptThresholds& t,
+                                          const PointPlacer& placer,
+                                          const std::function<bool(VertexHandle)>& is_fixed = {});
+
+/// Link condition of §6.4: link(a) ∩ link(b) = {c, d} for the edge of halfedge h (for a
+/// boundary edge: the single opposite vertex). False means the contraction changes topology.
+bool link_condition(const TriMesh& mesh, HalfedgeHandle h);
+
+/// All contraction checks of §6.4 for moving from_vertex(h) into to_vertex(h) and placing the
+/// merged vertex at p: OpenMesh is_collapse_ok, link condition, valence(c, d) > 3, > 4
+/// vertices left, interior edge, surviving triangles keep n_new . n_old >= normal_cos and
+/// twice-area > 1e-12 l^2, no new edge longer than L.
+bool collapse_valid(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p, const AdaptThresholds& t);
+
+}  // namespace remesh::adapt

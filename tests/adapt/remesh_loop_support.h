@@ -1,0 +1,38 @@
+#pragma once
+/// @file remesh_loop_support.h
+/// TEST SUPPORT ONLY: a minimal outer loop (adapt + flips + tangential smoothing projected
+/// with the method's placer) standing in for the pipeline's §0 loop, which core/ops and
+/// core/optimize provide in production. Not part of the library.
+
+#include <string>
+
+#include "core/adapt/adapt.h"
+#include "core/mesh/tri_mesh.h"
+
+namespace remesh::test_support {
+
+struct LoopOptions {
+  double h = 0;                                    ///< target edge length
+  int degree = 2;                                  ///< WALF degree (walf placement)
+  adapt::Placement placement = adapt::Placement::walf;
+  int iterations = 5;                              ///< outer iterations
+  int smooth_steps = 2;                            ///< smoothing steps per iteration
+};
+
+/// Flips interior edges by the Delaunay (angle) criterion with the §5.1 validity checks.
+int delaunay_flips(TriMesh& mesh);
+/// Flips that reduce the squared deviation of valences from 6 (§5.1 validity).
+int valence_flips(TriMesh& mesh);
+/// One Jacobi step of tangential area-weighted centroid smoothing; moved points are
+/// projected with `placer` (built on the mesh before the step); moves that would flip a
+/// triangle are halved, then dropped. @return number of vertices moved.
+int smooth_step(TriMesh& mesh, const adapt::PointPlacer& placer);
+/// iterations x (adapt, valence flips, smoothing with a fresh placer, Delaunay flips).
+void remesh_loop(TriMesh& mesh, const LoopOptions& options);
+
+/// Euler characteristic V - E + F.
+int euler_characteristic(const TriMesh& mesh);
+/// Minimal OBJ reader (v / f lines, polygons fanned) for test data.
+TriMesh read_obj_simple(const std::string& path);
+
+}  // namespace remesh::test_support
