@@ -85,7 +85,7 @@ FlipMeasure flip_measure(const TriMesh& mesh, EdgeHandle e, FlipCriterion criter
       };
       auto sumsq = [](const std::array<int, 4>& v) {
         double s = 0;
-        for (int x : v) s += (x - 6) * (x - 6);
+        for (int x : v) s += std::pow(x - 6, 4);
         return s;
       };
       m.before = range(before), m.after = range(after);

@@ -1,0 +1,96 @@
+#include "core/optimize/optimize.h"
+
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "core/quality/quality.h"
+#include "core/untangle/untangle.h"
+
+namespace remesh::optimize {
+namespace {
+constexpr double kRadToDeg = 180.0 / M_PI;
+}
+
+FixedReference::FixedReference(const fitting::SurfaceFitter& reference)
+    : ref_(&reference), hint_(reference.mesh().n_vertices()) {
+  for (size_t i = 0; i < hint_.size(); ++i) hint_[i] = VertexHandle(static_cast<int>(i));
+}
+
+StepSurface FixedReference::surface(ProjectionKind kind) {
+  StepSurface s;
+  if (kind == ProjectionKind::none) return s;
+  s.project = [this, kind](VertexHandle v, const Vec3& p) -> Vec3 {
+    const auto& m = ref_->mesh();
+    const VertexHandle near = static_cast<size_t>(v.idx()) < hint_.size() ? hint_[v.idx()] : v;
+    const auto loc = ref_->locate(near, p);
+    if (!loc.face.is_valid()) return p;
+    // Remember the corner with the largest barycentric for the next search.
+    int k = 0;
+    loc.bary.maxCoeff(&k);
+    auto it = m.cfv_iter(loc.face);
+    for (int i = 0; i < k; ++i) ++it;
+    if (static_cast<size_t>(v.idx()) < hint_.size()) hint_[v.idx()] = *it;
+    if (kind == ProjectionKind::walf) return ref_->evaluate(loc.face, loc.bary);
+    Vec3 q = Vec3::Zero();
+    auto jt = m.cfv_iter(loc.face);
+    for (int i = 0; i < 3; ++i, ++jt) q += loc.bary[i] * m.point(*jt);
+    return q;
+  };
+  return s;
+}
+
+OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions& options) {
+  OptimizeIterationResult r;
+  if (options.valence_flips)
+    r.valence_flips = ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::valence,
+                                            .policy = options.flip_policy})
+                          .flips;
+  const double amin = quality::min_angle(mesh) * kRadToDeg;
+  r.min_angle_before_deg = amin;
+
+  std::vector<Vec3> old(mesh.n_vertices());
+  for (auto v : mesh.vertices()) old[v.idx()] = mesh.point(v);
+  {
+    std::optional<fitting::SurfaceFitter> fitter;
+    std::unique_ptr<FixedReference> fixed;
+    StepSurface surface;
+    if (options.fixed_reference) {
+      // Normals from a per-iteration fit are not needed for the tangent plane: the
+      // projection corrects the O(h^2) normal error; area-weighted normals suffice.
+      fixed = std::make_unique<FixedReference>(*options.fixed_reference);
+      surface = fixed->surface(options.projection);
+    } else {
+      auto fit = options.fit;
+      fit.threads = options.threads;
+      fitter.emplace(mesh, fit);
+      surface = make_step_surface(*fitter, options.projection);
+    }
+    if (amin < options.smoothing_below_deg) {
+      r.smoothed = true;
+      const auto s = untangle::smoothing_step(mesh, surface, options.threads, options.step.locked);
+      r.max_displacement = s.max_displacement;
+    } else {
+      auto step = options.step;
+      step.threads = options.threads;
+      r.step = variational_step(mesh, surface, step);
+      r.max_displacement = r.step.max_displacement;
+    }
+    if (fitter) r.fallbacks = fitter->fallback_count();
+  }
+  r.min_angle_after_deg = quality::min_angle(mesh) * kRadToDeg;
+  // Acceptance (§4.8).
+  if (!r.smoothed && amin >= options.strict_accept_deg && !(r.min_angle_after_deg > amin)) {
+    for (auto v : mesh.vertices()) mesh.set_point(v, old[v.idx()]);
+    r.accepted = false;
+    r.min_angle_after_deg = amin;
+    r.max_displacement = 0;
+  }
+  if (options.energy_flips)
+    r.energy_flips = ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::energy,
+                                           .policy = options.flip_policy})
+                         .flips;
+  return r;
+}
+
+}  // namespace remesh::optimize

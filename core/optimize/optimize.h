@@ -1,0 +1,61 @@
+#pragma once
+/// @file optimize.h
+/// One outer iteration of the optimization loop (ALGORITHMS.md §0, paper Fig. 3):
+/// valence flips, WALF of the mesh as it is now, variational step with projection and the
+/// acceptance rule of §4.8, energy flips.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/fitting/surface_fitter.h"
+#include "core/mesh/tri_mesh.h"
+#include "core/ops/edge_flip.h"
+#include "core/optimize/step_surface.h"
+#include "core/optimize/variational_step.h"
+
+namespace remesh::optimize {
+
+struct OptimizeOptions {
+  fitting::FitOptions fit;                       ///< degree etc. of the per-iteration WALF
+  ProjectionKind projection = ProjectionKind::walf;
+  StepOptions step;                              ///< alpha rule and post-check
+  bool valence_flips = true;                     ///< before the step (§5.3)
+  bool energy_flips = true;                      ///< after the step (§5.3)
+  double smoothing_below_deg = 5;   ///< min angle below this: §7 smoothing instead (§4.8)
+  double strict_accept_deg = 27;    ///< min angle at or above this: accept only improvements
+  int threads = 0;                  ///< 0 = hardware threads (fits, step, projection)
+  ops::FlipPolicy flip_policy;      ///< which edges may flip (boundary never)
+  /// Optional fixed reference surface (§2.4) used instead of the per-iteration WALF; must be
+  /// built on a mesh with the same vertices (no vertex added or removed since).
+  const fitting::SurfaceFitter* fixed_reference = nullptr;
+};
+
+struct OptimizeIterationResult {
+  int64_t valence_flips = 0, energy_flips = 0;
+  StepResult step;
+  bool smoothed = false;   ///< min angle < smoothing_below_deg: §7 smoothing was used
+  bool accepted = true;    ///< false: positions restored (§4.8), the outer loop should stop
+  double min_angle_before_deg = 0, min_angle_after_deg = 0;  ///< around the vertex step
+  double max_displacement = 0;
+  int64_t fallbacks = 0;   ///< projections that needed the locate fallback
+};
+
+/// Runs one outer iteration on `mesh` (vertex count unchanged).
+/// @pre triangle mesh without deleted elements, no non-manifold vertices.
+OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions& options = {});
+
+/// Projection onto a fixed reference with per-vertex hints (§2.4): each vertex remembers the
+/// reference vertex nearest to its last projection and searches from there.
+class FixedReference {
+ public:
+  /// @pre the reference mesh has the same vertex handles as the meshes to project.
+  explicit FixedReference(const fitting::SurfaceFitter& reference);
+  /// StepSurface that projects onto the reference (normals: area-weighted of the moved mesh).
+  StepSurface surface(ProjectionKind kind);
+
+ private:
+  const fitting::SurfaceFitter* ref_;
+  std::vector<VertexHandle> hint_;
+};
+
+}  // namespace remesh::optimize

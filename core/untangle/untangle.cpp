@@ -1,0 +1,102 @@
+#include "core/untangle/untangle.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/optimize/parallel.h"
+#include "core/optimize/variational_step.h"
+#include "core/quality/quality.h"
+
+namespace remesh::untangle {
+
+Vec3 laplacian_displacement(const TriMesh& mesh, VertexHandle v) {
+  const Vec3& x = mesh.point(v);
+  Vec3 sum = Vec3::Zero();
+  double wsum = 0;
+  for (auto h : mesh.voh_range(v)) {
+    if (mesh.is_boundary(h)) continue;
+    const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
+    const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+    const Vec3 dc = (x + b + c) / 3.0 - x;
+    const double w = dc.norm();
+    sum += w * dc;
+    wsum += w;
+  }
+  return wsum > 0 ? Vec3(sum / wsum) : Vec3::Zero();
+}
+
+SmoothingResult smoothing_step(TriMesh& mesh, const optimize::StepSurface& surface, int threads,
+                               const std::vector<char>* locked) {
+  const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
+  const auto free = optimize::free_vertices(mesh, locked);
+  std::vector<Vec3> normals;
+  if (!surface.normal) normals = optimize::area_weighted_normals(mesh);
+  std::vector<Vec3> y(nv);
+  optimize::parallel_for(nv, threads, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) {
+      const VertexHandle v(static_cast<int>(i));
+      y[i] = mesh.point(v);
+      if (!free[i]) continue;
+      const Vec3 n = surface.normal ? surface.normal(v) : normals[i];
+      Vec3 d = laplacian_displacement(mesh, v);
+      d -= d.dot(n) * n;
+      if (!(d.squaredNorm() > 0)) continue;
+      const Vec3 p = y[i] + d;
+      const Vec3 q = surface.project ? surface.project(v, p) : p;
+      if (q.allFinite()) y[i] = q;
+    }
+  });
+  SmoothingResult r;
+  for (auto v : mesh.vertices()) {
+    const double dist = (y[v.idx()] - mesh.point(v)).norm();
+    if (dist == 0) continue;
+    ++r.moved;
+    r.max_displacement = std::max(r.max_displacement, dist);
+    mesh.set_point(v, y[v.idx()]);
+  }
+  return r;
+}
+
+UntangleIterationResult untangle_iteration(TriMesh& mesh, const UntangleOptions& options) {
+  UntangleIterationResult r;
+  r.valence_flips =
+      ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::valence, .policy = options.flip_policy})
+          .flips;
+  {
+    auto fit = options.fit;
+    fit.threads = options.threads;
+    const fitting::SurfaceFitter fitter(mesh, fit);
+    r.smoothing = smoothing_step(mesh, optimize::make_step_surface(fitter, options.projection),
+                                 options.threads, options.locked);
+  }
+  r.angle_flips =
+      ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::angle, .policy = options.flip_policy})
+          .flips;
+  r.folded = quality::count_folded(mesh);
+  r.min_angle_deg = quality::min_angle(mesh) * 180.0 / M_PI;
+  r.done = r.folded == 0 && r.min_angle_deg > options.min_angle_deg;
+  return r;
+}
+
+UntangleResult untangle(TriMesh& mesh, const UntangleOptions& options,
+                        const std::function<void(int, const UntangleIterationResult&)>& on_iteration) {
+  UntangleResult r;
+  r.folded_before = quality::count_folded(mesh);
+  r.min_angle_before_deg = quality::min_angle(mesh) * 180.0 / M_PI;
+  r.folded_after = r.folded_before;
+  r.min_angle_after_deg = r.min_angle_before_deg;
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    const auto ir = untangle_iteration(mesh, options);
+    r.iterations = it;
+    r.folded_after = ir.folded;
+    r.min_angle_after_deg = ir.min_angle_deg;
+    if (on_iteration) on_iteration(it, ir);
+    if (ir.done) {
+      r.success = true;
+      break;
+    }
+  }
+  return r;
+}
+
+}  // namespace remesh::untangle
