@@ -56,7 +56,9 @@ struct DecodeReport {
 };
 
 struct EncodeOptions {
-  int draco_quantization_bits = 0;  ///< 0 = no quantization (lossless positions), else 1..30
+  /// 0 = no quantization (lossless positions), else 1..30. Draco's encode time grows about 2x
+  /// per bit above ~20 regardless of mesh size (0.07 s at 20, 16 s at 28, ~80 s at 30).
+  int draco_quantization_bits = 0;
   int draco_compression_level = 7;  ///< 0 (fastest) .. 10 (sequential encoding)
   bool binary = true;               ///< PLY/STL binary output
 };

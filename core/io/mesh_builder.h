@@ -1,0 +1,72 @@
+#pragma once
+/// @file mesh_builder.h
+/// Internal to core/io: the checked "triangle soup -> TriMesh" step shared by all decoders,
+/// and the per-format decode/encode entry points that mesh_io.cpp dispatches to.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/io/mesh_io.h"
+
+namespace remesh::io::detail {
+
+using Triangles = std::vector<std::array<int, 3>>;
+
+/// Location of triangle t for messages, e.g. "OBJ line 12: face 7" or "PLY face 7".
+using WhereFn = std::function<std::string(size_t t)>;
+
+/// @throws LimitExceeded when n_vertices / n_faces exceed the options' limits.
+void check_limits(int64_t n_vertices, int64_t n_faces, const DecodeOptions& options,
+                  std::string_view format);
+
+/// Polygons that were fan-triangulated: polygon p has corners[offsets[p] .. offsets[p+1]) and
+/// produced triangles first_triangle[p] .. first_triangle[p] + size - 3, in fan order from
+/// its first corner.
+struct Polygons {
+  std::vector<int> corners;
+  std::vector<size_t> offsets{0};
+  std::vector<size_t> first_triangle;
+  void add(const int* c, size_t k, size_t first) {
+    corners.insert(corners.end(), c, c + k);
+    offsets.push_back(corners.size());
+    first_triangle.push_back(first);
+  }
+};
+
+/// Builds a TriMesh from points and triangles (0-based indices).
+/// When a triangle of a fan-triangulated polygon cannot be added, the polygon is re-fanned
+/// from each of its other corners in turn (a fan's diagonal can coincide with an existing
+/// edge, as in suzanne.obj) before giving up.
+/// @param index_base added to indices in messages (1 for OBJ).
+/// @param polygons the fan-triangulated polygons, or nullptr.
+/// The caller rejects an empty triangle list first (with its own message).
+/// @throws InvalidInput (index out of range, repeated index),
+///         TopologyError (face not addable as a 2-manifold), both prefixed with where(t).
+TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
+                   const WhereFn& where, int index_base, DecodeReport* report,
+                   const Polygons* polygons = nullptr);
+
+/// @throws InvalidInput if the mesh has deleted elements (garbage_collection() first).
+void require_no_deleted(const TriMesh& mesh);
+
+/// Disables OpenMesh's omlog/omout/omerr streams once per process (they print to
+/// stdout/stderr; our exceptions carry the information instead).
+void silence_openmesh();
+
+TriMesh decode_obj(std::string_view bytes, const DecodeOptions& options, DecodeReport* report);
+std::string encode_obj(const TriMesh& mesh);
+
+TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, DecodeReport* report);
+std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options);
+
+/// PLY, OFF, STL through OpenMesh's readers/writers.
+TriMesh decode_openmesh(std::string_view bytes, MeshFormat format, const DecodeOptions& options,
+                        DecodeReport* report);
+std::string encode_openmesh(const TriMesh& mesh, MeshFormat format,
+                            const EncodeOptions& options);
+
+}  // namespace remesh::io::detail

@@ -1,0 +1,262 @@
+// OBJ reader and writer: the whole buffer is parsed in place (std::from_chars, no streams),
+// and written into one preallocated buffer (std::to_chars, shortest round-trip form).
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "core/io/mesh_builder.h"
+#include "core/util/errors.h"
+
+namespace remesh::io::detail {
+namespace {
+
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+inline const char* skip_space(const char* p, const char* end) {
+  while (p < end && is_space(*p)) ++p;
+  return p;
+}
+
+inline const char* token_end(const char* p, const char* end) {
+  while (p < end && !is_space(*p)) ++p;
+  return p;
+}
+
+[[noreturn]] void fail(int64_t line, const std::string& what) {
+  throw InvalidInput("OBJ line " + std::to_string(line) + ": " + what);
+}
+
+std::string snippet(const char* p, const char* end) {
+  const char* e = token_end(p, end);
+  if (e - p > 32) e = p + 32;
+  std::string s(1, '\'');
+  s.append(p, e);
+  s += '\'';
+  return s;
+}
+
+/// Lines of the buffer: [begin, end) without the '\n' and a trailing '\r'.
+class LineCursor {
+ public:
+  explicit LineCursor(std::string_view s) : p_(s.data()), end_(s.data() + s.size()) {}
+  bool next(const char*& b, const char*& e) {
+    if (p_ >= end_) return false;
+    const void* nl = std::memchr(p_, '\n', static_cast<size_t>(end_ - p_));
+    const char* eol = nl ? static_cast<const char*>(nl) : end_;
+    b = p_;
+    e = eol;
+    if (e > b && e[-1] == '\r') --e;
+    p_ = nl ? eol + 1 : end_;
+    ++line_;
+    return true;
+  }
+  int64_t line() const { return line_; }
+
+ private:
+  const char* p_;
+  const char* end_;
+  int64_t line_ = 0;
+};
+
+/// 'v' or 'f' when the line is a vertex or face statement, else 0. b is moved past the keyword.
+inline char statement(const char*& b, const char* e) {
+  b = skip_space(b, e);
+  if (b == e) return 0;
+  const char c = *b;
+  if ((c == 'v' || c == 'f') && (b + 1 == e || is_space(b[1]))) {
+    ++b;
+    return c;
+  }
+  return 0;
+}
+
+/// Number of triangles a face line yields (its vertex tokens - 2), for locating a triangle.
+int64_t face_token_count(const char* b, const char* e) {
+  int64_t n = 0;
+  for (b = skip_space(b, e); b < e && *b != '#'; b = skip_space(token_end(b, e), e)) ++n;
+  return n;
+}
+
+/// Line of the OBJ face statement that produced triangle t (error path only).
+int64_t locate_triangle(std::string_view bytes, size_t t) {
+  LineCursor lines(bytes);
+  const char *b, *e;
+  int64_t seen = 0;
+  while (lines.next(b, e)) {
+    if (statement(b, e) != 'f') continue;
+    seen += std::max<int64_t>(face_token_count(b, e) - 2, 0);
+    if (static_cast<int64_t>(t) < seen) return lines.line();
+  }
+  return lines.line();
+}
+
+class ObjParser {
+ public:
+  ObjParser(std::string_view bytes, const DecodeOptions& options)
+      : bytes_(bytes), options_(options) {}
+
+  void run() {
+    count_statements();
+    points_.reserve(static_cast<size_t>(n_v_));
+    triangles_.reserve(static_cast<size_t>(n_f_));
+    LineCursor lines(bytes_);
+    const char *b, *e;
+    while (lines.next(b, e)) {
+      const char s = statement(b, e);
+      if (s == 'v')
+        parse_vertex(b, e, lines.line());
+      else if (s == 'f')
+        parse_face(b, e, lines.line());
+    }
+  }
+
+  std::vector<Vec3> points_;
+  Triangles triangles_;
+  int64_t polygons_ = 0;
+  Polygons polygon_table_;
+  int64_t max_index_ = -1;  // largest 0-based index used, and its line
+  int64_t max_index_line_ = 0;
+
+ private:
+  // Counts v/f statements first so the limits hold before anything large is allocated.
+  void count_statements() {
+    LineCursor lines(bytes_);
+    const char *b, *e;
+    while (lines.next(b, e)) {
+      const char s = statement(b, e);
+      n_v_ += (s == 'v');
+      n_f_ += (s == 'f');
+    }
+    check_limits(n_v_, n_f_, options_, "OBJ");
+  }
+
+  void parse_vertex(const char* p, const char* e, int64_t line) {
+    Vec3 v;
+    for (int k = 0; k < 3; ++k) {
+      p = skip_space(p, e);
+      if (p == e || *p == '#') fail(line, "vertex needs 3 coordinates, got " + std::to_string(k));
+      const char* q = (*p == '+') ? p + 1 : p;
+      double x = 0;
+      const auto r = std::from_chars(q, e, x);
+      if (r.ec == std::errc::result_out_of_range) fail(line, "coordinate out of range " + snippet(p, e));
+      if (r.ec != std::errc() || (r.ptr < e && !is_space(*r.ptr)))
+        fail(line, "bad number " + snippet(p, e));
+      if (!std::isfinite(x)) fail(line, "non-finite coordinate " + snippet(p, e));
+      v[k] = x;
+      p = r.ptr;
+    }
+    points_.push_back(v);
+  }
+
+  void parse_face(const char* p, const char* e, int64_t line) {
+    poly_.clear();
+    const int64_t n_now = static_cast<int64_t>(points_.size());
+    for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+      long long idx = 0;
+      const auto r = std::from_chars(p, e, idx);
+      if (r.ec != std::errc()) fail(line, "bad vertex index " + snippet(p, e));
+      const char* q = r.ptr;
+      if (q < e && *q == '/') {  // v/vt, v//vn, v/vt/vn: only the position index is used
+        while (q < e && !is_space(*q) && ((*q >= '0' && *q <= '9') || *q == '/' || *q == '-'))
+          ++q;
+      }
+      if (q < e && !is_space(*q)) fail(line, "bad vertex index " + snippet(p, e));
+      int64_t i = 0;
+      if (idx == 0) fail(line, "vertex index 0 (OBJ indices start at 1)");
+      if (idx > 0) {
+        i = idx - 1;
+        if (i > max_index_) {
+          max_index_ = i;
+          max_index_line_ = line;
+        }
+      } else {
+        i = n_now + idx;
+        if (i < 0)
+          fail(line, "relative vertex index " + std::to_string(idx) + " out of range (" +
+                         std::to_string(n_now) + " vertices so far)");
+      }
+      if (i > std::numeric_limits<int>::max() - 1)
+        fail(line, "vertex index " + std::to_string(idx) + " out of range");
+      poly_.push_back(static_cast<int>(i));
+      p = q;
+    }
+    const size_t k = poly_.size();
+    if (k < 3) fail(line, "face needs at least 3 vertices, got " + std::to_string(k));
+    for (size_t a = 0; a < k; ++a)
+      for (size_t c = a + 1; c < k; ++c)
+        if (poly_[a] == poly_[c])
+          fail(line, "degenerate face, vertex " + std::to_string(int64_t{poly_[a]} + 1) +
+                         " repeated");
+    if (k > 3) {
+      ++polygons_;
+      polygon_table_.add(poly_.data(), k, triangles_.size());
+    }
+    if (options_.max_faces > 0 &&
+        static_cast<int64_t>(triangles_.size() + k - 2) > options_.max_faces)
+      check_limits(0, static_cast<int64_t>(triangles_.size() + k - 2), options_, "OBJ");
+    for (size_t j = 1; j + 1 < k; ++j) triangles_.push_back({poly_[0], poly_[j], poly_[j + 1]});
+  }
+
+  std::string_view bytes_;
+  const DecodeOptions& options_;
+  int64_t n_v_ = 0;
+  int64_t n_f_ = 0;
+  std::vector<int> poly_;
+};
+
+}  // namespace
+
+TriMesh decode_obj(std::string_view bytes, const DecodeOptions& options, DecodeReport* report) {
+  if (bytes.empty()) throw InvalidInput("OBJ: empty input");
+  ObjParser parser(bytes, options);
+  parser.run();
+  const int64_t nv = static_cast<int64_t>(parser.points_.size());
+  if (parser.triangles_.empty())
+    throw InvalidInput("OBJ: no faces (" + std::to_string(nv) + " vertices read)");
+  if (parser.max_index_ >= nv)
+    fail(parser.max_index_line_, "vertex index " + std::to_string(parser.max_index_ + 1) +
+                                     " out of range (" + std::to_string(nv) + " vertices)");
+  const auto where = [bytes](size_t t) {
+    return "OBJ line " + std::to_string(locate_triangle(bytes, t)) + ": triangle " +
+           std::to_string(t);
+  };
+  TriMesh mesh = build_mesh(parser.points_, parser.triangles_, where, 1, report,
+                            &parser.polygon_table_);
+  if (report) report->polygons_triangulated = parser.polygons_;
+  return mesh;
+}
+
+std::string encode_obj(const TriMesh& mesh) {
+  require_no_deleted(mesh);
+  constexpr size_t kNumber = 25;  // longest shortest-form double is 24 characters
+  std::string out;
+  out.resize(mesh.n_vertices() * (3 * kNumber + 3) + mesh.n_faces() * (3 * 12 + 3) + 16);
+  char* p = out.data();
+  char* const end = out.data() + out.size();
+  for (auto v : mesh.vertices()) {
+    const Vec3& x = mesh.point(v);
+    *p++ = 'v';
+    for (int k = 0; k < 3; ++k) {
+      *p++ = ' ';
+      p = std::to_chars(p, end, x[k]).ptr;
+    }
+    *p++ = '\n';
+  }
+  for (auto f : mesh.faces()) {
+    *p++ = 'f';
+    for (auto v : mesh.fv_range(f)) {
+      *p++ = ' ';
+      p = std::to_chars(p, end, v.idx() + 1).ptr;
+    }
+    *p++ = '\n';
+  }
+  out.resize(static_cast<size_t>(p - out.data()));
+  return out;
+}
+
+}  // namespace remesh::io::detail

@@ -1,0 +1,168 @@
+// OBJ reader/writer: accepted syntax, exact round trip, limits and a table of malformed inputs.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/io/mesh_io.h"
+#include "core/util/errors.h"
+#include "tests/io/io_test_util.h"
+
+namespace remesh::io {
+namespace {
+
+TriMesh read_obj(const std::string& s, DecodeReport* r = nullptr, const DecodeOptions& o = {}) {
+  return decode_mesh(s, MeshFormat::obj, o, r);
+}
+
+const char* kQuadPair =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+    "f 1 2 3 4\nf 2 5 6 3\n";
+
+TEST(ObjReader, ReadsAllFaceIndexForms) {
+  const std::string s =
+      "# header\nmtllib a.mtl\no thing\ng group\ns 1\nusemtl red\n"
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0.5 0.5 1e0\n"
+      "vt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\nvp 0.5\n"
+      "f 1 2 3\n"
+      "f 2/2 4/1 3/3\n"
+      "f 1//1 5//1 2//1   # trailing comment\n"
+      "f -4/1/1 -1/2/1 -2/3/1\n"  // 2 5 4
+      "l 1 2\n";
+  DecodeReport r;
+  TriMesh m = read_obj(s, &r);
+  EXPECT_EQ(m.n_vertices(), 5u);
+  EXPECT_EQ(m.n_faces(), 4u);
+  EXPECT_EQ(r.faces_read, 4);
+  EXPECT_EQ(r.polygons_triangulated, 0);
+  EXPECT_EQ(m.point(VertexHandle(4)), Vec3(0.5, 0.5, 1.0));
+}
+
+TEST(ObjReader, TriangulatesPolygonsAndCountsThem) {
+  DecodeReport r;
+  TriMesh m = read_obj(kQuadPair, &r);
+  EXPECT_EQ(m.n_faces(), 4u);
+  EXPECT_EQ(r.polygons_triangulated, 2);
+  EXPECT_EQ(r.faces_read, 4);
+  EXPECT_EQ(r.isolated_vertices, 0);
+}
+
+TEST(ObjReader, AcceptsCrlfTabsPlusSignAndNoFinalNewline) {
+  TriMesh m = read_obj("v +1 0 0\r\nv\t0 1 0\r\nv 0 0 -1.5E-3 1.0\r\n\r\nf 1 2 3");
+  ASSERT_EQ(m.n_faces(), 1u);
+  EXPECT_EQ(m.point(VertexHandle(0)), Vec3(1, 0, 0));
+  EXPECT_EQ(m.point(VertexHandle(2)), Vec3(0, 0, -1.5e-3));
+}
+
+TEST(ObjReader, KeepsUnreferencedVerticesAndReportsThem) {
+  DecodeReport r;
+  TriMesh m = read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 9 9 9\nf 1 2 3\n", &r);
+  EXPECT_EQ(m.n_vertices(), 4u);
+  EXPECT_EQ(r.isolated_vertices, 1);
+}
+
+TEST(ObjReader, LimitsAreHonoured) {
+  EXPECT_THROW(read_obj(kQuadPair, nullptr, {.max_vertices = 5}), LimitExceeded);
+  EXPECT_THROW(read_obj(kQuadPair, nullptr, {.max_faces = 3}), LimitExceeded);  // 4 after fan
+  EXPECT_THROW(read_obj(kQuadPair, nullptr, {.max_faces = 1}), LimitExceeded);
+  EXPECT_NO_THROW(read_obj(kQuadPair, nullptr, {.max_vertices = 6, .max_faces = 4}));
+  try {
+    read_obj(kQuadPair, nullptr, {.max_vertices = 5});
+  } catch (const LimitExceeded& e) {
+    EXPECT_NE(std::string(e.what()).find("max_vertices"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ObjWriter, RoundTripsDoublesExactly) {
+  TriMesh m = testing::noisy_sphere(20, 30);
+  m.point(VertexHandle(3)) = Vec3(1e-300, -5e-324, 1.7976931348623157e308);
+  m.point(VertexHandle(4)) = Vec3(0.1, 1.0 / 3.0, -0.0);
+  const std::string bytes = encode_mesh(m, MeshFormat::obj);
+  TriMesh back = read_obj(bytes);
+  ASSERT_EQ(back.n_vertices(), m.n_vertices());
+  ASSERT_EQ(back.n_faces(), m.n_faces());
+  for (auto v : m.vertices()) ASSERT_EQ(back.point(v), m.point(v)) << v.idx();
+  for (auto f : m.faces()) {
+    auto a = m.fv_range(f).to_vector(), b = back.fv_range(FaceHandle(f.idx())).to_vector();
+    ASSERT_EQ(a, b);
+  }
+  EXPECT_EQ(encode_mesh(back, MeshFormat::obj), bytes);
+}
+
+// ---- malformed inputs: error type and message (line number and what is wrong) ----
+
+enum class Err { invalid, topology };
+struct Bad {
+  const char* name;
+  std::string obj;
+  Err type;
+  std::vector<std::string> message_parts;
+};
+
+const std::string kTri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+std::vector<Bad> bad_inputs() {
+  return {
+      {"empty", "", Err::invalid, {"empty input"}},
+      {"only_comments", "# nothing\n\n", Err::invalid, {"no faces"}},
+      {"vertices_only", kTri, Err::invalid, {"no faces", "3 vertices"}},
+      {"bad_number", "v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n", Err::invalid,
+       {"line 2:", "bad number", "'x'"}},
+      {"number_with_junk", "v 0 0 0\nv 1 0 0\nv 0 1.5q 0\nf 1 2 3\n", Err::invalid,
+       {"line 3:", "bad number"}},
+      {"too_few_coords", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", Err::invalid,
+       {"line 2:", "3 coordinates"}},
+      {"nan", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", Err::invalid, {"line 2:", "non-finite"}},
+      {"inf", "v 0 0 0\nv 1 0 0\nv 0 -inf 0\nf 1 2 3\n", Err::invalid,
+       {"line 3:", "non-finite"}},
+      {"overflow", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n", Err::invalid,
+       {"line 2:", "out of range"}},
+      {"index_zero", kTri + "f 0 1 2\n", Err::invalid, {"line 4:", "index 0"}},
+      {"index_too_large", kTri + "f 1 2 3\nf 1 2 7\n", Err::invalid,
+       {"line 5:", "index 7", "out of range"}},
+      {"relative_too_far", kTri + "f -1 -2 -4\n", Err::invalid,
+       {"line 4:", "relative", "-4", "out of range"}},
+      {"two_vertex_face", kTri + "\nf 1 2\n", Err::invalid, {"line 5:", "at least 3", "got 2"}},
+      {"empty_face", kTri + "f\n", Err::invalid, {"line 4:", "got 0"}},
+      {"bad_index_token", kTri + "f 1 2 a\n", Err::invalid, {"line 4:", "bad vertex index", "'a'"}},
+      {"bad_index_suffix", kTri + "f 1 2 3x\n", Err::invalid, {"line 4:", "bad vertex index"}},
+      {"degenerate", kTri + "f 1 2 2\n", Err::invalid, {"line 4:", "degenerate", "2 repeated"}},
+      {"degenerate_polygon", kTri + "v 1 1 0\nf 1 2 3 1\n", Err::invalid,
+       {"line 5:", "degenerate"}},
+      {"crlf_line_count", "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\nf 1 2 9\r\n", Err::invalid,
+       {"line 5:", "index 9"}},
+      {"non_manifold_edge", kTri + "v 0 0 1\nv 0 0 -1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n",
+       Err::topology, {"line 8:", "vertices 1 2 5", "2-manifold"}},
+      {"inconsistent_orientation", kTri + "v 1 1 0\nf 1 2 3\n# flipped neighbour\nf 2 3 4\n",
+       Err::topology, {"line 7:", "vertices 2 3 4", "orientation"}},
+      {"duplicate_face", kTri + "f 1 2 3\nf 1 2 3\n", Err::topology, {"line 5:"}},
+      {"topology_in_polygon", kTri + "v 1 1 0\nv 2 2 0\nf 1 2 3\nf 4 5 2 3\n", Err::topology,
+       {"line 7:"}},
+  };
+}
+
+class ObjMalformed : public ::testing::TestWithParam<Bad> {};
+
+TEST_P(ObjMalformed, ThrowsTypedErrorSayingWhatAndWhere) {
+  const Bad& b = GetParam();
+  std::string msg;
+  bool right_type = false;
+  try {
+    read_obj(b.obj);
+    FAIL() << "no exception for " << b.name;
+  } catch (const InvalidInput& e) {
+    right_type = b.type == Err::invalid;
+    msg = e.what();
+  } catch (const TopologyError& e) {
+    right_type = b.type == Err::topology;
+    msg = e.what();
+  }
+  EXPECT_TRUE(right_type) << b.name << ": wrong exception type, message: " << msg;
+  for (const auto& part : b.message_parts)
+    EXPECT_NE(msg.find(part), std::string::npos) << b.name << ": '" << part << "' not in: " << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, ObjMalformed, ::testing::ValuesIn(bad_inputs()),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace remesh::io

@@ -1,0 +1,65 @@
+// Every mesh of the shared real-data set loads; what each contains is documented here.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/io/mesh_io.h"
+#include "core/util/errors.h"
+
+namespace remesh::io {
+namespace {
+
+struct RealMesh {
+  const char* file;
+  int64_t vertices;
+  int64_t faces;  // triangles after fan triangulation
+  int64_t polygons;
+  int64_t isolated;
+};
+
+class RealMeshes : public ::testing::TestWithParam<RealMesh> {};
+
+TEST_P(RealMeshes, LoadsAndSurvivesRoundTrips) {
+  const auto& c = GetParam();
+  const std::string path = std::string(REMESH_SHARED_DATA) + "/" + c.file;
+  DecodeReport r;
+  const TriMesh m = read_mesh_file(path, {}, &r);
+  EXPECT_EQ(static_cast<int64_t>(m.n_vertices()), c.vertices);
+  EXPECT_EQ(static_cast<int64_t>(m.n_faces()), c.faces);
+  EXPECT_EQ(r.polygons_triangulated, c.polygons);
+  EXPECT_EQ(r.isolated_vertices, c.isolated);
+  // OBJ write -> read is exact.
+  const TriMesh again = decode_mesh(encode_mesh(m, MeshFormat::obj), MeshFormat::obj);
+  ASSERT_EQ(again.n_vertices(), m.n_vertices());
+  for (auto v : m.vertices()) ASSERT_EQ(again.point(v), m.point(v));
+  // Draco (lossless, sequential keeps every face) decodes to the same counts.
+  const TriMesh d = decode_mesh(
+      encode_mesh(m, MeshFormat::draco, {.draco_compression_level = 10}), MeshFormat::draco);
+  EXPECT_EQ(d.n_faces(), m.n_faces());
+}
+
+// Measured contents (see shared/data/real/README.md):
+// * stanford-bunny: 1113 of its 35947 vertices are referenced by no face (kept, reported).
+// * suzanne: 500 faces = 32 triangles + 468 quads -> 968 triangles; separate components.
+//   Two quads (OBJ lines 1170 and 1171) share two edges around a valence-2 vertex (138), so the
+//   plain fan from the first corner repeats a diagonal; the builder re-fans the second quad
+//   from another corner and the mesh loads as a 2-manifold.
+// * teapot: 3644 vertices, some exact duplicate positions (unwelded seams, kept as given, so
+//   the surface has extra boundary there); all referenced.
+INSTANTIATE_TEST_SUITE_P(
+    SharedData, RealMeshes,
+    ::testing::Values(RealMesh{"spot.obj", 2930, 5856, 0, 0},
+                      RealMesh{"stanford-bunny.obj", 35947, 69451, 0, 1113},
+                      RealMesh{"fandisk.obj", 6475, 12946, 0, 0},
+                      RealMesh{"teapot.obj", 3644, 6320, 0, 0},
+                      RealMesh{"suzanne.obj", 507, 968, 468, 0}),
+    [](const auto& info) {
+      std::string s = info.param.file;
+      s = s.substr(0, s.find('.'));
+      for (char& ch : s)
+        if (ch == '-') ch = '_';
+      return s;
+    });
+
+}  // namespace
+}  // namespace remesh::io
