@@ -11,15 +11,16 @@
 
 namespace remesh::fitting {
 
-/// Calls fn(begin, end, thread_id) on chunks of [0, n); thread_id < threads. Runs inline when
-/// threads <= 1 or n <= chunk. The first exception thrown by fn is rethrown.
+/// Calls fn(begin, end, thread_id) on the chunks [c*chunk, min(n, (c+1)*chunk)) of [0, n);
+/// thread_id < threads. Runs inline when threads <= 1 or n <= chunk. The first exception
+/// thrown by fn is rethrown.
 template <class Fn>
 void parallel_for(int n, int threads, int chunk, Fn&& fn) {
   chunk = std::max(chunk, 1);
   const int nchunks = (n + chunk - 1) / chunk;
   threads = std::clamp(threads, 1, std::max(nchunks, 1));
   if (threads == 1) {
-    if (n > 0) fn(0, n, 0);
+    for (int c = 0; c < nchunks; ++c) fn(c * chunk, std::min(n, (c + 1) * chunk), 0);
     return;
   }
   std::atomic<int> next{0};

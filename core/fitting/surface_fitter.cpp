@@ -46,6 +46,15 @@ struct BuildContext {
   double coeffs[kMaxCoeffs];
 };
 
+// Initial stencils (after the minpts enlargement) of pass 1, reused by the refinement passes
+// (stencils are topological). Stored per chunk of the parallel loop.
+constexpr int kChunk = 256;
+struct StencilCache {
+  bool valid = false;
+  std::vector<std::vector<int>> data, offset;  // per chunk
+  std::vector<double> ring;                    // per vertex
+};
+
 struct Candidate {
   int degree = -1;
   double ring = 0;
@@ -76,8 +85,9 @@ struct SurfaceFitter::Impl {
   mutable std::unique_ptr<VertexGrid> grid;
 
   void build();
-  void fit_all(const std::vector<Vec3>& normals, std::vector<std::unique_ptr<BuildContext>>& ctx);
-  void fit_vertex(int v, const std::vector<Vec3>& normals, BuildContext& c);
+  void fit_all(const std::vector<Vec3>& normals, std::vector<std::unique_ptr<BuildContext>>& ctx,
+               StencilCache& cache);
+  void fit_vertex(int v, const std::vector<Vec3>& normals, BuildContext& c, StencilCache& cache);
   int fit_stencil(int v, const Frame& fr, const std::vector<Vec3>& normals, BuildContext& c,
                   Candidate& out) const;
   Vec3 fitted_normal(int v) const;
@@ -134,10 +144,16 @@ void SurfaceFitter::Impl::build() {
 
   fits.assign(nv, VertexFit{});
   std::vector<std::unique_ptr<BuildContext>> ctx(threads());
-  fit_all(normals, ctx);
+  StencilCache cache;
+  const int nchunks = (nv + kChunk - 1) / kChunk;
+  cache.data.resize(nchunks);
+  cache.offset.resize(nchunks);
+  cache.ring.resize(nv);
+  fit_all(normals, ctx, cache);
+  cache.valid = true;
   for (int r = 0; r < opt.normal_refinements; ++r) {
     for (int i = 0; i < nv; ++i) normals[i] = fitted_normal(i);
-    fit_all(normals, ctx);
+    fit_all(normals, ctx, cache);
   }
   stats.vertices = nv;
   stats.min_degree_used = nv > 0 ? kMaxDegree : 0;
@@ -149,11 +165,17 @@ void SurfaceFitter::Impl::build() {
 }
 
 void SurfaceFitter::Impl::fit_all(const std::vector<Vec3>& normals,
-                                  std::vector<std::unique_ptr<BuildContext>>& ctx) {
-  parallel_for(adj.num_vertices(), static_cast<int>(ctx.size()), 256,
+                                  std::vector<std::unique_ptr<BuildContext>>& ctx,
+                                  StencilCache& cache) {
+  parallel_for(adj.num_vertices(), static_cast<int>(ctx.size()), kChunk,
                [&](int begin, int end, int tid) {
                  if (!ctx[tid]) ctx[tid] = std::make_unique<BuildContext>(adj);
-                 for (int v = begin; v < end; ++v) fit_vertex(v, normals, *ctx[tid]);
+                 if (!cache.valid) {
+                   auto& off = cache.offset[begin / kChunk];
+                   off.clear();
+                   off.push_back(0);
+                 }
+                 for (int v = begin; v < end; ++v) fit_vertex(v, normals, *ctx[tid], cache);
                });
 }
 
@@ -189,20 +211,33 @@ int SurfaceFitter::Impl::fit_stencil(int v, const Frame& fr, const std::vector<V
   return out.degree;
 }
 
-void SurfaceFitter::Impl::fit_vertex(int v, const std::vector<Vec3>& normals, BuildContext& c) {
+void SurfaceFitter::Impl::fit_vertex(int v, const std::vector<Vec3>& normals, BuildContext& c,
+                                     StencilCache& cache) {
   const int d = opt.degree;
   const Frame fr = make_frame(normals[v]);
   const double r0 = default_ring(d, opt.noisy);
   double ring = r0;
-  c.stencil_builder.build(v, ring, c.stencil, kMaxStencil);
-  // Enlarge while under-determined; stop when the component is exhausted.
-  size_t prev = c.stencil.size(), prev2 = 0;
-  while (static_cast<int>(c.stencil.size()) < min_points(d) && ring < 64) {
-    ring += 0.5;
+  const int chunk = v / kChunk, local = v - chunk * kChunk;
+  if (cache.valid) {
+    const auto& off = cache.offset[chunk];
+    const int* data = cache.data[chunk].data();
+    c.stencil.assign(data + off[local], data + off[local + 1]);
+    ring = cache.ring[v];
+  } else {
     c.stencil_builder.build(v, ring, c.stencil, kMaxStencil);
-    if (c.stencil.size() == prev && prev == prev2) break;
-    prev2 = prev;
-    prev = c.stencil.size();
+    // Enlarge while under-determined; stop when the component is exhausted.
+    size_t prev = c.stencil.size(), prev2 = 0;
+    while (static_cast<int>(c.stencil.size()) < min_points(d) && ring < 64) {
+      ring += 0.5;
+      c.stencil_builder.build(v, ring, c.stencil, kMaxStencil);
+      if (c.stencil.size() == prev && prev == prev2) break;
+      prev2 = prev;
+      prev = c.stencil.size();
+    }
+    auto& dat = cache.data[chunk];
+    dat.insert(dat.end(), c.stencil.begin(), c.stencil.end());
+    cache.offset[chunk].push_back(static_cast<int>(dat.size()));
+    cache.ring[v] = ring;
   }
   Candidate best, cur;
   const double ring_cap = 2 * r0;
