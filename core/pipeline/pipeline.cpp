@@ -1,54 +1,81 @@
 #include "core/pipeline/pipeline.h"
 
-#include <chrono>
+#include <memory>
+#include <optional>
 
-#include "core/quality/quality.h"
+#include "core/fitting/surface_fitter.h"
+#include "core/mesh/validate.h"
+#include "core/pipeline/stages.h"
+#include "core/shapes/implicit_surface.h"
 #include "core/util/errors.h"
 
 namespace remesh::pipeline {
 namespace {
 
-IterationMetrics measure(const TriMesh& mesh, const std::string& stage, int iteration,
-                         double elapsed) {
-  const auto q = quality::quality_report(mesh);
-  IterationMetrics m;
-  m.stage = stage;
-  m.iteration = iteration;
-  m.vertices = q.vertices;
-  m.faces = q.faces;
-  m.min_angle_deg = q.min_angle_deg;
-  m.max_angle_deg = q.max_angle_deg;
-  m.valence_min = q.valence_min;
-  m.valence_max = q.valence_max;
-  m.folded = q.folded;
-  m.energy = q.energy;
-  m.elapsed_s = elapsed;
-  return m;
+// Refuses what the stages cannot work on: non-manifold or inconsistently oriented meshes
+// (TopologyError) and non-finite coordinates (InvalidInput). Other issues become warnings.
+void check_input(const TriMesh& mesh, std::vector<std::string>& warnings) {
+  if (mesh.n_faces() == 0) throw InvalidInput("mesh: no faces");
+  const auto rep = validate(mesh);
+  for (const auto& issue : rep.issues) {
+    switch (issue.kind) {
+      case IssueKind::kNonManifoldEdge:
+      case IssueKind::kNonManifoldVertex:
+      case IssueKind::kInconsistentOrientation:
+        throw TopologyError("mesh: non-manifold input refused: " + issue.message + " (" +
+                            std::to_string(rep.n_errors) + " errors in total)");
+      case IssueKind::kNonFiniteCoordinate:
+        throw InvalidInput("mesh: " + issue.message);
+      default: break;
+    }
+  }
+  if (rep.n_issues > 0) warnings.push_back("input: " + rep.summary());
+}
+
+bool stage_requested(const JobOptions& o) {
+  return o.optimize_iterations > 0 || o.untangle || o.adapt || o.refine != RefineOrder::none ||
+         o.evolve_time > 0;
 }
 
 }  // namespace
 
-// Minimal pipeline: measures the input. Stages are added by their modules.
 JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const ProgressCallback& progress,
                        const CancelToken* cancel) {
   validate_options(options);
-  if (mesh.n_faces() == 0) throw InvalidInput("mesh: no faces");
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+  JobResult result;
+  StageContext ctx{.options = options, .measure = {}, .progress = progress, .cancel = cancel,
+                   .result = result};
   if (cancel && cancel->is_cancelled()) throw Cancelled("job cancelled before start");
-  if (options.optimize_iterations > 0 || options.untangle || options.adapt ||
-      options.refine != RefineOrder::none || options.evolve_time > 0)
-    throw InvalidInput("stages: not available in this build");
-  JobResult r;
-  auto m = measure(mesh, "input", 0, elapsed());
-  r.history.push_back(m);
-  if (progress) progress(m);
-  r.summary = m;
-  r.summary.stage = "summary";
-  r.mesh = std::move(mesh);
-  return r;
+  if (mesh.has_vertex_status() && mesh.has_face_status() && mesh.has_edge_status())
+    mesh.garbage_collection();
+  check_input(mesh, result.warnings);
+  // Stages this build does not have: refused up front, before any work.
+  if (options.adapt) throw InvalidInput("adapt: not available in this build");
+  if (options.refine != RefineOrder::none) throw InvalidInput("refine: not available in this build");
+  if (options.evolve_time > 0) throw InvalidInput("evolve: not available in this build");
+  if (options.projection == Projection::walton && stage_requested(options))
+    throw InvalidInput("projection walton: not available");
+
+  // Input metrics, with the WALF of the input (dist_to_input_*) and the reference (ref_*).
+  std::unique_ptr<shapes::ImplicitSurface> reference;
+  if (!options.reference.empty()) reference = shapes::parse_reference(options.reference);
+  const double t_in = ctx.elapsed();
+  ctx.measure.fit = job_fit_options(options);
+  const fitting::SurfaceFitter input_fitter(mesh, ctx.measure.fit);
+  ctx.measure.input_fitter = &input_fitter;
+  ctx.measure.reference = reference.get();
+  ctx.report(mesh, "input", 0, 0, &input_fitter);
+  ctx.time_stage("input", ctx.elapsed() - t_in, 0);
+
+  // Stages in the order of ALGORITHMS.md §0.
+  if (options.untangle || options.optimize_iterations > 0) run_untangle_stage(mesh, ctx);
+  run_optimize_stage(mesh, ctx);
+
+  result.summary = result.history.back();
+  result.summary.stage = "summary";
+  result.summary.elapsed_s = ctx.elapsed();
+  result.mesh = std::move(mesh);
+  return result;
 }
 
 }  // namespace remesh::pipeline

@@ -1,0 +1,81 @@
+#include "core/pipeline/measure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "core/optimize/parallel.h"
+#include "core/quality/quality.h"
+
+namespace remesh::pipeline {
+
+ReferenceMetrics reference_metrics(const TriMesh& mesh, const shapes::ImplicitSurface& reference,
+                                   const fitting::SurfaceFitter& fitter) {
+  const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
+  std::vector<double> dist(nv, 0), nerr(nv, 0), herr(nv, 0), kerr(nv, 0);
+  optimize::parallel_for(nv, fitter.options().threads, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) {
+      const VertexHandle v(static_cast<int>(i));
+      if (mesh.is_isolated(v)) continue;
+      const Vec3& x = mesh.point(v);
+      const Vec3 cp = reference.closest_point(x);
+      dist[i] = (x - cp).norm();
+      const auto d = fitter.differential(v);
+      nerr[i] = (d.normal - reference.normal(cp)).norm();
+      herr[i] = std::abs(d.H - reference.mean_curvature(cp));
+      kerr[i] = std::abs(d.K - reference.gauss_curvature(cp));
+    }
+  });
+  ReferenceMetrics r;
+  double s2 = 0;
+  for (int64_t i = 0; i < nv; ++i) {
+    r.ref_dist_max = std::max(r.ref_dist_max, dist[i]);
+    s2 += dist[i] * dist[i];
+    r.ref_normal_err_max = std::max(r.ref_normal_err_max, nerr[i]);
+    r.ref_mean_curv_err_max = std::max(r.ref_mean_curv_err_max, herr[i]);
+    r.ref_gauss_curv_err_max = std::max(r.ref_gauss_curv_err_max, kerr[i]);
+  }
+  r.ref_dist_rms = nv ? std::sqrt(s2 / static_cast<double>(nv)) : 0;
+  return r;
+}
+
+IterationMetrics measure(const TriMesh& mesh, const MeasureContext& context,
+                         const std::string& stage, int iteration, double elapsed_s,
+                         double max_displacement, const fitting::SurfaceFitter* current_fitter) {
+  const auto q = quality::quality_report(mesh);
+  IterationMetrics m;
+  m.stage = stage;
+  m.iteration = iteration;
+  m.vertices = q.vertices;
+  m.faces = q.faces;
+  m.min_angle_deg = q.min_angle_deg;
+  m.max_angle_deg = q.max_angle_deg;
+  m.valence_min = q.valence_min;
+  m.valence_max = q.valence_max;
+  m.folded = q.folded;
+  m.energy = q.energy;
+  m.max_displacement = max_displacement;
+  m.elapsed_s = elapsed_s;
+  if (context.input_fitter) {
+    const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
+    std::vector<double> d(nv, 0);
+    optimize::parallel_for(nv, context.fit.threads, [&](int64_t b, int64_t e) {
+      for (int64_t i = b; i < e; ++i) {
+        const Vec3& x = mesh.point(VertexHandle(static_cast<int>(i)));
+        const Vec3 p = context.input_fitter->project_global(x);
+        d[i] = p.allFinite() ? (x - p).norm() : 0;
+      }
+    });
+    double s2 = 0;
+    for (double x : d) m.dist_to_input_max = std::max(m.dist_to_input_max, x), s2 += x * x;
+    m.dist_to_input_rms = nv ? std::sqrt(s2 / static_cast<double>(nv)) : 0;
+  }
+  if (context.reference) {
+    std::optional<fitting::SurfaceFitter> own;
+    if (!current_fitter) current_fitter = &own.emplace(mesh, context.fit);
+    m.ref = reference_metrics(mesh, *context.reference, *current_fitter);
+  }
+  return m;
+}
+
+}  // namespace remesh::pipeline

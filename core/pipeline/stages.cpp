@@ -1,0 +1,112 @@
+#include "core/pipeline/stages.h"
+
+#include <cmath>
+#include <deque>
+
+#include "core/optimize/optimize.h"
+#include "core/quality/quality.h"
+#include "core/untangle/untangle.h"
+#include "core/util/errors.h"
+
+namespace remesh::pipeline {
+namespace {
+
+optimize::ProjectionKind projection_kind(Projection p) {
+  switch (p) {
+    case Projection::walf: return optimize::ProjectionKind::walf;
+    case Projection::linear: return optimize::ProjectionKind::linear;
+    case Projection::none: return optimize::ProjectionKind::none;
+    case Projection::walton: break;
+  }
+  throw InvalidInput("projection walton: not available");
+}
+
+}  // namespace
+
+double StageContext::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void StageContext::begin_iteration(const std::string& stage) {
+  if (cancel && cancel->is_cancelled()) throw Cancelled("job cancelled during " + stage);
+  if (iterations_used >= options.max_iterations)
+    throw LimitExceeded("max_iterations: " + stage + " would exceed the limit of " +
+                        std::to_string(options.max_iterations) + " iterations");
+  ++iterations_used;
+}
+
+const IterationMetrics& StageContext::report(const TriMesh& mesh, const std::string& stage,
+                                             int iteration, double max_displacement,
+                                             const fitting::SurfaceFitter* current_fitter) {
+  result.history.push_back(
+      pipeline::measure(mesh, measure, stage, iteration, elapsed(), max_displacement, current_fitter));
+  if (progress) progress(result.history.back());
+  if (cancel && cancel->is_cancelled()) throw Cancelled("job cancelled during " + stage);
+  return result.history.back();
+}
+
+void StageContext::time_stage(const std::string& stage, double seconds, int iterations) {
+  result.timings.push_back({stage, seconds, iterations});
+}
+
+fitting::FitOptions job_fit_options(const JobOptions& options) {
+  fitting::FitOptions f;
+  f.degree = options.degree;
+  return f;
+}
+
+void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
+  const bool needed = quality::count_folded(mesh) > 0 ||
+                      quality::min_angle(mesh) * 180.0 / M_PI < 5.0;
+  if (!ctx.options.untangle && !needed) return;
+  const double t0 = ctx.elapsed();
+  untangle::UntangleOptions uo;
+  uo.fit = job_fit_options(ctx.options);
+  uo.projection = projection_kind(ctx.options.projection);
+  int it = 0;
+  bool done = false;
+  for (it = 1; it <= uo.max_iterations; ++it) {
+    ctx.begin_iteration("untangle");
+    const auto r = untangle::untangle_iteration(mesh, uo);
+    ctx.report(mesh, "untangle", it, r.smoothing.max_displacement);
+    if (r.done) {
+      done = true;
+      break;
+    }
+  }
+  if (!done)
+    ctx.result.warnings.push_back("untangle: " + std::to_string(quality::count_folded(mesh)) +
+                                  " folded triangles left after " +
+                                  std::to_string(uo.max_iterations) + " iterations");
+  ctx.time_stage("untangle", ctx.elapsed() - t0, std::min(it, uo.max_iterations));
+}
+
+void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
+  const int n = ctx.options.optimize_iterations;
+  if (n <= 0) return;
+  const double t0 = ctx.elapsed();
+  optimize::OptimizeOptions oo;
+  oo.fit = job_fit_options(ctx.options);
+  oo.projection = projection_kind(ctx.options.projection);
+  std::deque<double> energies;
+  int done = 0;
+  int64_t fallbacks = 0;
+  for (int it = 1; it <= n; ++it) {
+    ctx.begin_iteration("optimize");
+    const auto r = optimize::optimize_iteration(mesh, oo);
+    fallbacks += r.fallbacks;
+    const auto& m = ctx.report(mesh, "optimize", it, r.max_displacement);
+    done = it;
+    if (!r.accepted) break;  // §4.8: the step did not improve the minimum angle
+    // §4.8 convergence: E decreased by less than 1e-4 E over 3 iterations.
+    energies.push_back(m.energy);
+    if (energies.size() > 4) energies.pop_front();
+    if (energies.size() == 4 && energies.front() - energies.back() < 1e-4 * energies.back()) break;
+  }
+  if (fallbacks > 0)
+    ctx.result.warnings.push_back("optimize: " + std::to_string(fallbacks) +
+                                  " projections needed the locate fallback");
+  ctx.time_stage("optimize", ctx.elapsed() - t0, done);
+}
+
+}  // namespace remesh::pipeline

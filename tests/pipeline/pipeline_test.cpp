@@ -1,0 +1,128 @@
+// The job pipeline: stages, per-iteration metrics, progress, cancellation, refusals.
+#include "core/pipeline/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/shapes/generators.h"
+#include "core/shapes/implicit_surface.h"
+#include "core/util/errors.h"
+
+namespace remesh::pipeline {
+namespace {
+
+TriMesh sphere_latlong() {
+  return shapes::latlong_mesh(*shapes::parse_reference("sphere:r=1"), 16, 16);
+}
+
+TEST(Pipeline, ProgressPerIterationWithSaneMetrics) {
+  std::vector<IterationMetrics> seen;
+  JobOptions o;
+  o.optimize_iterations = 4;
+  o.reference = "sphere:r=1";
+  const auto r = run_pipeline(sphere_latlong(), o, [&](const IterationMetrics& m) { seen.push_back(m); });
+  ASSERT_GE(seen.size(), 2u);
+  EXPECT_EQ(seen.front().stage, "input");
+  EXPECT_EQ(seen.size(), r.history.size());
+  const double min0 = seen.front().min_angle_deg;
+  for (size_t i = 0; i < seen.size(); ++i) {
+    const auto& m = seen[i];
+    std::printf("%s\n", to_json(m).c_str());
+    EXPECT_EQ(m.vertices, seen.front().vertices);
+    EXPECT_GT(m.min_angle_deg, 0);
+    EXPECT_LT(m.max_angle_deg, 180);
+    EXPECT_GE(m.energy, 2.0 * static_cast<double>(m.faces));
+    EXPECT_EQ(m.folded, 0);
+    ASSERT_TRUE(m.ref.has_value());
+    EXPECT_LT(m.ref->ref_dist_max, 5e-3);
+    EXPECT_LT(m.ref->ref_normal_err_max, 0.2);
+    EXPECT_LT(m.dist_to_input_max, 5e-3);
+    if (i > 0) {
+      EXPECT_NE(m.stage, "input");
+      EXPECT_GE(m.elapsed_s, seen[i - 1].elapsed_s);
+    }
+  }
+  EXPECT_GT(seen.back().min_angle_deg, min0);  // the optimization did something
+  EXPECT_EQ(r.summary.stage, "summary");
+  EXPECT_FALSE(r.timings.empty());
+  std::printf("%s\n", to_json(r.summary, "ok", r.timings).c_str());
+}
+
+TEST(Pipeline, InputMetricsOnlyReportAccuracy) {
+  JobOptions o;
+  o.reference = "sphere:r=1";
+  o.degree = 3;
+  const auto r = run_pipeline(shapes::icosphere(3), o);
+  ASSERT_EQ(r.history.size(), 1u);
+  ASSERT_TRUE(r.summary.ref.has_value());
+  EXPECT_LT(r.summary.ref->ref_dist_max, 1e-12);
+  EXPECT_GT(r.summary.ref->ref_normal_err_max, 0);
+  EXPECT_LT(r.summary.ref->ref_normal_err_max, 1e-2);
+  EXPECT_LT(r.summary.dist_to_input_max, 1e-12);
+}
+
+TEST(Pipeline, CancellationStopsWithinOneIteration) {
+  CancelToken token;
+  int calls = 0;
+  JobOptions o;
+  o.optimize_iterations = 20;
+  EXPECT_THROW(run_pipeline(sphere_latlong(), o,
+                            [&](const IterationMetrics& m) {
+                              ++calls;
+                              if (m.stage == "optimize" && m.iteration == 2) token.cancel();
+                            },
+                            &token),
+               Cancelled);
+  EXPECT_LE(calls, 3 + 1);  // input + 2 optimize (+ at most one more)
+  CancelToken pre;
+  pre.cancel();
+  EXPECT_THROW(run_pipeline(sphere_latlong(), o, {}, &pre), Cancelled);
+}
+
+TEST(Pipeline, RefusesNonManifoldInput) {
+  // Two fans sharing only vertex 0: a non-manifold ("bow-tie") vertex.
+  std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
+  std::vector<std::array<int, 3>> f = {{0, 1, 2}, {0, 3, 4}};
+  TriMesh m = mesh_from_arrays(p, f);
+  JobOptions o;
+  o.optimize_iterations = 1;
+  try {
+    run_pipeline(m, o);
+    FAIL() << "non-manifold mesh accepted";
+  } catch (const TopologyError& e) {
+    std::printf("refused: %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("non-manifold"), std::string::npos);
+  }
+}
+
+TEST(Pipeline, UnavailableStagesAndProjections) {
+  JobOptions o;
+  o.optimize_iterations = 1;
+  o.projection = Projection::walton;
+  EXPECT_THROW(run_pipeline(sphere_latlong(), o), InvalidInput);
+  JobOptions a;
+  a.adapt = true;
+  a.target_edge = 0.1;
+  EXPECT_THROW(run_pipeline(sphere_latlong(), a), InvalidInput);
+  JobOptions lim;
+  lim.optimize_iterations = 3;
+  lim.max_iterations = 3;
+  lim.untangle = true;  // untangle iterations count against the limit too
+  EXPECT_THROW(run_pipeline(sphere_latlong(), lim), LimitExceeded);
+}
+
+TEST(Pipeline, ProjectionsNoneAndLinearRun) {
+  for (auto p : {Projection::none, Projection::linear}) {
+    JobOptions o;
+    o.optimize_iterations = 2;
+    o.projection = p;
+    const auto r = run_pipeline(sphere_latlong(), o);
+    EXPECT_EQ(r.summary.folded, 0);
+    EXPECT_LT(r.summary.valence_max, r.history.front().valence_max);  // poles flipped away
+    EXPECT_EQ(r.summary.vertices, r.history.front().vertices);
+  }
+}
+
+}  // namespace
+}  // namespace remesh::pipeline
