@@ -324,8 +324,8 @@ log "job icosphere ok in $((SECONDS - t))s: $RESULT"
 # A second job runs while `podman stop` sends SIGTERM: the server stops taking jobs, drains
 # (REMESH_DRAIN_TIMEOUT), so the job still completes, and then exits 0.
 SPOT=$ROOT/../shared/data/real/spot.obj
-if [[ -r $SPOT ]]; then DRAIN_IN=$SPOT; DRAIN_OPTS=(--optimize 3)
-else DRAIN_IN=$WORK/icosphere.obj; DRAIN_OPTS=(--optimize 10); log "no $SPOT: drain job uses the icosphere"; fi
+if [[ -r $SPOT ]]; then DRAIN_IN=$SPOT; DRAIN_OPTS=(--optimize 30)   # ~3 s
+else DRAIN_IN=$WORK/icosphere.obj; DRAIN_OPTS=(--optimize 60); log "no $SPOT: drain job uses the icosphere"; fi
 t=$SECONDS
 submit drain "$DRAIN_IN" "${DRAIN_OPTS[@]}" & job_pid=$!
 # Stop once the job is running (its first metrics line is written), at most after 30 s.
