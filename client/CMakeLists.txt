@@ -1,1 +1,22 @@
-# client: targets are added here.
+# CLI helpers without gRPC (run, metrics, progress, output targets).
+add_library(remesh_cli_support STATIC cli_support.cc)
+target_include_directories(remesh_cli_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(remesh_cli_support PUBLIC remesh::core PRIVATE remesh::warnings)
+
+# remesh-client: `run`/`generate` always; `submit`/`health`/`info` with the service.
+add_executable(remesh-client main.cc)
+target_link_libraries(remesh-client PRIVATE remesh_cli_support remesh::core remesh::warnings)
+
+if(REMESH_BUILD_SERVICE)
+  # remesh::client — the client library (mesh bytes + JobOptions in, result + metrics out).
+  add_library(remesh_client_lib STATIC remesh_client.cc)
+  add_library(remesh::client ALIAS remesh_client_lib)
+  target_include_directories(remesh_client_lib PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(remesh_client_lib
+    PUBLIC remesh::core
+    PRIVATE remesh::proto_convert remesh::proto gRPC::grpc++ remesh::warnings)
+  target_link_libraries(remesh-client PRIVATE remesh::client)
+  target_compile_definitions(remesh-client PRIVATE REMESH_WITH_SERVICE=1)
+else()
+  target_compile_definitions(remesh-client PRIVATE REMESH_WITH_SERVICE=0)
+endif()

@@ -1,0 +1,564 @@
+#include "server/remesh_service.h"
+
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "core/io/mesh_io.h"
+#include "core/util/errors.h"
+#include "server/proto_convert.h"
+#include "server/status.h"
+
+#if __has_include("core/refine/high_order_io.h")
+#include "core/refine/high_order_io.h"
+#define REMESH_HAVE_REFINED_WRITERS 1
+#else
+#define REMESH_HAVE_REFINED_WRITERS 0
+#endif
+
+namespace remesh::server {
+namespace {
+
+constexpr bool kHaveRefinedWriters = REMESH_HAVE_REFINED_WRITERS;
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+std::string json_string(std::string_view s) {
+  std::string r = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': r += "\\\""; break;
+      case '\\': r += "\\\\"; break;
+      case '\n': r += "\\n"; break;
+      case '\r': r += "\\r"; break;
+      case '\t': r += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          r += buf;
+        } else {
+          r += c;
+        }
+    }
+  }
+  return r + "\"";
+}
+
+/// Steady-clock time of a system-clock deadline (gRPC deadlines are system_clock).
+std::optional<Clock::time_point> steady_deadline(std::chrono::system_clock::time_point d) {
+  if (d == std::chrono::system_clock::time_point::max()) return std::nullopt;
+  const auto left = d - std::chrono::system_clock::now();
+  if (left > std::chrono::hours(24 * 365)) return std::nullopt;
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(left);
+}
+
+}  // namespace
+
+// ---- the per-stream reactor ------------------------------------------------------------------
+
+class RemesherService::Job final
+    : public grpc::ServerBidiReactor<v1::RemeshRequest, v1::RemeshEvent> {
+ public:
+  Job(RemesherService* service, grpc::CallbackServerContext* ctx, std::string id)
+      : service_(service), ctx_(ctx), id_(std::move(id)), created_(Clock::now()) {
+    try {
+      if (!service_->authorized(ctx_))
+        throw RpcError(grpc::StatusCode::UNAUTHENTICATED,
+                       "missing or bad bearer token (metadata 'authorization: Bearer <token>')");
+      if (service_->draining_)
+        throw RpcError(grpc::StatusCode::UNAVAILABLE, "server is shutting down; retry elsewhere");
+      StartRead(&req_);
+    } catch (...) {
+      fail(to_status(std::current_exception()));
+    }
+  }
+
+  void OnReadDone(bool ok) override {
+    try {
+      if (!ok) {
+        if (ctx_->IsCancelled()) throw Cancelled("client cancelled during the upload");
+        end_of_upload();
+        return;
+      }
+      if (req_.has_spec()) {
+        handle_spec(req_.spec());
+      } else if (req_.payload_case() == v1::RemeshRequest::kMeshChunk) {
+        handle_chunk(req_.mesh_chunk());
+      } else {
+        throw InvalidInput("stream: empty RemeshRequest (neither spec nor mesh_chunk)");
+      }
+      req_.Clear();
+      StartRead(&req_);
+    } catch (...) {
+      fail(to_status(std::current_exception(), &token_, reason_.load()));
+    }
+  }
+
+  void OnWriteDone(bool ok) override {
+    {
+      std::lock_guard lock(mu_);
+      writing_ = false;
+      if (!ok) {  // the stream is broken (client gone): drop what is left to send
+        write_failed_ = true;
+        out_.clear();
+        streaming_result_ = false;
+        summary_.reset();
+      }
+    }
+    pump();
+  }
+
+  void OnCancel() override { cancel(CancelReason::client); }
+
+  void OnDone() override {
+    service_->log(log_line());
+    {
+      std::lock_guard lock(service_->jobs_mu_);
+      service_->jobs_.erase(this);
+    }
+    unref();
+  }
+
+  /// Cancels the job (any thread); the worker notices within one iteration.
+  void cancel(CancelReason reason) {
+    CancelReason expected = CancelReason::none;
+    reason_.compare_exchange_strong(expected, reason);
+    token_.cancel();
+  }
+
+ private:
+  // -- upload (reactions only: one read outstanding, so no lock needed for these fields) --
+
+  void handle_spec(const v1::JobSpec& spec) {
+    if (have_spec_) throw InvalidInput("stream: JobSpec sent twice");
+    have_spec_ = true;
+    spec_ = spec;
+    const auto& lim = service_->options_;
+    if (spec.total_bytes() == 0)
+      throw InvalidInput("total_bytes: must be > 0 (the exact size of the mesh upload)");
+    if (spec.total_bytes() > lim.max_mesh_bytes)
+      throw LimitExceeded("total_bytes: a mesh of " + std::to_string(spec.total_bytes()) +
+                          " bytes exceeds the server's limit of " +
+                          std::to_string(lim.max_mesh_bytes) + " bytes");
+    const auto in = convert::to_core(spec.input_format());
+    if (!in)
+      throw InvalidInput(std::string("input_format: ") +
+                         std::string(convert::format_name(spec.input_format())) +
+                         " cannot be decoded (expected obj, draco, ply, off or stl)");
+    in_fmt_ = *in;
+    const auto out_proto = spec.output_format() == v1::MESH_FORMAT_UNSPECIFIED
+                               ? spec.input_format()
+                               : spec.output_format();
+    out_proto_ = out_proto;
+    if (out_proto == v1::MESH_FORMAT_GMSH || out_proto == v1::MESH_FORMAT_VTU) {
+      if (!kHaveRefinedWriters)
+        throw InvalidInput(std::string("output_format: ") +
+                           std::string(convert::format_name(out_proto)) +
+                           " (refined-mesh output) is not available in this server build");
+      if (spec.options().refine() == v1::REFINE_ORDER_NONE)
+        throw InvalidInput(std::string("output_format: ") +
+                           std::string(convert::format_name(out_proto)) +
+                           " needs refine (quadratic or cubic)");
+    } else {
+      const auto out = convert::to_core(out_proto);
+      if (!out)
+        throw InvalidInput("output_format: unknown enum value " + std::to_string(out_proto));
+      out_fmt_ = *out;
+    }
+    if (spec.draco_quantization_bits() < 0 || spec.draco_quantization_bits() > 30)
+      throw InvalidInput("draco_quantization_bits: " +
+                         std::to_string(spec.draco_quantization_bits()) +
+                         " is out of range (0 = lossless, or 1..30)");
+    if (!std::isfinite(spec.time_limit_s()) || spec.time_limit_s() < 0)
+      throw InvalidInput("time_limit_s: must be finite and >= 0");
+    options_ = convert::to_core(spec.options());
+    options_.max_iterations = lim.max_iterations;
+    pipeline::validate_options(options_);
+    if (!service_->pool_.has_room()) queue_full();  // refuse before the upload
+    input_.reserve(spec.total_bytes());
+  }
+
+  void handle_chunk(const std::string& chunk) {
+    if (!have_spec_) throw InvalidInput("stream: the first message must be a JobSpec");
+    if (input_.size() + chunk.size() > spec_.total_bytes())
+      throw InvalidInput("mesh_chunk: more bytes than JobSpec.total_bytes (" +
+                         std::to_string(spec_.total_bytes()) + ") were sent");
+    input_ += chunk;
+  }
+
+  void end_of_upload() {
+    if (!have_spec_) throw InvalidInput("stream: closed before a JobSpec was sent");
+    if (input_.size() != spec_.total_bytes())
+      throw InvalidInput("mesh: received " + std::to_string(input_.size()) +
+                         " bytes but JobSpec.total_bytes is " +
+                         std::to_string(spec_.total_bytes()));
+    if (service_->draining_)
+      throw RpcError(grpc::StatusCode::UNAVAILABLE, "server is shutting down; retry elsewhere");
+    admitted_ = Clock::now();
+    refs_.fetch_add(1);  // the worker's reference
+    std::optional<int> position;
+    {
+      std::lock_guard lock(mu_);
+      position = service_->pool_.try_submit([this] { run(); });
+      if (position) {
+        v1::RemeshEvent ev;
+        ev.mutable_accepted()->set_job_id(id_);
+        ev.mutable_accepted()->set_queue_position(static_cast<uint32_t>(*position));
+        out_.push_back(std::move(ev));
+      }
+    }
+    if (!position) {
+      refs_.fetch_sub(1);
+      queue_full();
+    }
+    pump();
+  }
+
+  [[noreturn]] void queue_full() {
+    retry_after_ = true;
+    const auto& o = service_->options_;
+    throw RpcError(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                   "queue full: " + std::to_string(o.workers) + " workers busy and " +
+                       std::to_string(o.max_queue) + " jobs waiting; retry after " +
+                       std::to_string(o.retry_after_ms) + " ms");
+  }
+
+  // -- the job (a worker thread) --
+
+  void run() {
+    struct Release {
+      Job* job;
+      ~Release() { job->unref(); }
+    } release{this};
+    started_ = Clock::now();
+    try {
+      if (token_.is_cancelled()) throw Cancelled("cancelled while queued");
+      const auto& lim = service_->options_;
+      std::optional<Clock::time_point> deadline;
+      auto limit = [&](double s) {
+        if (s <= 0) return;
+        const auto d = started_ + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(s));
+        if (!deadline || d < *deadline) deadline = d;
+      };
+      limit(lim.job_time_limit_s);
+      limit(spec_.time_limit_s());
+      if (const auto c = steady_deadline(ctx_->deadline()); c && (!deadline || *c < *deadline))
+        deadline = c;
+      if (deadline) token_.set_deadline(*deadline);
+
+      io::DecodeOptions dopt;
+      dopt.max_vertices = lim.max_vertices;
+      TriMesh mesh = io::decode_mesh(input_, in_fmt_, dopt);
+      std::string().swap(input_);
+      vertices_in_ = static_cast<int64_t>(mesh.n_vertices());
+      faces_in_ = static_cast<int64_t>(mesh.n_faces());
+
+      const pipeline::ProgressCallback progress = [this](const pipeline::IterationMetrics& m) {
+        v1::RemeshEvent ev;
+        *ev.mutable_metrics() = convert::to_proto(m);
+        emit(std::move(ev));
+        if (stages_.empty() || stages_.back().first != m.stage) stages_.emplace_back(m.stage, 0);
+        ++stages_.back().second;
+        if (token_.is_cancelled())
+          throw Cancelled("stopped after " + m.stage + " iteration " + std::to_string(m.iteration));
+      };
+      const JobRunner& runner = service_->options_.runner;
+      pipeline::JobResult result = runner ? runner(std::move(mesh), options_, progress, &token_)
+                                          : pipeline::run_pipeline(std::move(mesh), options_,
+                                                                   progress, &token_);
+      result.mesh.garbage_collection();
+      std::string bytes = encode_result(result);
+
+      v1::RemeshEvent header;
+      auto* h = header.mutable_result_header();
+      h->set_format(out_proto_);
+      h->set_total_bytes(bytes.size());
+      h->set_vertices(static_cast<int64_t>(result.mesh.n_vertices()));
+      h->set_faces(static_cast<int64_t>(result.mesh.n_faces()));
+
+      v1::RemeshEvent summary;
+      auto* s = summary.mutable_summary();
+      s->set_status("ok");
+      *s->mutable_metrics() = convert::to_proto(result.summary);
+      for (const auto& t : result.timings) *s->add_timings() = convert::to_proto(t);
+      for (const auto& w : result.warnings) s->add_warnings(w);
+      s->set_queue_seconds(seconds_between(admitted_, started_));
+      s->set_total_seconds(seconds_between(admitted_, Clock::now()));
+
+      vertices_out_ = h->vertices();
+      faces_out_ = h->faces();
+      output_bytes_ = bytes.size();
+      finished_run_ = Clock::now();
+      succeed(std::move(bytes), std::move(header), std::move(summary));
+    } catch (...) {
+      finished_run_ = Clock::now();
+      fail(to_status(std::current_exception(), &token_, reason_.load()));
+    }
+  }
+
+  std::string encode_result(const pipeline::JobResult& result) const {
+    if (out_proto_ == v1::MESH_FORMAT_GMSH || out_proto_ == v1::MESH_FORMAT_VTU) {
+#if REMESH_HAVE_REFINED_WRITERS
+      if (!result.refined) throw SolverError("refine: the pipeline returned no refined mesh");
+      return out_proto_ == v1::MESH_FORMAT_GMSH ? refine::msh_string(*result.refined)
+                                                : refine::vtu_string(*result.refined);
+#else
+      throw InvalidInput("output_format: refined-mesh output is not available in this build");
+#endif
+    }
+    io::EncodeOptions eopt;
+    eopt.draco_quantization_bits = spec_.draco_quantization_bits();
+    return io::encode_mesh(result.mesh, out_fmt_, eopt);
+  }
+
+  // -- the write side (any thread) --
+
+  void emit(v1::RemeshEvent ev) {
+    {
+      std::lock_guard lock(mu_);
+      if (write_failed_) return;
+      out_.push_back(std::move(ev));
+    }
+    pump();
+  }
+
+  void succeed(std::string result, v1::RemeshEvent header, v1::RemeshEvent summary) {
+    {
+      std::lock_guard lock(mu_);
+      if (final_) return;
+      final_ = grpc::Status::OK;
+      if (!write_failed_) {
+        out_.push_back(std::move(header));
+        result_ = std::move(result);
+        result_off_ = 0;
+        streaming_result_ = true;
+        summary_ = std::move(summary);
+      }
+    }
+    pump();
+  }
+
+  void fail(const grpc::Status& status) {
+    {
+      std::lock_guard lock(mu_);
+      if (final_) return;
+      final_ = status;
+      if (retry_after_)
+        ctx_->AddTrailingMetadata("retry-after-ms",
+                                  std::to_string(service_->options_.retry_after_ms));
+    }
+    pump();
+  }
+
+  /// Starts the next write, or Finish once everything is written; one write at a time.
+  void pump() {
+    bool write = false, finish = false;
+    grpc::Status status;
+    {
+      std::lock_guard lock(mu_);
+      if (writing_ || finished_) return;
+      if (!write_failed_ && next_event_locked()) {
+        writing_ = write = true;
+      } else if (final_) {
+        finished_ = finish = true;
+        status = *final_;
+      }
+    }
+    if (write) StartWrite(&cur_);
+    if (finish) Finish(status);
+  }
+
+  bool next_event_locked() {
+    if (!out_.empty()) {
+      cur_ = std::move(out_.front());
+      out_.pop_front();
+      return true;
+    }
+    if (streaming_result_) {
+      if (result_off_ < result_.size()) {
+        const size_t n = std::min(service_->options_.result_chunk_bytes, result_.size() - result_off_);
+        cur_.Clear();
+        cur_.set_result_chunk(result_.substr(result_off_, n));
+        result_off_ += n;
+        return true;
+      }
+      streaming_result_ = false;
+      std::string().swap(result_);
+    }
+    if (summary_) {
+      cur_ = std::move(*summary_);
+      summary_.reset();
+      return true;
+    }
+    return false;
+  }
+
+  void unref() {
+    if (refs_.fetch_sub(1) == 1) delete this;
+  }
+
+  std::string log_line() {
+    std::lock_guard lock(mu_);
+    const auto now = Clock::now();
+    const grpc::Status st = final_.value_or(grpc::Status(grpc::StatusCode::UNKNOWN, "no status"));
+    std::ostringstream o;
+    o << "{\"event\":\"job\",\"id\":" << json_string(id_) << ",\"peer\":" << json_string(ctx_->peer())
+      << ",\"tag\":" << json_string(spec_.client_tag())
+      << ",\"input_format\":\"" << convert::format_name(spec_.input_format()) << "\""
+      << ",\"output_format\":\"" << convert::format_name(out_proto_) << "\""
+      << ",\"input_bytes\":" << spec_.total_bytes() << ",\"output_bytes\":" << output_bytes_
+      << ",\"vertices_in\":" << vertices_in_ << ",\"faces_in\":" << faces_in_
+      << ",\"vertices_out\":" << vertices_out_ << ",\"faces_out\":" << faces_out_
+      << ",\"stages\":\"";
+    for (size_t i = 0; i < stages_.size(); ++i)
+      o << (i ? "," : "") << stages_[i].first << ":" << stages_[i].second;
+    o << "\"";
+    if (admitted_ != Clock::time_point{} && started_ != Clock::time_point{})
+      o << ",\"queue_s\":" << seconds_between(admitted_, started_);
+    if (started_ != Clock::time_point{} && finished_run_ != Clock::time_point{})
+      o << ",\"run_s\":" << seconds_between(started_, finished_run_);
+    o << ",\"duration_s\":" << seconds_between(created_, now)
+      << ",\"status\":\"" << code_name(st.error_code()) << "\"";
+    if (!st.ok()) o << ",\"message\":" << json_string(st.error_message());
+    o << "}";
+    return o.str();
+  }
+
+  RemesherService* const service_;
+  grpc::CallbackServerContext* const ctx_;
+  const std::string id_;
+  const Clock::time_point created_;
+  std::atomic<int> refs_{1};  // gRPC's (released in OnDone) + the worker's while queued/running
+  CancelToken token_;
+  std::atomic<CancelReason> reason_{CancelReason::none};
+
+  // Upload state: touched by the read reactions, then by the worker (after admission).
+  v1::RemeshRequest req_;
+  bool have_spec_ = false;
+  bool retry_after_ = false;
+  v1::JobSpec spec_;
+  pipeline::JobOptions options_;
+  io::MeshFormat in_fmt_ = io::MeshFormat::obj, out_fmt_ = io::MeshFormat::obj;
+  v1::MeshFormat out_proto_ = v1::MESH_FORMAT_OBJ;
+  std::string input_;
+
+  // Statistics for the log line (written by the worker before succeed/fail, read under mu_).
+  Clock::time_point admitted_{}, started_{}, finished_run_{};
+  int64_t vertices_in_ = 0, faces_in_ = 0, vertices_out_ = 0, faces_out_ = 0;
+  uint64_t output_bytes_ = 0;
+  std::vector<std::pair<std::string, int>> stages_;
+
+  // Write side.
+  std::mutex mu_;
+  std::deque<v1::RemeshEvent> out_;
+  v1::RemeshEvent cur_;
+  bool writing_ = false, write_failed_ = false, finished_ = false;
+  std::string result_;
+  size_t result_off_ = 0;
+  bool streaming_result_ = false;
+  std::optional<v1::RemeshEvent> summary_;
+  std::optional<grpc::Status> final_;
+};
+
+// ---- the service -------------------------------------------------------------------------------
+
+RemesherService::RemesherService(ServiceOptions options)
+    : options_(std::move(options)), pool_(options_.workers, options_.max_queue) {
+  options_.workers = pool_.workers();
+}
+
+RemesherService::~RemesherService() { pool_.stop(); }
+
+grpc::ServerBidiReactor<v1::RemeshRequest, v1::RemeshEvent>* RemesherService::Remesh(
+    grpc::CallbackServerContext* context) {
+  char id[32];
+  std::snprintf(id, sizeof id, "job-%06llu",
+                static_cast<unsigned long long>(next_job_.fetch_add(1)));
+  // Register before the constructor runs: it may already Finish (auth, draining).
+  std::lock_guard lock(jobs_mu_);
+  auto* job = new Job(this, context, id);
+  jobs_.insert(job);
+  return job;
+}
+
+grpc::ServerUnaryReactor* RemesherService::GetServerInfo(grpc::CallbackServerContext* context,
+                                                         const v1::GetServerInfoRequest*,
+                                                         v1::ServerInfo* r) {
+  auto* reactor = context->DefaultReactor();
+  if (!authorized(context)) {
+    reactor->Finish(to_status(std::make_exception_ptr(
+        RpcError(grpc::StatusCode::UNAUTHENTICATED, "missing or bad bearer token"))));
+    return reactor;
+  }
+  r->set_version(REMESH_VERSION);
+  for (const char* f : {"obj", "draco", "ply", "off", "stl"}) {
+    r->add_input_formats(f);
+    r->add_output_formats(f);
+  }
+  if (kHaveRefinedWriters) {
+    r->add_output_formats("msh");
+    r->add_output_formats("vtu");
+  }
+  auto* l = r->mutable_limits();
+  l->set_max_mesh_bytes(options_.max_mesh_bytes);
+  l->set_max_vertices(options_.max_vertices);
+  l->set_max_iterations(options_.max_iterations);
+  l->set_job_time_limit_s(options_.job_time_limit_s);
+  l->set_max_message_bytes(options_.max_message_bytes);
+  l->set_max_streams(options_.max_streams);
+  r->set_workers(pool_.workers());
+  r->set_queue_capacity(pool_.capacity());
+  r->set_queue_depth(pool_.queue_depth());
+  r->set_running_jobs(pool_.running());
+  for (const char* s : {"untangle", "optimize", "adapt", "refine", "evolve"}) r->add_stages(s);
+  r->set_auth_required(!options_.auth_token.empty());
+  r->set_tls(options_.tls);
+  reactor->Finish(grpc::Status::OK);
+  return reactor;
+}
+
+bool RemesherService::wait_idle(std::chrono::steady_clock::time_point deadline) const {
+  return pool_.wait_idle(deadline);
+}
+
+void RemesherService::cancel_all() {
+  std::lock_guard lock(jobs_mu_);
+  for (Job* j : jobs_) j->cancel(CancelReason::shutdown);
+}
+
+bool RemesherService::authorized(const grpc::CallbackServerContext* context) const {
+  if (options_.auth_token.empty()) return true;
+  const std::string expected = "Bearer " + options_.auth_token;
+  const auto& md = context->client_metadata();
+  const auto range = md.equal_range("authorization");
+  for (auto it = range.first; it != range.second; ++it) {
+    const std::string_view got(it->second.data(), it->second.size());
+    if (got.size() != expected.size()) continue;
+    unsigned char diff = 0;  // constant-time compare
+    for (size_t i = 0; i < got.size(); ++i)
+      diff |= static_cast<unsigned char>(got[i] ^ expected[i]);
+    if (diff == 0) return true;
+  }
+  return false;
+}
+
+void RemesherService::log(const std::string& line) const {
+  if (options_.log) {
+    options_.log(line);
+  } else {
+    std::cerr << line << std::endl;
+  }
+}
+
+}  // namespace remesh::server

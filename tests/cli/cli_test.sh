@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# CLI tests: remesh-client run/generate, exit codes and one-line errors; with the service:
+# remesh-server on port 0 (--port-file), health, info, submit, and submit output == run output.
+# Usage: cli_test.sh BIN_DIR WORK_DIR WITH_SERVICE(0|1)
+set -uo pipefail
+BIN=$(cd "$1" && pwd)
+WORK=$2
+WITH_SERVICE=${3:-1}
+CLIENT=$BIN/remesh-client
+SERVER=$BIN/remesh-server
+rm -rf "$WORK" && mkdir -p "$WORK"
+cd "$WORK" || exit 1
+failures=0
+SERVER_PID=
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+pass() { echo "ok:   $*"; }
+cleanup() { [[ -n $SERVER_PID ]] && kill -9 "$SERVER_PID" 2>/dev/null; }
+trap cleanup EXIT
+
+# expect_ok NAME CMD...
+expect_ok() {
+  local name=$1; shift
+  if "$@" >"$name.out" 2>"$name.err"; then pass "$name"; else fail "$name (rc $?): $(cat "$name.err")"; fi
+}
+# expect_error NAME RC PATTERN CMD...: exit code RC, exactly one stderr line matching PATTERN.
+expect_error() {
+  local name=$1 want_rc=$2 pattern=$3; shift 3
+  "$@" >"$name.out" 2>"$name.err"
+  local rc=$?
+  local lines
+  lines=$(wc -l <"$name.err")
+  if [[ $rc -ne $want_rc ]]; then fail "$name: exit $rc, want $want_rc: $(cat "$name.err")"; return; fi
+  if [[ $lines -ne 1 ]]; then fail "$name: $lines stderr lines, want 1: $(cat "$name.err")"; return; fi
+  if ! grep -q "^remesh-client: error: " "$name.err"; then fail "$name: no error prefix: $(cat "$name.err")"; return; fi
+  if ! grep -qE "$pattern" "$name.err"; then fail "$name: '$pattern' not in: $(cat "$name.err")"; return; fi
+  pass "$name"
+}
+
+# ---- run (in-process) ----
+expect_ok generate "$CLIENT" generate icosphere in.obj --n 2
+[[ -s in.obj ]] || fail "generate wrote nothing"
+expect_ok run "$CLIENT" run in.obj out.obj --metrics run.jsonl
+[[ -s out.obj ]] || fail "run wrote no output"
+grep -q '"stage":"input"' run.jsonl || fail "run metrics: no input line"
+tail -n1 run.jsonl | grep -q '"status":"ok"' || fail "run metrics: last line is not an ok summary: $(tail -n1 run.jsonl)"
+grep -q 'input' run.err || fail "run: no progress line on stderr"
+expect_ok run_quiet "$CLIENT" run in.obj out_q.obj --quiet
+[[ -s run_quiet.err ]] && fail "run --quiet printed: $(cat run_quiet.err)"
+expect_ok run_draco "$CLIENT" run in.obj out.drc --quiet --draco-bits 0
+expect_ok generate_harmonic "$CLIENT" generate latlong-harmonic harmonic.obj --n 40 --eps 0.5
+grep -c '^v ' harmonic.obj | grep -qx 1562 || fail "latlong-harmonic 40x40: not 1562 vertices"
+
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n' >bad.obj
+expect_error run_missing 1 "nope.obj" "$CLIENT" run nope.obj x.obj --quiet
+expect_error run_bad_obj 1 "line 4" "$CLIENT" run bad.obj x.obj --quiet
+expect_error run_bad_ext 1 "x.xyz" "$CLIENT" run in.obj x.xyz --quiet
+expect_error run_bad_degree 1 "degree" "$CLIENT" run in.obj x.obj --quiet --degree 9
+expect_error run_msh_without_refine 1 "refine" "$CLIENT" run in.obj x.msh --quiet
+"$CLIENT" >/dev/null 2>&1
+rc=$?
+[[ $rc -eq 2 ]] && pass "usage error exit 2" || fail "usage error: exit $rc, want 2"
+
+# ---- the service ----
+if [[ $WITH_SERVICE == 1 || $WITH_SERVICE == ON || $WITH_SERVICE == true ]]; then
+  "$SERVER" --listen 127.0.0.1:0 --port-file port --workers 2 --drain-timeout 2 2>server.log &
+  SERVER_PID=$!
+  for _ in $(seq 1 200); do [[ -s port ]] && break; sleep 0.05; done
+  if [[ ! -s port ]]; then
+    fail "server did not write its port file: $(cat server.log)"
+  else
+    ADDR=127.0.0.1:$(cat port)
+    expect_ok health "$CLIENT" health --server "$ADDR"
+    grep -qx SERVING health.out || fail "health: $(cat health.out)"
+    expect_ok info "$CLIENT" info --server "$ADDR"
+    grep -q '"workers":2' info.out || fail "info: $(cat info.out)"
+    expect_ok submit "$CLIENT" submit in.obj sub.obj --server "$ADDR" --metrics sub.jsonl
+    cmp -s out.obj sub.obj && pass "submit output == run output (obj)" || fail "submit output differs from run output (obj)"
+    tail -n1 sub.jsonl | grep -q '"status":"ok"' || fail "submit metrics: no ok summary"
+    [[ $(wc -l <sub.jsonl) -eq $(wc -l <run.jsonl) ]] || fail "submit and run metrics differ in line count"
+    expect_ok submit_draco "$CLIENT" submit in.obj sub.drc --server "$ADDR" --quiet --draco-bits 0
+    cmp -s out.drc sub.drc && pass "submit output == run output (drc)" || fail "submit output differs from run output (drc)"
+    # A real stage, when this build has it: both routes must give the same bytes.
+    if "$CLIENT" run harmonic.obj opt_run.obj --quiet --optimize 2 --reference harmonic:eps=0.5 2>opt_run.err; then
+      expect_ok submit_optimize "$CLIENT" submit harmonic.obj opt_sub.obj --server "$ADDR" --quiet --optimize 2 --reference harmonic:eps=0.5
+      cmp -s opt_run.obj opt_sub.obj && pass "submit == run with --optimize 2" || fail "submit differs from run with --optimize 2"
+    else
+      echo "skip: --optimize not available in this build: $(cat opt_run.err)"
+    fi
+    expect_error submit_bad_obj 1 "INVALID_ARGUMENT.*line 4" "$CLIENT" submit bad.obj x.obj --server "$ADDR" --quiet
+    expect_error submit_bad_degree 1 "INVALID_ARGUMENT.*degree" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --degree 9
+    grep -q '"event":"job"' server.log || fail "server wrote no job log line"
+    # Graceful stop: SIGTERM -> exit 0.
+    kill -TERM "$SERVER_PID"
+    wait "$SERVER_PID"
+    rc=$?
+    SERVER_PID=
+    [[ $rc -eq 0 ]] && pass "server exits 0 on SIGTERM" || fail "server exit $rc on SIGTERM: $(tail -n3 server.log)"
+    expect_error submit_no_server 1 "UNAVAILABLE" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --retries 0 --timeout 5
+  fi
+fi
+
+if [[ $failures -ne 0 ]]; then echo "$failures failure(s)"; exit 1; fi
+echo "all CLI tests passed"
