@@ -21,14 +21,13 @@ ARG BASE=docker.io/library/debian:bookworm-slim
 FROM ${BASE} AS build
 ARG JOBS=2
 # Unit tests: with RUN_TESTS=1 the build compiles the test executables in TEST_TARGETS (a
-# fast subset of tests/; building every test would double the compile time) and runs them
-# with ctest. CTEST_ARGS drops what cannot pass in an image build: tests that read
-# ../shared/data (outside the build context), the deploy test (needs docker/ and python3)
-# and the placeholders ctest keeps for the test executables not built. RUN_TESTS=0 builds
-# only the two binaries.
+# fast subset of tests/; building every test would double the compile time) and ctest runs
+# their tests plus cli_test (a smoke test of the two binaries, server SIGTERM included).
+# CTEST_ARGS drops the tests that read ../shared/data (outside the build context).
+# RUN_TESTS=0 builds only the two binaries.
 ARG RUN_TESTS=1
 ARG TEST_TARGETS="mesh_test quality_test shapes_test io_test ops_test"
-ARG CTEST_ARGS="-E RealMeshes|_NOT_BUILT|deploy_yaml --timeout 300"
+ARG CTEST_ARGS="-E RealMeshes --timeout 300"
 ENV DEBIAN_FRONTEND=noninteractive
 # The -dev package list lives in one place, scripts/deps.sh; its layer is cached until the
 # script changes.
@@ -52,7 +51,8 @@ RUN targets="remesh-server remesh-client"; BUILD_TESTS=OFF; \
           -DREMESH_BUILD_TESTS=$BUILD_TESTS \
  && cmake --build /build -j"$JOBS" --target $targets
 RUN if [ "$RUN_TESTS" = 1 ]; then \
-      ctest --test-dir /build --output-on-failure -j"$JOBS" $CTEST_ARGS; \
+      tests="^($(echo $TEST_TARGETS | tr ' ' '|'))\.|^cli_test\$"; \
+      ctest --test-dir /build --output-on-failure -j"$JOBS" -R "$tests" $CTEST_ARGS; \
     fi
 RUN mkdir -p /out/bin \
  && cp /build/bin/remesh-server /build/bin/remesh-client /out/bin/ \
