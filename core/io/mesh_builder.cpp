@@ -3,6 +3,7 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <limits>
 #include <mutex>
 
 #include "core/util/errors.h"
@@ -46,6 +47,98 @@ bool refan_polygon(TriMesh& mesh, const Polygons& polys, size_t p) {
   return false;
 }
 
+/// Bulk construction of the half-edge structure (what add_face does per face, done for all
+/// faces at once: edges paired through per-vertex buckets). @return false, with `mesh` in an
+/// unspecified state, on anything unusual (an edge used twice in one direction or by more
+/// than two faces, a vertex with several boundary fans or several fans); the caller then
+/// builds with add_face, which either manages or names the offending face.
+bool build_fast(TriMesh& mesh, size_t nv, const Triangles& tris) {
+  const size_t nh = 3 * tris.size();
+  if (nh >= static_cast<size_t>(std::numeric_limits<int>::max()) / 2) return false;
+  auto from = [&](size_t i) { return tris[i / 3][i % 3]; };
+  auto to = [&](size_t i) { return tris[i / 3][(i % 3 + 1) % 3]; };
+  // Bucket the half-edges by their smaller vertex; each entry keeps the larger vertex so
+  // pairing scans a bucket without touching the triangles again.
+  struct Entry {
+    int hi;
+    int h;
+  };
+  std::vector<int> start(nv + 1, 0);
+  for (size_t i = 0; i < nh; ++i) ++start[static_cast<size_t>(std::min(from(i), to(i))) + 1];
+  for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<Entry> bucket(nh);
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < nh; ++i) {
+      const int a = from(i), b = to(i);
+      bucket[static_cast<size_t>(fill[static_cast<size_t>(std::min(a, b))]++)] = {
+          std::max(a, b), static_cast<int>(i)};
+    }
+  }
+  std::vector<int> opp(nh, -1);
+  for (size_t v = 0; v < nv; ++v)
+    for (int a = start[v]; a < start[v + 1]; ++a) {
+      const Entry ea = bucket[static_cast<size_t>(a)];
+      for (int b = a + 1; b < start[v + 1]; ++b) {
+        const Entry eb = bucket[static_cast<size_t>(b)];
+        if (eb.hi != ea.hi) continue;
+        const auto i = static_cast<size_t>(ea.h), j = static_cast<size_t>(eb.h);
+        if (from(i) == from(j) || opp[i] >= 0 || opp[j] >= 0) return false;
+        opp[i] = eb.h;
+        opp[j] = ea.h;
+      }
+    }
+  std::vector<Entry>().swap(bucket);
+  std::vector<HalfedgeHandle> heh(nh);
+  std::vector<HalfedgeHandle> boundary_out(nv);
+  std::vector<int> corners_at(nv, 0);
+  for (size_t i = 0; i < nh; ++i) {
+    ++corners_at[static_cast<size_t>(from(i))];
+    if (opp[i] >= 0 && static_cast<size_t>(opp[i]) < i) continue;
+    const HalfedgeHandle h = mesh.new_edge(VertexHandle(from(i)), VertexHandle(to(i)));
+    heh[i] = h;
+    const HalfedgeHandle o = mesh.opposite_halfedge_handle(h);
+    if (opp[i] >= 0) {
+      heh[static_cast<size_t>(opp[i])] = o;
+    } else {  // boundary half-edge to -> from
+      auto& out = boundary_out[static_cast<size_t>(to(i))];
+      if (out.is_valid()) return false;  // several boundary fans at one vertex
+      out = o;
+    }
+  }
+  for (size_t f = 0; f < tris.size(); ++f) {
+    const FaceHandle fh = mesh.new_face();
+    mesh.set_halfedge_handle(fh, heh[3 * f + 2]);  // as add_face: fv_range starts at corner 0
+    for (size_t k = 0; k < 3; ++k) {
+      mesh.set_next_halfedge_handle(heh[3 * f + k], heh[3 * f + (k + 1) % 3]);
+      mesh.set_face_handle(heh[3 * f + k], fh);
+      mesh.set_halfedge_handle(VertexHandle(tris[f][k]), heh[3 * f + k]);
+    }
+  }
+  for (size_t v = 0; v < nv; ++v) {
+    const HalfedgeHandle b = boundary_out[v];
+    if (!b.is_valid()) continue;
+    mesh.set_halfedge_handle(VertexHandle(static_cast<int>(v)), b);
+    // b runs v -> x; its successor is the boundary half-edge leaving x.
+    const auto x = static_cast<size_t>(mesh.to_vertex_handle(b).idx());
+    mesh.set_next_halfedge_handle(b, boundary_out[x]);
+  }
+  // Every vertex must be one fan: circulating from its half-edge reaches all its faces.
+  for (size_t v = 0; v < nv; ++v) {
+    if (corners_at[v] == 0) continue;
+    const HalfedgeHandle h0 = mesh.halfedge_handle(VertexHandle(static_cast<int>(v)));
+    HalfedgeHandle h = h0;
+    int faces = 0;
+    for (int steps = 0; steps <= corners_at[v] + 1; ++steps) {
+      if (!mesh.is_boundary(h)) ++faces;
+      h = mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(h));
+      if (h == h0 || !h.is_valid()) break;
+    }
+    if (h != h0 || faces != corners_at[v]) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
@@ -72,7 +165,16 @@ TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
       throw InvalidInput(where(f) + ": degenerate face, repeated vertex index" + face_text(t));
   }
-  for (size_t f = 0; f < triangles.size(); ++f) {
+  const bool fast = build_fast(mesh, points.size(), triangles);
+  if (fast) {
+    std::fill(used.begin(), used.end(), 0);
+    for (const auto& t : triangles) used[t[0]] = used[t[1]] = used[t[2]] = 1;
+  } else {
+    mesh = TriMesh();
+    mesh.reserve(points.size(), points.size() + triangles.size(), triangles.size());
+    for (const auto& p : points) mesh.add_vertex(p);
+  }
+  for (size_t f = 0; f < triangles.size() && !fast; ++f) {
     const auto& t = triangles[f];
     const auto fh = mesh.add_face(VertexHandle(t[0]), VertexHandle(t[1]), VertexHandle(t[2]));
     if (!fh.is_valid() && polygons && !polygons->first_triangle.empty()) {

@@ -38,6 +38,10 @@ struct Polygons {
 };
 
 /// Builds a TriMesh from points and triangles (0-based indices).
+/// The half-edge structure is built in bulk (edges paired through per-vertex buckets, ~2x
+/// faster than add_face per face); anything unusual (non-manifold edge or vertex, several
+/// boundary fans at a vertex, orientation clash) falls back to add_face per face, which
+/// either copes or names the face.
 /// When a triangle of a fan-triangulated polygon cannot be added, the polygon is re-fanned
 /// from each of its other corners in turn (a fan's diagonal can coincide with an existing
 /// edge, as in suzanne.obj) before giving up.

@@ -61,5 +61,48 @@ INSTANTIATE_TEST_SUITE_P(
       return s;
     });
 
+/// Half-edge invariants plus equality with the add_face construction (mesh_from_arrays).
+::testing::AssertionResult same_as_add_face(const TriMesh& m) {
+  const MeshArrays a = mesh_to_arrays(m);
+  const TriMesh ref = mesh_from_arrays(a.points, a.faces);
+  if (ref.n_edges() != m.n_edges() || ref.n_faces() != m.n_faces())
+    return ::testing::AssertionFailure() << "edge/face counts differ";
+  for (auto h : m.halfedges()) {
+    if (m.prev_halfedge_handle(m.next_halfedge_handle(h)) != h)
+      return ::testing::AssertionFailure() << "prev(next(h)) != h at " << h.idx();
+    if (m.from_vertex_handle(m.next_halfedge_handle(h)) != m.to_vertex_handle(h))
+      return ::testing::AssertionFailure() << "next does not continue at " << h.idx();
+    if (m.face_handle(m.next_halfedge_handle(h)) != m.face_handle(h))
+      return ::testing::AssertionFailure() << "face changes along next at " << h.idx();
+  }
+  for (auto v : m.vertices()) {
+    const auto r = VertexHandle(v.idx());
+    if (m.valence(v) != ref.valence(r) || m.is_boundary(v) != ref.is_boundary(r))
+      return ::testing::AssertionFailure() << "vertex " << v.idx() << " differs";
+    if (m.halfedge_handle(v).is_valid() &&
+        m.from_vertex_handle(m.halfedge_handle(v)) != v)
+      return ::testing::AssertionFailure() << "outgoing half-edge of " << v.idx();
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(MeshBuilder, BulkConstructionMatchesAddFace) {
+  for (const char* f : {"spot.obj", "fandisk.obj", "teapot.obj", "stanford-bunny.obj",
+                        "suzanne.obj"}) {
+    const TriMesh m = read_mesh_file(std::string(REMESH_SHARED_DATA) + "/" + f);
+    EXPECT_TRUE(same_as_add_face(m)) << f;
+  }
+  // Open grid and two triangles touching at one vertex (two boundary fans: the add_face
+  // fallback takes it).
+  const std::string grid = "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\n"
+                           "f 1 2 5\nf 1 5 4\nf 2 3 6\nf 2 6 5\n";
+  EXPECT_TRUE(same_as_add_face(decode_mesh(grid, MeshFormat::obj)));
+  const std::string bowtie = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\n"
+                             "f 1 2 3\nf 1 4 5\n";
+  const TriMesh b = decode_mesh(bowtie, MeshFormat::obj);
+  EXPECT_EQ(b.n_faces(), 2u);
+  EXPECT_TRUE(same_as_add_face(b));
+}
+
 }  // namespace
 }  // namespace remesh::io
