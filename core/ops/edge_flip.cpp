@@ -51,6 +51,9 @@ bool is_flip_valid(const TriMesh& mesh, EdgeHandle e, const FlipPolicy& policy) 
     // A degenerate old triangle: use the other one's normal alone.
     if (!(n1.norm() > 0) && !(n2.norm() > 0)) return false;
   }
+  if (n1.norm() > 0 && n2.norm() > 0 && policy.feature_angle_deg < 180 &&
+      n1.normalized().dot(n2.normalized()) < std::cos(policy.feature_angle_deg * M_PI / 180.0))
+    return false;  // feature edge
   Vec3 nbar = (n1.norm() > 0 ? Vec3(n1.normalized()) : Vec3::Zero()) +
               (n2.norm() > 0 ? Vec3(n2.normalized()) : Vec3::Zero());
   if (!(nbar.norm() > 0)) return false;

@@ -16,6 +16,9 @@ namespace remesh::ops {
 struct FlipPolicy {
   /// Extra constraint (feature/locked edges); empty = every interior edge may be flipped.
   std::function<bool(EdgeHandle)> may_flip;
+  /// Edges whose two triangle normals differ by more than this are feature edges and are
+  /// not flipped (§5.1 rule 1) [ours]; 180 (default) disables the test (60 made fandisk worse).
+  double feature_angle_deg = 180;
 };
 
 enum class FlipCriterion {

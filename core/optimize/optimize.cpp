@@ -68,7 +68,8 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     }
     if (amin < options.smoothing_below_deg) {
       r.smoothed = true;
-      const auto s = untangle::smoothing_step(mesh, surface, options.threads, options.step.locked);
+      const auto s = untangle::smoothing_step(mesh, surface, options.threads, options.step.locked,
+                                              /*guard_folds=*/false);
       r.max_displacement = s.max_displacement;
     } else {
       auto step = options.step;

@@ -26,7 +26,7 @@ Vec3 laplacian_displacement(const TriMesh& mesh, VertexHandle v) {
 }
 
 SmoothingResult smoothing_step(TriMesh& mesh, const optimize::StepSurface& surface, int threads,
-                               const std::vector<char>* locked) {
+                               const std::vector<char>* locked, bool guard_folds) {
   const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
   const auto free = optimize::free_vertices(mesh, locked);
   std::vector<Vec3> normals;
@@ -46,6 +46,22 @@ SmoothingResult smoothing_step(TriMesh& mesh, const optimize::StepSurface& surfa
       if (q.allFinite()) y[i] = q;
     }
   });
+  if (guard_folds) {
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (auto f : mesh.faces()) {
+        auto it = mesh.cfv_iter(f);
+        const int a = (*it).idx(), b = (*++it).idx(), c = (*++it).idx();
+        const auto pa = mesh.point(VertexHandle(a)), pb = mesh.point(VertexHandle(b)),
+                   pc = mesh.point(VertexHandle(c));
+        const Vec3 n_old = (pb - pa).cross(pc - pa);
+        const Vec3 n_new = (y[b] - y[a]).cross(y[c] - y[a]);
+        if (n_new.dot(n_old) > 0 || (y[a] == pa && y[b] == pb && y[c] == pc)) continue;
+        y[a] = pa, y[b] = pb, y[c] = pc;
+        changed = true;
+      }
+    }
+  }
   SmoothingResult r;
   for (auto v : mesh.vertices()) {
     const double dist = (y[v.idx()] - mesh.point(v)).norm();

@@ -26,9 +26,12 @@ struct SmoothingResult {
 
 /// One Jacobi sweep of §7.2: every free vertex (not boundary/locked) moves by its tangential
 /// displacement (normal component removed with surface.normal), full step, then
-/// surface.project. No alpha rule (its barrier would block unfolding).
+/// surface.project. No alpha rule (its barrier would block unfolding). With `guard_folds`
+/// (used when the optimizer smooths an unfolded mesh, §4.8) vertices of triangles whose normal
+/// would turn by more than 90 degrees are put back [ours].
 SmoothingResult smoothing_step(TriMesh& mesh, const optimize::StepSurface& surface,
-                               int threads = 0, const std::vector<char>* locked = nullptr);
+                               int threads = 0, const std::vector<char>* locked = nullptr,
+                               bool guard_folds = false);
 
 struct UntangleOptions {
   fitting::FitOptions fit;  ///< WALF built on the mesh at the start of each iteration

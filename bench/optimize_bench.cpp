@@ -1,0 +1,67 @@
+// Optimization benchmark: a 100k-vertex lat-long sphere (225 x 448), one full outer
+// iteration at d = 2 (valence flips, WALF build, Newton step + projection, energy flips) on
+// 1 and 2 threads; then the accuracy after 5 iterations at d = 3 (max distance to the exact
+// sphere, target <= 1e-8).
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "core/optimize/optimize.h"
+#include "core/quality/quality.h"
+#include "core/shapes/generators.h"
+#include "core/shapes/implicit_surface.h"
+
+namespace {
+
+using namespace remesh;
+
+const TriMesh& sphere_mesh() {
+  static const TriMesh m = shapes::latlong_mesh(*shapes::parse_reference("sphere:r=1"), 225, 448);
+  return m;
+}
+
+void BM_OptimizeIteration(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  optimize::OptimizeOptions o;
+  o.fit.degree = 2;
+  o.threads = threads;
+  for (auto _ : state) {
+    state.PauseTiming();
+    TriMesh m = sphere_mesh();
+    state.ResumeTiming();
+    const auto r = optimize::optimize_iteration(m, o);
+    benchmark::DoNotOptimize(r.max_displacement);
+  }
+  state.counters["vertices"] = static_cast<double>(sphere_mesh().n_vertices());
+  state.counters["vertex_it_per_s"] = benchmark::Counter(
+      static_cast<double>(sphere_mesh().n_vertices()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OptimizeIteration)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(2)->UseRealTime();
+
+void BM_AccuracyAfterFiveIterations(benchmark::State& state) {
+  const auto sphere = shapes::parse_reference("sphere:r=1");
+  for (auto _ : state) {
+    TriMesh m = sphere_mesh();
+    optimize::OptimizeOptions o;
+    o.fit.degree = static_cast<int>(state.range(0));
+    o.threads = 2;
+    const auto q0 = quality::quality_report(m);
+    for (int it = 0; it < 5; ++it) optimize::optimize_iteration(m, o);
+    double dmax = 0;
+    for (auto v : m.vertices()) dmax = std::max(dmax, std::abs(m.point(v).norm() - 1.0));
+    const auto q = quality::quality_report(m);
+    std::printf("d=%lld: 5 iterations on %zu vertices: max |x| - 1 = %.3e (target <= 1e-8); "
+                "angles %.2f..%.2f -> %.2f..%.2f deg\n",
+                static_cast<long long>(state.range(0)), m.n_vertices(), dmax, q0.min_angle_deg,
+                q0.max_angle_deg, q.min_angle_deg, q.max_angle_deg);
+    state.counters["max_dist"] = dmax;
+  }
+}
+BENCHMARK(BM_AccuracyAfterFiveIterations)->Arg(3)->Arg(4)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
