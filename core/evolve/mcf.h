@@ -25,8 +25,10 @@
 namespace remesh::evolve {
 
 enum class LinearSolver {
-  bicgstab_ilut,      ///< BiCGSTAB + incomplete LUT (default); SparseLU if it fails
-  bicgstab_diagonal,  ///< BiCGSTAB + Jacobi preconditioner; SparseLU if it fails
+  bicgstab_ilut,      ///< BiCGSTAB + incomplete LUT; SparseLU if it fails
+  /// BiCGSTAB + Jacobi (default: I - dt L is close to the identity for dt ~ h^2, 2-4
+  /// iterations; ILUT's factorisation costs 10x the solve); SparseLU if it fails.
+  bicgstab_diagonal,
   sparse_lu,          ///< direct sparse LU (COLAMD ordering)
 };
 
@@ -41,7 +43,7 @@ struct EvolveOptions {
   bool graph_correction = true;  ///< §11.2 step 2 (false: phi_uu + phi_vv)
   int threads = 0;               ///< 0 = hardware threads
 
-  LinearSolver solver = LinearSolver::bicgstab_ilut;
+  LinearSolver solver = LinearSolver::bicgstab_diagonal;
   double solver_tol = 1e-12;       ///< relative residual (BiCGSTAB)
   int solver_max_iterations = 500;
 
