@@ -378,7 +378,7 @@ MUTATIONS = [
     ("compose.yaml", 'REMESH_DRAIN_TIMEOUT: "600"', 'REMESH_DRAIN_TIMEOUT: "30"'),
     ("k8s/deployment.yaml", "value: \"600\"\n            - name: REMESH_SHUTDOWN_GRACE",
      "value: \"10\"\n            - name: REMESH_SHUTDOWN_GRACE"),
-    ("compose.yaml", "\"remesh-client\", \"health\"", "\"true\", \"x\""),
+    ("compose.yaml", "\"remesh-client health --server", "\"true --server"),
     ("Dockerfile", "STOPSIGNAL SIGTERM", "STOPSIGNAL SIGKILL"),
     ("Dockerfile", "EXPOSE 50051 50052", "EXPOSE 50051"),
     ("k8s/deployment.yaml", "  replicas: 3", "  replicas: 3\n  bad: [unclosed"),
