@@ -7,10 +7,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 
-scripts/deps.sh
-scripts/build.sh --target remesh-server remesh-client
-
-BIN=$ROOT/build/bin
+# DEMO_BIN=DIR uses binaries built elsewhere (skips deps and build).
+if [[ -z ${DEMO_BIN:-} ]]; then
+  scripts/deps.sh
+  scripts/build.sh --target remesh-server remesh-client
+fi
+BIN=${DEMO_BIN:-$ROOT/build/bin}
 OUT=${DEMO_OUT:-$ROOT/build/demo}
 mkdir -p "$OUT"
 SERVER_PID=

@@ -4,9 +4,15 @@
 // depending on the speed of the real stages.
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <future>
+#include <sstream>
 #include <mutex>
 #include <thread>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -65,10 +71,13 @@ bool wait_for(Pred pred, std::chrono::milliseconds timeout = 5000ms) {
 
 class ServiceTest : public ::testing::Test {
  protected:
-  void start(server::ServiceOptions options = {}, int health_port = -1) {
+  void start(server::ServiceOptions options = {}, int health_port = -1,
+             std::string tls_cert = {}, std::string tls_key = {}) {
     server::ServerConfig cfg;
     cfg.listen = "127.0.0.1:0";
     cfg.health_port = health_port;
+    cfg.tls_cert_pem = std::move(tls_cert);
+    cfg.tls_key_pem = std::move(tls_key);
     options.log = [this](const std::string& line) {
       std::lock_guard lock(log_mu_);
       log_.push_back(line);
@@ -386,6 +395,39 @@ TEST_F(ServiceTest, AuthTokenRequiredWhenConfigured) {
   EXPECT_TRUE(c.info().auth_required);
 }
 
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST_F(ServiceTest, TlsWithBearerToken) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("remesh-tls-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string cmd =
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+      "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " + (dir / "key.pem").string() +
+      " -out " + (dir / "cert.pem").string() + " >/dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "openssl is not available";
+  const std::string cert = slurp(dir / "cert.pem"), key = slurp(dir / "key.pem");
+  std::filesystem::remove_all(dir);
+  server::ServiceOptions so;
+  so.auth_token = "tls-token";
+  start(so, -1, cert, key);
+  auto o = client_options();
+  o.tls_root_pem = cert;
+  o.auth_token = "tls-token";
+  client::RemeshClient c(o);
+  EXPECT_TRUE(c.info().tls);
+  EXPECT_FALSE(c.submit(job(sphere_obj(1))).result.empty());
+  // Plaintext against the TLS port fails; TLS without the token is refused.
+  EXPECT_THROW(client::RemeshClient(client_options()).info(), RemeshError);
+  o.auth_token.clear();
+  EXPECT_EQ(submit_error(job(sphere_obj(1)), o).code_name, "UNAUTHENTICATED");
+}
+
 TEST_F(ServiceTest, BadJobDoesNotAffectAConcurrentGoodOne) {
   server::ServiceOptions so;
   so.workers = 2;
@@ -402,7 +444,6 @@ TEST_F(ServiceTest, BadJobDoesNotAffectAConcurrentGoodOne) {
     const auto gr = g.get();
     EXPECT_EQ(gr.history.front().vertices, 642);
   }
-  // A runner that throws something unexpected is INTERNAL, and the server keeps serving.
   EXPECT_EQ(client::RemeshClient(client_options()).health(), "SERVING");
 }
 

@@ -1,0 +1,5 @@
+# Service throughput: an in-process server on 127.0.0.1:0 driven by the client library.
+if(REMESH_BUILD_SERVICE)
+  remesh_add_bench(service_bench ${CMAKE_CURRENT_LIST_DIR}/service_bench.cpp)
+  target_link_libraries(service_bench PRIVATE remesh::server_lib remesh::client)
+endif()
