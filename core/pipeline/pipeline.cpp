@@ -5,6 +5,7 @@
 
 #include "core/fitting/surface_fitter.h"
 #include "core/mesh/validate.h"
+#include "core/quality/quality.h"
 #include "core/pipeline/stages.h"
 #include "core/shapes/implicit_surface.h"
 #include "core/util/errors.h"
@@ -31,12 +32,6 @@ void check_input(const TriMesh& mesh, std::vector<std::string>& warnings) {
   }
   if (rep.n_issues > 0) warnings.push_back("input: " + rep.summary());
 }
-
-bool stage_requested(const JobOptions& o) {
-  return o.optimize_iterations > 0 || o.untangle || o.adapt || o.refine != RefineOrder::none ||
-         o.evolve_time > 0;
-}
-
 }  // namespace
 
 JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const ProgressCallback& progress,
@@ -49,12 +44,8 @@ JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const ProgressCa
   if (mesh.has_vertex_status() && mesh.has_face_status() && mesh.has_edge_status())
     mesh.garbage_collection();
   check_input(mesh, result.warnings);
-  // Stages this build does not have: refused up front, before any work.
-  if (options.adapt) throw InvalidInput("adapt: not available in this build");
-  if (options.refine != RefineOrder::none) throw InvalidInput("refine: not available in this build");
-  if (options.evolve_time > 0) throw InvalidInput("evolve: not available in this build");
-  if (options.projection == Projection::walton && stage_requested(options))
-    throw InvalidInput("projection walton: not available");
+  if (options.adapt && options.projection == Projection::none)
+    throw InvalidInput("projection none: adaptation needs a point placement (walf, linear, walton)");
 
   // Input metrics, with the WALF of the input (dist_to_input_*) and the reference (ref_*).
   std::unique_ptr<shapes::ImplicitSurface> reference;
@@ -68,8 +59,14 @@ JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const ProgressCa
   ctx.time_stage("input", ctx.elapsed() - t_in, 0);
 
   // Stages in the order of ALGORITHMS.md §0.
-  if (options.untangle || options.optimize_iterations > 0) run_untangle_stage(mesh, ctx);
-  run_optimize_stage(mesh, ctx);
+  if (options.untangle || options.optimize_iterations > 0 || options.adapt)
+    run_untangle_stage(mesh, ctx);
+  if (options.adapt)
+    run_adapt_stage(mesh, ctx, quality::mean_edge_length(mesh));  // interleaves optimization
+  else
+    run_optimize_stage(mesh, ctx);
+  run_evolve_stage(mesh, ctx);
+  run_refine_stage(mesh, ctx);
 
   result.summary = result.history.back();
   result.summary.stage = "summary";

@@ -9,7 +9,6 @@
 #include "core/util/errors.h"
 
 namespace remesh::pipeline {
-namespace {
 
 optimize::ProjectionKind projection_kind(Projection p) {
   switch (p) {
@@ -20,8 +19,6 @@ optimize::ProjectionKind projection_kind(Projection p) {
   }
   throw InvalidInput("projection walton: not available");
 }
-
-}  // namespace
 
 double StageContext::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

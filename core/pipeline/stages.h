@@ -9,6 +9,7 @@
 #include <chrono>
 #include <string>
 
+#include "core/optimize/optimize.h"
 #include "core/pipeline/measure.h"
 #include "core/pipeline/pipeline.h"
 
@@ -35,6 +36,10 @@ struct StageContext {
   void time_stage(const std::string& stage, double seconds, int iterations);
 };
 
+/// The optimizer's projection for the job's projection method.
+/// @throws InvalidInput for methods the optimizer cannot use.
+optimize::ProjectionKind projection_kind(Projection p);
+
 /// Fitting options of the job (degree) for the per-iteration reconstructions.
 fitting::FitOptions job_fit_options(const JobOptions& options);
 
@@ -42,5 +47,22 @@ fitting::FitOptions job_fit_options(const JobOptions& options);
 void run_untangle_stage(TriMesh& mesh, StageContext& context);
 /// options.optimize_iterations outer iterations of §0 (stops early on rejection/convergence).
 void run_optimize_stage(TriMesh& mesh, StageContext& context);
+
+/// The target edge length h of an adapt job (absolute, or relative to the input's mean edge).
+/// @throws InvalidInput when it does not resolve to a positive length.
+double target_edge_length(const JobOptions& options, double input_mean_edge);
+/// Optimizer options of the job (fit degree, projection).
+optimize::OptimizeOptions stage_optimize_options(const JobOptions& options);
+/// One adaptation (split/contract with the job's point placement) followed by up to
+/// `optimize_steps` outer optimization iterations (flips + variational step).
+void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps);
+/// Adaptation interleaved with optimization (ALGORITHMS.md §0): optimize_iterations (or 5)
+/// outer iterations of adapt + flips + variational step, when options.adapt.
+void run_adapt_stage(TriMesh& mesh, StageContext& context, double input_mean_edge);
+/// Mean-curvature flow to options.evolve_time (§11), adapting every adapt_every steps when
+/// options.adapt; one "evolve" metrics record per time step.
+void run_evolve_stage(TriMesh& mesh, StageContext& context);
+/// 6-/10-node elements on the job's reconstruction (§8) into result.refined.
+void run_refine_stage(TriMesh& mesh, StageContext& context);
 
 }  // namespace remesh::pipeline

@@ -1,0 +1,133 @@
+// Stages that change the vertex set or the element type: adapt (interleaved with
+// optimization, ALGORITHMS.md §0/§6), evolve (mean-curvature flow, §11) and refine (§8).
+#include <algorithm>
+#include <cmath>
+
+#include "core/adapt/adapt.h"
+#include "core/evolve/mcf.h"
+#include "core/optimize/optimize.h"
+#include "core/pipeline/stages.h"
+#include "core/quality/quality.h"
+#include "core/refine/refine.h"
+#include "core/util/errors.h"
+
+namespace remesh::pipeline {
+namespace {
+
+adapt::Placement placement_of(Projection p) {
+  switch (p) {
+    case Projection::walf: return adapt::Placement::walf;
+    case Projection::linear: return adapt::Placement::linear;
+    case Projection::walton: return adapt::Placement::walton;
+    case Projection::none: break;
+  }
+  throw InvalidInput("projection none: adaptation needs a point placement (walf, linear, walton)");
+}
+
+// Outer iterations of the adapt stage when the job gives no --optimize count.
+constexpr int kDefaultAdaptIterations = 5;
+
+}  // namespace
+
+double target_edge_length(const JobOptions& options, double input_mean_edge) {
+  const double h = options.target_edge > 0 ? options.target_edge
+                                           : options.target_edge_rel * input_mean_edge;
+  if (!(h > 0) || !std::isfinite(h))
+    throw InvalidInput("target_edge: resolved target edge length " + std::to_string(h) +
+                       " is not a positive length");
+  return h;
+}
+
+optimize::OptimizeOptions stage_optimize_options(const JobOptions& options) {
+  optimize::OptimizeOptions oo;
+  oo.fit = job_fit_options(options);
+  oo.projection = projection_kind(options.projection);
+  return oo;
+}
+
+void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps) {
+  const auto placement = placement_of(options.projection);
+  adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
+  adapt::adapt(mesh, ao, adapt::placer_factory(placement, options.degree));
+  const auto oo = stage_optimize_options(options);
+  for (int i = 0; i < optimize_steps; ++i)
+    if (!optimize::optimize_iteration(mesh, oo).accepted) break;
+}
+
+void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
+  if (!ctx.options.adapt) return;
+  const double h = target_edge_length(ctx.options, input_mean_edge);
+  // Guard against absurd targets before any work: the vertex count scales as (h0/h)^2.
+  const double growth = std::pow(input_mean_edge / h, 2.0);
+  if (growth * static_cast<double>(mesh.n_vertices()) > 5e7)
+    throw LimitExceeded("target_edge: " + std::to_string(h) + " would make about " +
+                        std::to_string(static_cast<int64_t>(growth * mesh.n_vertices())) +
+                        " vertices (limit 5e7)");
+  const int n = ctx.options.optimize_iterations > 0 ? ctx.options.optimize_iterations
+                                                    : kDefaultAdaptIterations;
+  const double t0 = ctx.elapsed();
+  int it = 0;
+  for (it = 1; it <= n; ++it) {
+    ctx.begin_iteration("adapt");
+    const auto before = mesh.n_vertices();
+    adapt_and_optimize(mesh, ctx.options, h, 1);
+    ctx.report(mesh, "adapt", it);
+    (void)before;
+  }
+  ctx.time_stage("adapt", ctx.elapsed() - t0, n);
+}
+
+void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
+  const auto& o = ctx.options;
+  if (!(o.evolve_time > 0)) return;
+  const double t0 = ctx.elapsed();
+  evolve::EvolveOptions eo;
+  eo.t_end = o.evolve_time;
+  eo.dt = o.evolve_dt;
+  eo.degree = std::max(o.degree, 2);
+  eo.adapt_every = o.adapt_every;
+  // A sphere reference centred at the origin gives the exact solution r(t) = sqrt(r0^2 - 4t).
+  if (ctx.measure.reference && o.reference.rfind("sphere", 0) == 0)
+    eo.sphere_radius = ctx.measure.reference->closest_point(Vec3(1, 0, 0)).norm();
+  if (o.adapt && o.target_edge > 0) eo.h = o.target_edge;
+  evolve::RemeshHook hook;
+  if (o.adapt)
+    hook = [&o](TriMesh& m, const evolve::RemeshRequest& req) {
+      JobOptions jo = o;
+      jo.degree = req.degree;
+      adapt_and_optimize(m, jo, req.h, 3);
+    };
+  // The surface moves: distances to the input and to a static reference are meaningless.
+  MeasureContext mc;
+  mc.fit = ctx.measure.fit;
+  int64_t steps = 0;
+  auto on_step = [&](const evolve::StepReport& r, const TriMesh& m) {
+    auto im = measure(m, mc, "evolve", static_cast<int>(r.step), ctx.elapsed());
+    im.evolve = r.metrics;
+    ctx.result.history.push_back(im);
+    if (ctx.progress) ctx.progress(im);
+    steps = r.step;
+  };
+  const auto res = evolve::evolve(mesh, eo, on_step, ctx.cancel, hook);
+  if (res.dt_halvings > 0)
+    ctx.result.warnings.push_back("evolve: time step reduced " + std::to_string(res.dt_halvings) +
+                                  " times to " + std::to_string(res.dt_final));
+  ctx.time_stage("evolve", ctx.elapsed() - t0, static_cast<int>(steps));
+}
+
+void run_refine_stage(TriMesh& mesh, StageContext& ctx) {
+  if (ctx.options.refine == RefineOrder::none) return;
+  const double t0 = ctx.elapsed();
+  const int order = ctx.options.refine == RefineOrder::quadratic ? 2 : 3;
+  const auto placement = ctx.options.projection == Projection::none
+                             ? adapt::Placement::linear
+                             : placement_of(ctx.options.projection);
+  const auto placer = adapt::make_placer(mesh, placement, ctx.options.degree);
+  ctx.result.refined = refine::refine_uniform(*placer, order);
+  if (!(ctx.result.refined->min_jacobian > 0))
+    ctx.result.warnings.push_back("refine: non-positive element Jacobian (min scaled " +
+                                  std::to_string(ctx.result.refined->min_jacobian) + ")");
+  ctx.time_stage("refine", ctx.elapsed() - t0, 1);
+}
+
+}  // namespace remesh::pipeline

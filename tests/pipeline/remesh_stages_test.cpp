@@ -1,0 +1,111 @@
+// Pipeline stages that change the vertex set or the elements: adapt, evolve, refine.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/pipeline/pipeline.h"
+#include "core/quality/quality.h"
+#include "core/shapes/generators.h"
+#include "core/shapes/implicit_surface.h"
+#include "core/util/errors.h"
+
+namespace remesh::pipeline {
+namespace {
+
+int euler(const TriMesh& m) {
+  return static_cast<int>(m.n_vertices()) - static_cast<int>(m.n_edges()) +
+         static_cast<int>(m.n_faces());
+}
+
+TEST(AdaptStage, RefinesTowardsTheTargetAndKeepsTheSurface) {
+  const auto torus = shapes::parse_reference("torus:R=1,r=0.3");
+  TriMesh mesh = shapes::marching_mesh(*torus, 0.2);
+  const int chi = euler(mesh);
+  const double h = 0.06;
+  JobOptions o;
+  o.adapt = true;
+  o.target_edge = h;
+  o.optimize_iterations = 3;
+  o.degree = 3;
+  o.reference = torus->spec();
+  int adapt_reports = 0;
+  const auto r = run_pipeline(mesh, o, [&](const IterationMetrics& m) {
+    if (m.stage == "adapt") ++adapt_reports;
+  });
+  EXPECT_EQ(adapt_reports, 3);
+  EXPECT_EQ(euler(r.mesh), chi);
+  EXPECT_EQ(quality::count_folded(r.mesh), 0);
+  int in_band = 0;
+  for (auto e : r.mesh.edges()) {
+    const double l = r.mesh.calc_edge_length(e);
+    in_band += l >= 0.7 * h && l <= 1.4 * h;
+  }
+  const double frac = static_cast<double>(in_band) / static_cast<double>(r.mesh.n_edges());
+  std::printf("adapt torus: %zu -> %zu vertices, %.1f%% edges in [0.7h,1.4h], min angle %.1f, "
+              "ref_dist_max %.2e\n",
+              mesh.n_vertices(), r.mesh.n_vertices(), 100 * frac, r.summary.min_angle_deg,
+              r.summary.ref->ref_dist_max);
+  EXPECT_GE(frac, 0.9);
+  EXPECT_GE(r.summary.min_angle_deg, 25);
+  // The same job placing points on the faceted mesh: its error is the input's chord error,
+  // which the high-order placement must beat by a wide margin.
+  o.projection = Projection::linear;
+  const auto lin = run_pipeline(mesh, o);
+  std::printf("ref_dist_max: walf %.2e, linear %.2e\n", r.summary.ref->ref_dist_max,
+              lin.summary.ref->ref_dist_max);
+  EXPECT_LT(r.summary.ref->ref_dist_max, 0.25 * lin.summary.ref->ref_dist_max);
+}
+
+TEST(AdaptStage, RefusesTargetsThatExplodeTheMesh) {
+  JobOptions o;
+  o.adapt = true;
+  o.target_edge = 1e-6;
+  EXPECT_THROW(run_pipeline(shapes::icosphere(2), o), LimitExceeded);
+  o.target_edge = 0.1;
+  o.projection = Projection::none;
+  EXPECT_THROW(run_pipeline(shapes::icosphere(2), o), InvalidInput);
+}
+
+TEST(EvolveStage, SphereShrinksAsTheExactSolution) {
+  JobOptions o;
+  o.evolve_time = 0.05;
+  o.degree = 2;
+  o.reference = "sphere:r=1";
+  int steps = 0;
+  double last_err = -1;
+  const auto r = run_pipeline(shapes::icosphere(3), o, [&](const IterationMetrics& m) {
+    if (m.stage != "evolve") return;
+    ++steps;
+    ASSERT_TRUE(m.evolve.has_value());
+    ASSERT_TRUE(m.evolve->radius_err.has_value());
+    last_err = *m.evolve->radius_err;
+  });
+  EXPECT_GT(steps, 5);
+  const double r_exact = std::sqrt(1 - 4 * 0.05);
+  double rmax = 0;
+  for (auto v : r.mesh.vertices()) rmax = std::max(rmax, r.mesh.point(v).norm());
+  std::printf("evolve: %d steps, radius error %.3e, max |x| %.6f (exact %.6f)\n", steps, last_err,
+              rmax, r_exact);
+  EXPECT_LT(last_err, 0.02);
+  EXPECT_NEAR(rmax, r_exact, 0.02);
+}
+
+TEST(RefineStage, QuadraticAndCubicElementsOnTheSurface) {
+  for (auto order : {RefineOrder::quadratic, RefineOrder::cubic}) {
+    JobOptions o;
+    o.refine = order;
+    o.degree = 4;
+    const auto r = run_pipeline(shapes::icosphere(2), o);
+    ASSERT_TRUE(r.refined.has_value());
+    const int nodes_per_element = order == RefineOrder::quadratic ? 6 : 10;
+    EXPECT_EQ(r.refined->elements.size(), r.mesh.n_faces());
+    for (const auto& e : r.refined->elements) ASSERT_EQ(static_cast<int>(e.size()), nodes_per_element);
+    EXPECT_GT(r.refined->min_jacobian, 0);
+    double worst = 0;
+    for (const auto& p : r.refined->nodes) worst = std::max(worst, std::abs(p.norm() - 1));
+    EXPECT_LT(worst, 2e-4);  // nodes on the degree-4 WALF of a level-2 icosphere
+  }
+}
+
+}  // namespace
+}  // namespace remesh::pipeline
