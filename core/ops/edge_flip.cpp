@@ -32,6 +32,43 @@ int effective_valence(const TriMesh& mesh, VertexHandle v, int delta) {
   return static_cast<int>(mesh.valence(v)) + delta + (6 - ideal);
 }
 
+Vec3 face_normal(const TriMesh& mesh, FaceHandle f) {
+  auto it = mesh.cfv_iter(f);
+  const Vec3& x = mesh.point(*it);
+  const Vec3& y = mesh.point(*++it);
+  const Vec3& z = mesh.point(*++it);
+  return (y - x).cross(z - x);
+}
+
+// quality::folded_faces for one face: its normal against the sum of the (unnormalized)
+// normals of the other faces sharing a vertex with it, each counted once.
+bool is_folded(const TriMesh& mesh, FaceHandle f) {
+  std::array<FaceHandle, 96> seen;
+  int ns = 0;
+  Vec3 sum = Vec3::Zero();
+  for (auto v : mesh.fv_range(f))
+    for (auto g : mesh.vf_range(v)) {
+      if (g == f || std::find(seen.begin(), seen.begin() + ns, g) != seen.begin() + ns) continue;
+      if (ns < static_cast<int>(seen.size())) seen[ns++] = g;
+      sum += face_normal(mesh, g);
+    }
+  return sum.norm() > 0 && face_normal(mesh, f).dot(sum) < 0;
+}
+
+// Folded faces (in the sense above) among the faces incident to a, b, c or d: the only
+// faces whose fold status a flip of the quad (a, b, c, d) can change.
+int folded_around(const TriMesh& mesh, const std::array<VertexHandle, 4>& quad) {
+  std::array<FaceHandle, 96> seen;
+  int ns = 0, n = 0;
+  for (auto v : quad)
+    for (auto g : mesh.vf_range(v)) {
+      if (std::find(seen.begin(), seen.begin() + ns, g) != seen.begin() + ns) continue;
+      if (ns < static_cast<int>(seen.size())) seen[ns++] = g;
+      n += is_folded(mesh, g);
+    }
+  return n;
+}
+
 }  // namespace
 
 bool is_flip_valid(const TriMesh& mesh, EdgeHandle e, const FlipPolicy& policy) {
@@ -122,7 +159,16 @@ bool flip_improves(const TriMesh& mesh, EdgeHandle e, FlipCriterion criterion) {
 
 bool try_flip(TriMesh& mesh, EdgeHandle e, FlipCriterion criterion, const FlipPolicy& policy) {
   if (!is_flip_valid(mesh, e, policy) || !flip_improves(mesh, e, criterion)) return false;
+  // No net new fold in the sense of quality::folded_faces [ours]: rule 4 only compares the
+  // new triangles with the two old ones, which lets flips at creases and seams fold them
+  // against their neighbourhood. Flips are their own inverse, so undo such a flip.
+  const Quad q = quad_of(mesh, e);
+  const int before = folded_around(mesh, {q.a, q.b, q.c, q.d});
   mesh.flip(e);
+  if (folded_around(mesh, {q.a, q.b, q.c, q.d}) > before) {
+    mesh.flip(e);
+    return false;
+  }
   return true;
 }
 

@@ -50,7 +50,10 @@ FlipMeasure flip_measure(const TriMesh& mesh, EdgeHandle e, FlipCriterion criter
 /// True if flipping e strictly improves the criterion (margin 1e-12 for energy and angle).
 bool flip_improves(const TriMesh& mesh, EdgeHandle e, FlipCriterion criterion);
 
-/// Flips e if it is valid and improves the criterion. @return whether it flipped.
+/// Flips e if it is valid and improves the criterion, and undoes the flip if it raised the
+/// number of folded faces (quality::folded_faces: a face against its neighbours' normals)
+/// among the faces around the quad [ours: rule 4 alone let flips at creases and seams fold
+/// the teapot]. @return whether it flipped.
 bool try_flip(TriMesh& mesh, EdgeHandle e, FlipCriterion criterion, const FlipPolicy& policy = {});
 
 struct FlipPassOptions {

@@ -69,7 +69,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     if (amin < options.smoothing_below_deg) {
       r.smoothed = true;
       const auto s = untangle::smoothing_step(mesh, surface, options.threads, options.step.locked,
-                                              /*guard_folds=*/false);
+                                              /*guard_folds=*/true);
       r.max_displacement = s.max_displacement;
     } else {
       auto step = options.step;

@@ -47,18 +47,46 @@ SmoothingResult smoothing_step(TriMesh& mesh, const optimize::StepSurface& surfa
     }
   });
   if (guard_folds) {
+    // Triangles folded before the sweep may move freely (unfolding must stay possible);
+    // any other triangle whose normal turns by more than 90 degrees, or that becomes folded
+    // in the sense of quality::folded_faces (normal against its neighbours'), puts its
+    // vertices back [ours]. Repeated until no new fold is left; resets only restore old
+    // positions, so this terminates.
+    const auto folded_before = quality::folded_faces(mesh);
+    auto reset_face = [&](FaceHandle f) {
+      bool any = false;
+      for (auto v : mesh.fv_range(f))
+        if (y[v.idx()] != mesh.point(v)) y[v.idx()] = mesh.point(v), any = true;
+      return any;
+    };
     for (bool changed = true; changed;) {
       changed = false;
       for (auto f : mesh.faces()) {
+        if (folded_before[f.idx()]) continue;
         auto it = mesh.cfv_iter(f);
         const int a = (*it).idx(), b = (*++it).idx(), c = (*++it).idx();
         const auto pa = mesh.point(VertexHandle(a)), pb = mesh.point(VertexHandle(b)),
                    pc = mesh.point(VertexHandle(c));
         const Vec3 n_old = (pb - pa).cross(pc - pa);
         const Vec3 n_new = (y[b] - y[a]).cross(y[c] - y[a]);
-        if (n_new.dot(n_old) > 0 || (y[a] == pa && y[b] == pb && y[c] == pc)) continue;
-        y[a] = pa, y[b] = pb, y[c] = pc;
-        changed = true;
+        if (n_new.dot(n_old) > 0) continue;
+        changed |= reset_face(f);
+      }
+      if (changed) continue;
+      TriMesh moved = mesh;
+      for (auto v : moved.vertices()) moved.set_point(v, y[v.idx()]);
+      const auto folded_after = quality::folded_faces(moved);
+      for (auto f : mesh.faces()) {
+        if (!folded_after[f.idx()] || folded_before[f.idx()]) continue;
+        if (reset_face(f)) {
+          changed = true;
+          continue;
+        }
+        // f itself did not move: its neighbourhood folded it; restore the faces that share
+        // a vertex with f.
+        for (auto v : mesh.fv_range(f))
+          for (auto w : mesh.vv_range(v))
+            if (y[w.idx()] != mesh.point(w)) y[w.idx()] = mesh.point(w), changed = true;
       }
     }
   }

@@ -51,7 +51,7 @@ TEST(RealMeshes, Fandisk) { run_case("fandisk", 5); }
 // Disabled: the teapot (open, seams of coincident boundary curves, min angle 3.35 deg, so
 // the first iterations use §7 smoothing, which has no fold guard) ends with 33 folded
 // triangles from 1 (min angle 3.35 -> 6.92 deg). Known open issue, see the report.
-TEST(RealMeshes, DISABLED_Teapot) { run_case("teapot", 5); }
+TEST(RealMeshes, Teapot) { run_case("teapot", 5); }
 TEST(RealMeshes, StanfordBunny) { run_case("stanford-bunny", 3); }
 
 }  // namespace
