@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Sanitizer runs (STYLE.md §4 item 14): ASan+UBSan over the test suite (`cmake --preset asan`,
+# build-asan) and TSan over the multi-threaded service tests (`cmake --preset tsan`,
+# build-tsan). Prints the time of each phase.
+#   scripts/sanitize.sh [asan|tsan|all]    (default all)
+#   SANITIZE_JOBS=2                        build and ctest parallelism
+#   ASAN_TESTS=REGEX                       ctest -R filter for the asan run (default: every test;
+#                                          "fast" = the unit tests, without the convergence
+#                                          studies, service, cli, container and deploy tests)
+#   ASAN_TARGETS="t1 t2"                   build only these targets (default: all)
+#   TSAN_TESTS=REGEX                       default '^(service_test|cli_test)\.'
+#   TSAN_TARGETS="..."                     default: remesh-server remesh-client and every
+#                                          service_test* / cli target the tests need (all)
+set -uo pipefail
+cd "$(dirname "$0")/.."
+what=${1:-all}
+JOBS=${SANITIZE_JOBS:-2}
+status=0
+now() { date +%s; }
+phase() { echo "sanitize.sh: $1 took $(( $(now) - $2 )) s"; }
+
+run_asan() {
+  local t0 t
+  t0=$(now)
+  cmake --preset asan >/dev/null || return 2
+  t=$(now)
+  if [ -n "${ASAN_TARGETS:-}" ]; then
+    cmake --build build-asan -j"$JOBS" --target ${ASAN_TARGETS} || return 2
+  else
+    cmake --build build-asan -j"$JOBS" || return 2
+  fi
+  phase "asan build" "$t"
+  local filter=${ASAN_TESTS:-}
+  [ "$filter" = fast ] && filter='' && set -- -E '(convergence|table1|fig1|service_test|cli_test|container|deploy)'
+  t=$(now)
+  ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1} \
+  UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
+    ctest --test-dir build-asan --output-on-failure -j"$JOBS" ${filter:+-R "$filter"} "$@" || status=1
+  phase "asan ctest" "$t"
+  phase "asan total" "$t0"
+}
+
+run_tsan() {
+  local t0 t
+  t0=$(now)
+  cmake --preset tsan >/dev/null || return 2
+  t=$(now)
+  if [ -n "${TSAN_TARGETS:-}" ]; then
+    cmake --build build-tsan -j"$JOBS" --target ${TSAN_TARGETS} || return 2
+  else
+    cmake --build build-tsan -j"$JOBS" || return 2
+  fi
+  phase "tsan build" "$t"
+  t=$(now)
+  local supp=tests/fuzz/tsan.supp
+  TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1${supp:+:suppressions=$PWD/$supp}} \
+    ctest --test-dir build-tsan --output-on-failure -j"$JOBS" \
+      -R "${TSAN_TESTS:-^(service_test|cli_test)\.}" || status=1
+  phase "tsan ctest" "$t"
+  phase "tsan total" "$t0"
+}
+
+case $what in
+  asan) run_asan || status=$? ;;
+  tsan) run_tsan || status=$? ;;
+  all) run_asan || status=$?; run_tsan || status=$? ;;
+  *) echo "usage: $0 [asan|tsan|all]" >&2; exit 2 ;;
+esac
+exit $status

@@ -1,0 +1,13 @@
+// libFuzzer target: the Draco decoder wrapper (core/io decode_mesh, MeshFormat::draco).
+#include "tests/fuzz/fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace remesh;
+  if (size > fuzz::kMaxInput) return -1;
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  fuzz::expect_typed_errors("Draco", [&] {
+    const TriMesh mesh = io::decode_mesh(bytes, io::MeshFormat::draco, fuzz::fuzz_limits());
+    fuzz::check_decoded(mesh);
+  });
+  return 0;
+}

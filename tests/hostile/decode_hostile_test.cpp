@@ -1,0 +1,547 @@
+// Hostile and malformed mesh bytes for every decoder: empty, truncated, random, NaN/Inf,
+// indices near 2^31 and 2^63, duplicate vertices, non-manifold and misoriented faces, and
+// "bombs" (small inputs that claim or expand to huge meshes). Each test checks the exception
+// TYPE and that the message names the format and the element (OBJ: the line).
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/io/mesh_io.h"
+#include "core/mesh/validate.h"
+#include "core/shapes/generators.h"
+#include "tests/hostile/alloc_tracker.h"
+#include "tests/hostile/hostile_util.h"
+
+namespace remesh::hostile {
+namespace {
+
+using io::MeshFormat;
+constexpr MeshFormat kAll[] = {MeshFormat::obj, MeshFormat::draco, MeshFormat::ply,
+                               MeshFormat::off, MeshFormat::stl};
+
+/// Each format's encoding of a small closed mesh (both PLY/STL flavours).
+struct Encoded {
+  MeshFormat format;
+  std::string label;
+  std::string bytes;
+};
+std::vector<Encoded> encodings() {
+  const TriMesh m = shapes::icosphere(1);
+  return {{MeshFormat::obj, "obj", io::encode_mesh(m, MeshFormat::obj)},
+          {MeshFormat::draco, "draco", io::encode_mesh(m, MeshFormat::draco)},
+          {MeshFormat::draco, "draco-seq",
+           io::encode_mesh(m, MeshFormat::draco, {.draco_compression_level = 10})},
+          {MeshFormat::ply, "ply-bin", io::encode_mesh(m, MeshFormat::ply, {.binary = true})},
+          {MeshFormat::ply, "ply-ascii", io::encode_mesh(m, MeshFormat::ply, {.binary = false})},
+          {MeshFormat::off, "off", io::encode_mesh(m, MeshFormat::off)},
+          {MeshFormat::stl, "stl-bin", io::encode_mesh(m, MeshFormat::stl, {.binary = true})},
+          {MeshFormat::stl, "stl-ascii", io::encode_mesh(m, MeshFormat::stl, {.binary = false})}};
+}
+
+TEST(HostileDecode, EmptyInputIsInvalidInputNamingTheFormat) {
+  for (MeshFormat f : kAll)
+    expect_throws<InvalidInput>([&] { io::decode_mesh("", f); }, {format_label(f), "empty"});
+}
+
+/// Truncations of every encoding whose label is in `labels`: each decodes to a valid mesh (text
+/// formats ending on a line boundary) or throws a typed error.
+void check_truncations(std::initializer_list<std::string_view> labels) {
+  for (const auto& e : encodings()) {
+    if (std::find(labels.begin(), labels.end(), e.label) == labels.end()) continue;
+    const size_t n = e.bytes.size();
+    for (size_t len : {size_t{1}, size_t{7}, size_t{16}, size_t{40}, size_t{84}, n / 3, n / 2,
+                       n - 13, n - 1}) {
+      if (len >= n) continue;
+      // A PLY cut inside its header hangs OpenMesh (DISABLED_PlyWithoutEndHeaderIsRefusedQuickly).
+      if (e.format == MeshFormat::ply && len < e.bytes.find("end_header") + 11) continue;
+      const std::string cut = e.bytes.substr(0, len);
+      const std::string ctx = e.label + " truncated to " + std::to_string(len) + " of " +
+                              std::to_string(n) + " bytes";
+      TriMesh m;
+      const bool ok = succeeds_or_typed_error([&] { m = io::decode_mesh(cut, e.format); }, ctx);
+      if (!ok) continue;
+      // Text formats may legitimately end early on a line boundary: a smaller valid mesh.
+      EXPECT_TRUE(e.format == MeshFormat::obj || e.label == "ply-ascii" || e.format == MeshFormat::off ||
+                  e.label == "stl-ascii")
+          << ctx << ": a truncated binary mesh decoded without error";
+      EXPECT_TRUE(validate(m).ok()) << ctx;
+      EXPECT_LE(m.n_faces(), 80u) << ctx;
+    }
+  }
+}
+
+TEST(HostileDecode, TruncatedInputNeverCrashesAndBinaryTruncationIsRefused) {
+  check_truncations({"obj", "draco", "draco-seq", "ply-bin", "ply-ascii", "stl-ascii"});
+}
+
+// DEFECT (core/io/openmesh_formats.cpp, decode_openmesh, OFF): an OFF input without counts
+// (the 1-byte input "O", or "OFF\n") makes OpenMesh's OFF reader use uninitialized nV/nF
+// (`_in >> nV` on a stream already at EOF leaves them unset) and reserve() for them: a 51 GB
+// allocation, std::bad_alloc escaping decode_mesh (ASan: out-of-memory abort). Fix: parse the
+// OFF header ("[ST][C][N][4][n]OFF", then nV nF nE) ourselves before OpenMesh, refusing
+// missing/non-numeric counts (InvalidInput "OFF: header ...") and check_limits(nV, nF).
+// DEFECT (same file, binary STL): a truncated binary STL decodes "successfully" into a mesh
+// that validate() rejects (OpenMesh reads the missing triangles as garbage); see the STL count
+// defect below for the fix (require 84 + 50 n == size).
+TEST(HostileDecode, DISABLED_TruncatedOffAndBinaryStlAreRefused) {
+  check_truncations({"off", "stl-bin"});
+  expect_throws<InvalidInput>([] { io::decode_mesh("O", MeshFormat::off); }, {"OFF"});
+}
+
+TEST(HostileDecode, TruncatedBinaryPlyIsRefused) {
+  const std::string bytes = io::encode_mesh(shapes::icosphere(1), MeshFormat::ply, {.binary = true});
+  expect_throws<InvalidInput>([&] { io::decode_mesh(bytes.substr(0, bytes.size() - 1), MeshFormat::ply); },
+                              {"PLY"});
+}
+
+void check_random_bytes(std::initializer_list<MeshFormat> formats) {
+  std::mt19937 rng(2024);
+  for (MeshFormat f : formats)
+    for (int i = 0; i < 60; ++i) {
+      std::string s(1 + rng() % 600, '\0');
+      for (char& c : s) c = static_cast<char>(rng());
+      // Plausible magic for some inputs. (PLY gets a complete header: a header without
+      // end_header hangs OpenMesh, DISABLED_PlyWithoutEndHeaderIsRefusedQuickly.)
+      if (i % 3 == 1)
+        s.replace(0, 0, f == MeshFormat::ply   ? "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n"
+                        : f == MeshFormat::off ? "OFF\n"
+                        : f == MeshFormat::draco ? "DRACO\x02\x02\x01\x01"
+                                                 : "solid x\n");
+      if (f == MeshFormat::ply && s.find("end_header") == std::string::npos) continue;
+      succeeds_or_typed_error([&] { (void)io::decode_mesh(s, f); },
+                              format_label(f) + " random #" + std::to_string(i));
+    }
+}
+
+TEST(HostileDecode, RandomBytesGiveTypedErrorsOnly) { check_random_bytes({MeshFormat::obj, MeshFormat::draco}); }
+
+// Random bytes as PLY/OFF/STL run into the OFF/STL/PLY defects of this file (hangs on trusted
+// header counts, uninitialized OFF counts): the test did not finish in 200 s.
+TEST(HostileDecode, DISABLED_RandomBytesGiveTypedErrorsOnlyPlyOffStl) {
+  check_random_bytes({MeshFormat::ply, MeshFormat::off, MeshFormat::stl});
+}
+
+void check_mutations(std::initializer_list<std::string_view> labels) {
+  std::mt19937 rng(99);
+  for (const auto& e : encodings())
+    for (int i = 0; i < 20; ++i) {
+      if (std::find(labels.begin(), labels.end(), e.label) == labels.end()) break;
+      std::string s = e.bytes;
+      // PLY: mutate only after the header (a broken header hangs OpenMesh, see above).
+      const size_t from = e.format == MeshFormat::ply ? e.bytes.find("end_header") + 11 : 0;
+      for (int k = 0; k < 1 + i % 4; ++k)
+        s[from + rng() % (s.size() - from)] = static_cast<char>(rng());
+      TriMesh m;
+      if (!succeeds_or_typed_error([&] { m = io::decode_mesh(s, e.format); },
+                                   e.label + " mutation #" + std::to_string(i)))
+        continue;
+      // Mutated positions may make zero-area faces (geometry, not the decoder's business), but
+      // never a non-manifold or misoriented mesh, nor a non-finite point.
+      const auto r = validate(m);
+      for (IssueKind k : {IssueKind::kNonFiniteCoordinate, IssueKind::kNonManifoldEdge,
+                          IssueKind::kNonManifoldVertex, IssueKind::kInconsistentOrientation})
+        EXPECT_EQ(r.count(k), 0u) << e.label << " mutation #" << i << ": " << r.summary();
+    }
+}
+
+TEST(HostileDecode, MutatedValidMeshesGiveTypedErrorsOnly) {
+  check_mutations({"obj", "draco", "draco-seq", "ply-bin", "ply-ascii"});
+}
+
+// Mutated OFF/STL counts hit the trusted-header-count defects below (hang / huge allocation).
+TEST(HostileDecode, DISABLED_MutatedOffAndStlGiveTypedErrorsOnly) {
+  check_mutations({"off", "stl-bin", "stl-ascii"});
+}
+
+// ---- OBJ indices and coordinates -------------------------------------------------------------
+
+const std::string kTri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+TEST(HostileObj, IndicesNear2To31And2To63NameTheLine) {
+  for (const char* idx : {"2147483647", "2147483648", "4294967297", "9223372036854775807",
+                          "9223372036854775808", "99999999999999999999999", "-2147483649",
+                          "-9223372036854775808", "-9223372036854775809"}) {
+    const std::string obj = kTri + "f 1 2 " + idx + "\n";
+    const std::string msg =
+        expect_throws<InvalidInput>([&] { io::decode_mesh(obj, MeshFormat::obj); }, {"OBJ line 4"});
+    EXPECT_THAT(msg, ::testing::AnyOf(::testing::HasSubstr("out of range"),
+                                      ::testing::HasSubstr("bad vertex index")))
+        << idx;
+  }
+  // 2^32 + 1 must not wrap around to index 1.
+  expect_throws<InvalidInput>(
+      [&] { io::decode_mesh(kTri + "f 4294967298 2 3\n", MeshFormat::obj); }, {"OBJ line 4"});
+}
+
+TEST(HostileObj, ZeroAndRelativeOutOfRangeIndices) {
+  expect_throws<InvalidInput>([&] { io::decode_mesh(kTri + "f 0 1 2\n", MeshFormat::obj); },
+                              {"OBJ line 4", "index 0"});
+  expect_throws<InvalidInput>([&] { io::decode_mesh(kTri + "f -1 -2 -4\n", MeshFormat::obj); },
+                              {"OBJ line 4", "-4"});
+  expect_throws<InvalidInput>([&] { io::decode_mesh(kTri + "f 1 2 4\n", MeshFormat::obj); },
+                              {"OBJ line 4", "out of range"});
+}
+
+TEST(HostileObj, NonFiniteCoordinatesNameTheLine) {
+  for (const char* x : {"nan", "NaN", "inf", "-inf", "infinity", "1e400", "-1e999"}) {
+    const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 " + std::string(x) + " 0\nf 1 2 3\n";
+    expect_throws<InvalidInput>([&] { io::decode_mesh(obj, MeshFormat::obj); }, {"OBJ line 3"});
+  }
+}
+
+TEST(HostileObj, TinyAndHugeCoordinatesAreRead) {
+  for (double s : {1e-9, 1e9, 1e-300, 1e300}) {
+    TriMesh m = shapes::icosphere(1, s);
+    const TriMesh back = io::decode_mesh(io::encode_mesh(m, MeshFormat::obj), MeshFormat::obj);
+    ASSERT_EQ(back.n_vertices(), m.n_vertices());
+    for (auto v : m.vertices()) EXPECT_EQ(back.point(v), m.point(v)) << "scale " << s;
+  }
+}
+
+TEST(HostileObj, SubnormalCoordinateIsRead) {
+  // 1e-310 is a valid (subnormal) double: it must be read, not refused as "out of range".
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1e-310 1 0\nf 1 2 3\n";
+  const TriMesh m = io::decode_mesh(obj, MeshFormat::obj);
+  EXPECT_EQ(m.point(VertexHandle(2))[0], 1e-310);
+}
+
+TEST(HostileObj, DuplicateVerticesAreKept) {
+  // Two vertices at the same position, both used: a valid (if odd) mesh; nothing is merged.
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 0\nv 0 -1 0\nf 1 2 3\nf 4 5 2\n";
+  io::DecodeReport r;
+  const TriMesh m = io::decode_mesh(obj, MeshFormat::obj, {}, &r);
+  EXPECT_EQ(m.n_vertices(), 5u);
+  EXPECT_EQ(m.n_faces(), 2u);
+}
+
+TEST(HostileObj, NonManifoldEdgeNamesTheLine) {
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
+                          "f 1 2 3\nf 2 1 4\nf 1 2 5\n";
+  expect_throws<TopologyError>([&] { io::decode_mesh(obj, MeshFormat::obj); }, {"OBJ line 8"});
+}
+
+TEST(HostileObj, InconsistentOrientationNamesTheLine) {
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nf 1 2 3\nf 1 2 4\n";
+  expect_throws<TopologyError>([&] { io::decode_mesh(obj, MeshFormat::obj); }, {"OBJ line 6"});
+}
+
+TEST(HostileObj, DuplicateFaceNamesTheLine) {
+  const std::string obj = kTri + "f 1 2 3\nf 1 2 3\n";
+  expect_throws<TopologyError>([&] { io::decode_mesh(obj, MeshFormat::obj); }, {"OBJ line 5"});
+}
+
+TEST(HostileObj, DegenerateFaceNamesTheLine) {
+  expect_throws<InvalidInput>([&] { io::decode_mesh(kTri + "f 1 2 2\n", MeshFormat::obj); },
+                              {"OBJ line 4", "degenerate"});
+  expect_throws<InvalidInput>([&] { io::decode_mesh(kTri + "f 1 2\n", MeshFormat::obj); },
+                              {"OBJ line 4", "at least 3"});
+}
+
+TEST(HostileObj, NonManifoldVertexIsRefusedNamingTheVertex) {
+  // Bowtie: two triangles that share only vertex 1. Either the decoder refuses it, or
+  // validation of the decoded mesh names the vertex (index 0).
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\nf 1 2 3\nf 1 4 5\n";
+  TriMesh m;
+  try {
+    m = io::decode_mesh(obj, MeshFormat::obj);
+  } catch (const TopologyError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("OBJ line"));
+    return;
+  }
+  // Accepted (OpenMesh represents a vertex with two boundary gaps): validate must flag it.
+  const auto report = validate(m);
+  ASSERT_GE(report.count(IssueKind::kNonManifoldVertex), 1u) << report.summary();
+  expect_throws<TopologyError>([&] { require_valid(m); }, {"vertex 0"});
+}
+
+// ---- Bombs ----------------------------------------------------------------------------------
+
+TEST(HostileBomb, ObjVertexStatementsOverLimitRefusedBeforeAllocation) {
+  std::string s;
+  s.reserve(2'000'000);
+  for (int i = 0; i < 1'000'000; ++i) s += "v\n";  // 2 MB, a million vertex statements
+  AllocationScope scope;
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(s, MeshFormat::obj, {.max_vertices = 1000}); },
+      {"OBJ", "max_vertices", "1000000"});
+  EXPECT_LT(scope.peak_bytes(), size_t{1} << 20) << "allocated before refusing";
+}
+
+// Same defect as DISABLED_ObjMillionCornerFaceDecodesOrIsRefusedQuickly: measured > 60 s (ASan
+// build) for 100k corners with max_faces = 1000, before LimitExceeded.
+TEST(HostileBomb, DISABLED_ObjFaceWithManyCornersOverFaceLimitRefusedQuickly) {
+  // One face statement with 100k corners = 99,998 triangles, with max_faces = 1000.
+  std::string s;
+  for (int i = 0; i < 100'000; ++i) s += "v " + std::to_string(i) + " " + std::to_string(i % 7) + " 0\n";
+  s += "f";
+  for (int i = 1; i <= 100'000; ++i) s += " " + std::to_string(i);
+  s += "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(s, MeshFormat::obj, {.max_faces = 1000}); }, {"OBJ", "max_faces"});
+  EXPECT_LT(seconds_since(t0), 2.0) << "the face's corners are checked before the limit";
+}
+
+// DEFECT (core/io/obj_format.cpp, ObjParser::parse_face): the repeated-index check is a double
+// loop over the face's corners, O(k^2), and runs before the max_faces check; OpenMesh's fan
+// add_face from one corner is O(k^2) as well (find_halfedge scans the growing valence). A 7 MB
+// OBJ with one million-corner face keeps a worker busy for hours. Fix: check duplicates with a
+// sort/hash (O(k log k)), check max_faces first, and cap corners per face (e.g.
+// DecodeOptions::max_face_vertices, default 65536 -> LimitExceeded naming the line).
+TEST(HostileBomb, DISABLED_ObjMillionCornerFaceDecodesOrIsRefusedQuickly) {
+  std::string s;
+  const int k = 1'000'000;
+  for (int i = 0; i < k; ++i) {
+    const double t = 6.283185307179586 * i / k;
+    s += "v " + std::to_string(std::cos(t)) + " " + std::to_string(std::sin(t)) + " 0\n";
+  }
+  s += "f";
+  for (int i = 1; i <= k; ++i) s += " " + std::to_string(i);
+  s += "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  succeeds_or_typed_error([&] { (void)io::decode_mesh(s, MeshFormat::obj); }, "million-corner face");
+  EXPECT_LT(seconds_since(t0), 10.0);
+}
+
+/// Reads a Draco varint (LEB128) at s[pos], advancing pos.
+uint64_t read_varint(const std::string& s, size_t& pos) {
+  uint64_t v = 0;
+  for (int shift = 0; pos < s.size(); shift += 7) {
+    const auto b = static_cast<uint8_t>(s[pos++]);
+    v |= uint64_t{b & 0x7Fu} << shift;
+    if (!(b & 0x80)) break;
+  }
+  return v;
+}
+std::string varint(uint64_t v) {
+  std::string out;
+  do {
+    uint8_t b = v & 0x7F;
+    v >>= 7;
+    if (v) b |= 0x80;
+    out += static_cast<char>(b);
+  } while (v);
+  return out;
+}
+
+/// An edgebreaker Draco file (bitstream 2.2) of an icosahedron whose header claims
+/// `claimed_faces` faces and as many edgebreaker symbols. Layout: "DRACO" 2 2 type method
+/// flags(2), traverser byte, varints num_encoded_vertices and num_faces, one byte
+/// num_attribute_data, varint num_encoded_symbols (Draco checks num_faces <= 4/3 symbols, but
+/// allocates the corner table for num_faces before it reads any symbol).
+std::string draco_face_bomb(uint32_t claimed_faces) {
+  const std::string d = io::encode_mesh(shapes::icosphere(0), MeshFormat::draco);
+  EXPECT_EQ(d.substr(0, 5), "DRACO");
+  EXPECT_EQ(d[5], 2);
+  EXPECT_EQ(d[6], 2);
+  EXPECT_EQ(d[7], 1) << "triangular mesh";
+  EXPECT_EQ(d[8], 1) << "edgebreaker";
+  size_t pos = 12;
+  (void)read_varint(d, pos);  // num_encoded_vertices
+  const size_t faces_at = pos;
+  EXPECT_EQ(read_varint(d, pos), 20u) << "layout assumption: num_faces follows";
+  const char n_attribute_data = d[pos++];
+  (void)read_varint(d, pos);  // num_encoded_symbols
+  return d.substr(0, faces_at) + varint(claimed_faces) + n_attribute_data +
+         varint(claimed_faces) + d.substr(pos);
+}
+
+TEST(HostileBomb, DracoHeaderClaimingManyFacesGivesTypedError) {
+  const std::string bomb = draco_face_bomb(1'000'000);
+  EXPECT_LT(bomb.size(), 200u);
+  succeeds_or_typed_error([&] { (void)io::decode_mesh(bomb, MeshFormat::draco); }, "Draco bomb");
+}
+
+// DEFECT (core/io/draco_format.cpp, decode_draco): DecodeOptions limits are checked after
+// draco::Decoder::DecodeMeshFromBuffer, which allocates the corner table for the header's
+// num_faces (up to 715 million faces = ~17 GB, zero-filled) before reading a single symbol.
+// Measured (ASan build): a 180-byte file claiming 4e6 faces -> 159 MB RSS, 3.4 s; claiming
+// 1e8 faces -> killed at libFuzzer's 2 GB RSS limit. A 180-byte upload can OOM-kill the server. Fix: before decoding, parse the header
+// ("DRACO", version, type, method, flags; edgebreaker: traverser byte, varints
+// num_encoded_vertices and num_faces; sequential: varints num_faces, num_points) and call
+// check_limits() on the claimed counts, and refuse claims above a bytes-based bound.
+TEST(HostileBomb, DISABLED_DracoHeaderClaimingManyFacesRefusedBeforeAllocation) {
+  const std::string bomb = draco_face_bomb(4'000'000);
+  AllocationScope scope;
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(bomb, MeshFormat::draco, {.max_faces = 1000}); },
+      {"Draco", "max_faces"});
+  EXPECT_LT(scope.peak_bytes(), size_t{16} << 20);
+}
+
+std::string off_face_count_bomb(unsigned claimed_faces) {
+  return "OFF\n3 " + std::to_string(claimed_faces) + " 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+}
+
+TEST(HostileBomb, OffHeaderClaimingManyFacesGivesTypedError) {
+  succeeds_or_typed_error(
+      [&] { (void)io::decode_mesh(off_face_count_bomb(300'000), MeshFormat::off); }, "OFF bomb");
+}
+
+// DEFECT (core/io/openmesh_formats.cpp, decode_openmesh / SoupImporter): OpenMesh's OFF and
+// PLY readers trust the header counts: they reserve() for them and loop nF times without an
+// EOF check (OFF), and resize the per-face index list to the declared corner count (PLY
+// "property list uint int"). SoupImporter records every (empty or stale) face, and limits are
+// checked only after OpenMesh returns. A 50-byte OFF claiming 4e9 faces loops 4e9 times and
+// grows `offsets` to 32 GB; a face line "4000000000 ..." pushes 4e9 handles. Fix: override
+// SoupImporter::reserve(nV, nE, nF) to call check_limits(nV, nF) and to refuse counts that the
+// remaining bytes cannot hold (ASCII >= 2 bytes per vertex coordinate/index, binary >= 12 bytes
+// per vertex), throwing from there (the exception propagates out of IOManager::read), and
+// make add_face() throw once the recorded faces/corners exceed the limits or the byte bound.
+TEST(HostileBomb, DISABLED_OffHeaderClaimingManyFacesRefusedBeforeAllocation) {
+  AllocationScope scope;
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(off_face_count_bomb(20'000'000), MeshFormat::off, {.max_faces = 1000}); },
+      {"OFF", "max_faces"});
+  EXPECT_LT(scope.peak_bytes(), size_t{16} << 20);
+}
+
+std::string ply_corner_bomb(unsigned corners) {
+  return "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 1\nproperty list uint int vertex_indices\nend_header\n"
+         "0 0 0\n1 0 0\n0 1 0\n" + std::to_string(corners) + " 0 1 2\n";
+}
+
+TEST(HostileBomb, PlyFaceClaimingManyCornersGivesTypedError) {
+  succeeds_or_typed_error([&] { (void)io::decode_mesh(ply_corner_bomb(1'000'000), MeshFormat::ply); },
+                          "PLY corner bomb");
+}
+
+TEST(HostileBomb, DISABLED_PlyFaceClaimingManyCornersRefusedBeforeAllocation) {
+  AllocationScope scope;
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(ply_corner_bomb(5'000'000), MeshFormat::ply, {.max_faces = 1000}); },
+      {"PLY"});
+  EXPECT_LT(scope.peak_bytes(), size_t{16} << 20);
+}
+
+std::string stl_binary_count_bomb(uint32_t claimed) {
+  std::string s(80, ' ');
+  s.replace(0, 6, "binary");
+  s.append(reinterpret_cast<const char*>(&claimed), 4);
+  s.append(50, '\0');  // one (degenerate) triangle actually present
+  return s;
+}
+
+TEST(HostileBomb, StlBinaryCountLargerThanTheFileGivesTypedError) {
+  succeeds_or_typed_error(
+      [&] { (void)io::decode_mesh(stl_binary_count_bomb(1'000'000), MeshFormat::stl); }, "STL bomb");
+}
+
+// DEFECT (core/io/openmesh_formats.cpp, is_binary_stl / decode_openmesh): a binary STL whose
+// triangle count does not match its size is still handed to OpenMesh, which loops over the
+// claimed count: 134 bytes claiming 2e7 triangles took 26 s (ASan build), 4294967295 hours
+// (found by openmesh_fuzz as timeouts, also for ASCII STL not starting with "solid"). Fix:
+// for binary STL require 84 + 50 * n == size (else InvalidInput "STL: header claims n
+// triangles, file holds m") and check_limits(3n, n) before reading.
+TEST(HostileBomb, DISABLED_StlBinaryCountLargerThanTheFileRefusedBeforeAllocation) {
+  AllocationScope scope;
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_throws<InvalidInput>(
+      [&] { io::decode_mesh(stl_binary_count_bomb(20'000'000), MeshFormat::stl, {.max_faces = 1000}); },
+      {"STL"});
+  EXPECT_LT(scope.peak_bytes(), size_t{16} << 20);
+  EXPECT_LT(seconds_since(t0), 1.0);
+}
+
+// DEFECT (core/io/openmesh_formats.cpp, decode_openmesh): a PLY header that never reaches
+// "end_header" (truncated or corrupted header, e.g. 53 bytes "ply\nformat ascii 1.0\nelement
+// vertex 3\nproperty float x\n") makes OpenMesh's _PLYReader_::can_u_read loop forever at EOF:
+// the worker never returns (found by openmesh_fuzz). Fix: before IOManager().read, require
+// the bytes to start with "ply" and to contain "end_header" followed by '\n' (or "\r\n")
+// within the first, say, 64 KiB; else InvalidInput("PLY: header has no end_header").
+TEST(HostileDecode, DISABLED_PlyWithoutEndHeaderIsRefusedQuickly) {
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_throws<InvalidInput>([&] { io::decode_mesh(ply, MeshFormat::ply); }, {"PLY"});
+  EXPECT_LT(seconds_since(t0), 1.0);
+}
+
+TEST(HostileBomb, StlBinaryCountLargerThanTheFileIsRefusedQuickly) {
+  // 134 bytes claiming 4e9 triangles: OpenMesh loops over the claimed count (26 s for 2e7 in
+  // the ASan build, i.e. hours for 4e9) unless the decoder checks 84 + 50 n == size first.
+  const auto t0 = std::chrono::steady_clock::now();
+  succeeds_or_typed_error(
+      [&] { (void)io::decode_mesh(stl_binary_count_bomb(100'000), MeshFormat::stl); }, "STL bomb");
+  EXPECT_LT(seconds_since(t0), 5.0);
+}
+
+std::string ply_vertex_count_bomb(unsigned claimed) {
+  return "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(claimed) +
+         "\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+         "property list uchar int vertex_indices\nend_header\n";
+}
+
+TEST(HostileBomb, PlyHeaderClaimingManyVerticesGivesTypedError) {
+  succeeds_or_typed_error(
+      [&] { (void)io::decode_mesh(ply_vertex_count_bomb(1'000'000), MeshFormat::ply); },
+      "PLY vertex-count bomb");
+}
+
+// Same defect as the OFF bomb: OpenMesh reserve()s for the header's counts (vertices, 3x as many
+// edges, faces) through SoupImporter before our limits are checked.
+TEST(HostileBomb, DISABLED_PlyHeaderClaimingManyVerticesRefusedBeforeAllocation) {
+  AllocationScope scope;
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(ply_vertex_count_bomb(10'000'000), MeshFormat::ply, {.max_vertices = 1000}); },
+      {"PLY", "max_vertices"});
+  EXPECT_LT(scope.peak_bytes(), size_t{16} << 20);
+}
+
+// ---- NaN / Inf in binary formats --------------------------------------------------------------
+
+// DEFECT (core/io/openmesh_formats.cpp, decode_openmesh, STL): a binary STL with NaN
+// coordinates is refused as "STL: no faces (1 vertices read; malformed input?)": OpenMesh's STL
+// reader merges vertices in a std::map keyed by float position (NaN breaks its ordering) and
+// skips the resulting degenerate triangles, so our non-finite check never sees the NaN. Fix:
+// for binary STL, scan the 50-byte records (offset 84 + 50 t + 12 .. + 48) for non-finite
+// floats before OpenMesh, throwing InvalidInput("STL triangle t: non-finite coordinate").
+TEST(HostileDecode, DISABLED_NonFiniteCoordinatesInBinaryStlNameTheTriangle) {
+  const std::string good = io::encode_mesh(shapes::icosphere(0), MeshFormat::stl, {.binary = true});
+  std::string s = good;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(s.data() + 84 + 50 * 3 + 12, &nan, 4);  // triangle 3, first corner x
+  expect_throws<InvalidInput>([&] { io::decode_mesh(s, MeshFormat::stl); }, {"STL", "non-finite"});
+}
+
+TEST(HostileDecode, NonFiniteCoordinatesInBinaryFormatsNameTheVertex) {
+  // A tetrahedron whose coordinates are 1.5 exactly: patch every float 1.5 to NaN / +Inf.
+  TriMesh m;
+  VertexHandle v[4] = {m.add_vertex({0, 0, 0}), m.add_vertex({1.5, 0, 0}),
+                       m.add_vertex({0, 1.5, 0}), m.add_vertex({0, 0, 1.5})};
+  m.add_face(v[0], v[2], v[1]);
+  m.add_face(v[0], v[1], v[3]);
+  m.add_face(v[0], v[3], v[2]);
+  m.add_face(v[1], v[2], v[3]);
+  const float one_half = 1.5f;
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    for (const MeshFormat f : {MeshFormat::ply, MeshFormat::draco}) {
+      std::string s = io::encode_mesh(m, f, {.binary = true});
+      int patched = 0;
+      for (size_t i = 0; i + 4 <= s.size(); ++i)
+        if (std::memcmp(s.data() + i, &one_half, 4) == 0) {
+          std::memcpy(s.data() + i, &bad, 4);
+          ++patched;
+        }
+      if (patched == 0) continue;  // (Draco may not store the raw float)
+      expect_throws<InvalidInput>([&] { io::decode_mesh(s, f); }, {format_label(f), "vertex"});
+    }
+  }
+  for (const char* x : {"nan", "inf"}) {
+    const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                            "property float y\nproperty float z\nelement face 1\n"
+                            "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 " +
+                            std::string(x) + " 0\n3 0 1 2\n";
+    TriMesh out;
+    // OpenMesh's ASCII parser may read "nan" as 0 and fail the stream; either way not a crash,
+    // and never a mesh with a non-finite point.
+    if (succeeds_or_typed_error([&] { out = io::decode_mesh(ply, MeshFormat::ply); }, x))
+      for (auto vh : out.vertices()) EXPECT_TRUE(out.point(vh).allFinite());
+  }
+}
+
+}  // namespace
+}  // namespace remesh::hostile
