@@ -2,6 +2,7 @@
 #include <string>
 
 #include "core/pipeline/pipeline.h"
+#include "core/shapes/implicit_surface.h"
 #include "core/util/errors.h"
 
 namespace remesh::pipeline {
@@ -58,6 +59,7 @@ void validate_options(const JobOptions& o) {
     fail("evolve: end time must be finite and >= 0");
   if (!std::isfinite(o.evolve_dt) || o.evolve_dt < 0) fail("dt: must be finite and >= 0");
   if (o.adapt_every < 1) fail("adapt_every: must be at least 1");
+  if (!o.reference.empty()) (void)shapes::parse_reference(o.reference);  // names the bad part
 }
 
 }  // namespace remesh::pipeline

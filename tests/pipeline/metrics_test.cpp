@@ -43,6 +43,7 @@ TEST(Options, RejectsBadValuesNamingTheParameter) {
   EXPECT_NE(msg({.adapt = true}).find("adapt"), std::string::npos);
   EXPECT_NE(msg({.target_edge = -1}).find("target_edge"), std::string::npos);
   EXPECT_EQ(msg({}), "");
+  EXPECT_NE(msg({.reference = "bogus:x=1"}).find("bogus"), std::string::npos);
   EXPECT_THROW(parse_projection("cubic"), InvalidInput);
   EXPECT_EQ(parse_projection("walton"), Projection::walton);
 }
