@@ -31,9 +31,14 @@ std::vector<Row> study(const std::string& spec, double g1, int degree, Projectio
   std::vector<Row> rows;
   for (int k = 0; k < 4; ++k) {
     auto mesh = shapes::marching_mesh(*surf, g1 / (1 << k));
+    // WALF: fixed reference (§2.4) = degree-d WALF of the input marching mesh, so projection
+    // errors do not accumulate over the iterations (measured: slightly better orders than the
+    // per-iteration WALF, see below). Linear: per-iteration faceted projection.
+    const fitting::SurfaceFitter reference(mesh, {.degree = degree});
     OptimizeOptions o;
     o.fit.degree = degree;
     o.projection = proj;
+    if (proj == ProjectionKind::walf) o.fixed_reference = &reference;
     for (int it = 0; it < kIterations; ++it)
       if (!optimize_iteration(mesh, o).accepted) break;
     const fitting::SurfaceFitter fitter(mesh, {.degree = degree});
@@ -63,10 +68,24 @@ struct Case {
 };
 const Case kCases[] = {{"ellipsoid:a=1,b=2,c=3", 0.4}, {"torus:R=1,r=0.3", 0.2}};
 
-// Disabled until the orders meet the thresholds (measured with 3-8 iterations: ellipsoid
-// d=2 H 0.53-0.63 (needs 0.7), d=3 normal 2.66 (2.7) H 1.66-1.77 (1.7), d=4 H 2.58-2.63 (2.7);
-// torus d=3 normal 2.30 (2.7) H 1.14 (1.7); the others pass). Run with
-// --gtest_also_run_disabled_tests to print the tables.
+// Disabled until the orders meet the thresholds. Diagnosis (2 cores, 8 iterations):
+// * The max position error is set by the first iteration (projection of the §7 smoothing
+//   moves onto the WALF of the raw marching mesh) and then stays: torus d=3 level 3 max dist
+//   3.3e-6 after iteration 1, 2.7e-6 after 8 (per-iteration WALF), 1.9e-6 throughout (fixed
+//   reference). The worst normal/H vertices are the worst-dist vertices, well shaped
+//   (local min angle 40-50 deg), degree_used = d, no locate fallback, no degree reduction:
+//   derivative errors ~ dist/h and dist/h^2, i.e. noise in the positions.
+// * The exact-sampled marching meshes themselves (no optimization, degree-d fits at exact
+//   vertices) miss the same thresholds: ellipsoid d=2 H 0.53, d=3 n 3.13 H 1.99, d=4 n 3.60
+//   H 2.35; torus d=2 n 1.67 H 0.97, d=3 n 1.95 H 1.15, d=4 n 4.24 H 3.32. The accuracy floor
+//   is the degree-d fitting/WALF of the sliver-laden input, not the optimizer.
+// * Failing with the fixed reference (this protocol, 63 s + 13 s): ellipsoid d=2 H, d=4
+//   normal (3.67) and H, torus d=3 H.
+// * Optimized, fixed reference: ellipsoid d=2 n 1.78 H 0.65, d=3 n 2.70 H 1.86, d=4 n 3.67
+//   H 2.54; torus d=2 n 2.14 H 1.08, d=3 n 2.72 H 1.40, d=4 n 4.28 H 3.16. Per-iteration
+//   WALF: ellipsoid H 0.67 / n 2.71 H 1.64 / H 2.34; torus n 2.01 / n 2.32 H 1.14 / H 2.77.
+//   Tried without success: Delaunay flips of the input, collapsing short input edges,
+//   larger (noisy) reference stencils. Run with --gtest_also_run_disabled_tests.
 TEST(Fig5, DISABLED_WalfOrdersIncreaseWithDegree) {
   for (const auto& c : kCases) {
     for (int d : {2, 3, 4}) {
