@@ -54,12 +54,16 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
   {
     std::optional<fitting::SurfaceFitter> fitter;
     std::unique_ptr<FixedReference> fixed;
+    OwnedStepSurface owned;
     StepSurface surface;
     if (options.fixed_reference) {
       // Normals from a per-iteration fit are not needed for the tangent plane: the
       // projection corrects the O(h^2) normal error; area-weighted normals suffice.
       fixed = std::make_unique<FixedReference>(*options.fixed_reference);
       surface = fixed->surface(options.projection);
+    } else if (options.surface_factory) {
+      owned = options.surface_factory(mesh);
+      surface = owned.surface;
     } else {
       auto fit = options.fit;
       fit.threads = options.threads;

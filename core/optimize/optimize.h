@@ -25,6 +25,9 @@ struct OptimizeOptions {
   double strict_accept_deg = 27;    ///< min angle at or above this: accept only improvements
   int threads = 0;                  ///< 0 = hardware threads (fits, step, projection)
   ops::FlipPolicy flip_policy;      ///< which edges may flip (boundary never)
+  /// Optional per-iteration reference other than WALF/linear (takes precedence over
+  /// `projection`; ignored with fixed_reference).
+  StepSurfaceFactory surface_factory;
   /// Optional fixed reference surface (§2.4) used instead of the per-iteration WALF; must be
   /// built on a mesh with the same vertices (no vertex added or removed since).
   const fitting::SurfaceFitter* fixed_reference = nullptr;

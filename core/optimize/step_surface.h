@@ -6,6 +6,7 @@
 /// pure tangential moves on planar test meshes.
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "core/mesh/tri_mesh.h"
@@ -30,6 +31,15 @@ struct StepSurface {
   /// Empty: identity.
   std::function<Vec3(VertexHandle, const Vec3&)> project;
 };
+
+/// A StepSurface together with whatever it refers to (kept alive for the step).
+struct OwnedStepSurface {
+  StepSurface surface;
+  std::shared_ptr<const void> owner;
+};
+/// Builds the reference of one step on the mesh as it is at the step's start (e.g. a
+/// baseline such as Walton–Meek patches). Empty: the step uses its ProjectionKind.
+using StepSurfaceFactory = std::function<OwnedStepSurface(const TriMesh&)>;
 
 /// StepSurface over a fitter built on the current mesh (same vertex handles).
 /// kind = none keeps the fitted normals but does not project.

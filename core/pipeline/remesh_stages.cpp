@@ -42,6 +42,7 @@ optimize::OptimizeOptions stage_optimize_options(const JobOptions& options) {
   optimize::OptimizeOptions oo;
   oo.fit = job_fit_options(options);
   oo.projection = projection_kind(options.projection);
+  oo.surface_factory = step_surface_factory(options);
   return oo;
 }
 

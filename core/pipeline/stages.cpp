@@ -3,6 +3,7 @@
 #include <cmath>
 #include <deque>
 
+#include "core/adapt/point_placer.h"
 #include "core/optimize/optimize.h"
 #include "core/quality/quality.h"
 #include "core/untangle/untangle.h"
@@ -15,9 +16,24 @@ optimize::ProjectionKind projection_kind(Projection p) {
     case Projection::walf: return optimize::ProjectionKind::walf;
     case Projection::linear: return optimize::ProjectionKind::linear;
     case Projection::none: return optimize::ProjectionKind::none;
-    case Projection::walton: break;
+    case Projection::walton: return optimize::ProjectionKind::walf;  // via step_surface_factory
   }
-  throw InvalidInput("projection walton: not available");
+  throw InvalidInput("projection: unknown method");
+}
+
+optimize::StepSurfaceFactory step_surface_factory(const JobOptions& options) {
+  if (options.projection != Projection::walton) return {};
+  return [](const TriMesh& mesh) {
+    std::shared_ptr<const adapt::PointPlacer> placer =
+        adapt::make_placer(mesh, adapt::Placement::walton, 2);
+    optimize::OwnedStepSurface s;
+    s.surface.normal = [p = placer.get()](VertexHandle v) { return p->fitter().normal(v); };
+    s.surface.project = [p = placer.get()](VertexHandle v, const Vec3& x) {
+      return p->project(v, x);
+    };
+    s.owner = placer;
+    return s;
+  };
 }
 
 double StageContext::elapsed() const {
@@ -60,6 +76,7 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   untangle::UntangleOptions uo;
   uo.fit = job_fit_options(ctx.options);
   uo.projection = projection_kind(ctx.options.projection);
+  uo.surface_factory = step_surface_factory(ctx.options);
   int it = 0;
   bool done = false;
   for (it = 1; it <= uo.max_iterations; ++it) {
@@ -85,6 +102,7 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   optimize::OptimizeOptions oo;
   oo.fit = job_fit_options(ctx.options);
   oo.projection = projection_kind(ctx.options.projection);
+  oo.surface_factory = step_surface_factory(ctx.options);
   std::deque<double> energies;
   int done = 0;
   int64_t fallbacks = 0;

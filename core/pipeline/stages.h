@@ -40,6 +40,10 @@ struct StageContext {
 /// @throws InvalidInput for methods the optimizer cannot use.
 optimize::ProjectionKind projection_kind(Projection p);
 
+/// For projection methods that the optimizer does not know (Walton–Meek): a factory building
+/// the method's surface on the mesh at the start of each step; empty otherwise.
+optimize::StepSurfaceFactory step_surface_factory(const JobOptions& options);
+
 /// Fitting options of the job (degree) for the per-iteration reconstructions.
 fitting::FitOptions job_fit_options(const JobOptions& options);
 

@@ -106,7 +106,10 @@ UntangleIterationResult untangle_iteration(TriMesh& mesh, const UntangleOptions&
   r.valence_flips =
       ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::valence, .policy = options.flip_policy})
           .flips;
-  {
+  if (options.surface_factory) {
+    const auto owned = options.surface_factory(mesh);
+    r.smoothing = smoothing_step(mesh, owned.surface, options.threads, options.locked);
+  } else {
     auto fit = options.fit;
     fit.threads = options.threads;
     const fitting::SurfaceFitter fitter(mesh, fit);

@@ -41,6 +41,8 @@ struct UntangleOptions {
   int threads = 0;               ///< 0 = hardware threads
   ops::FlipPolicy flip_policy;   ///< which edges may flip (boundary never)
   const std::vector<char>* locked = nullptr;  ///< extra fixed vertices, optional
+  /// Optional per-iteration reference other than WALF/linear (takes precedence).
+  optimize::StepSurfaceFactory surface_factory;
 };
 
 struct UntangleIterationResult {

@@ -96,15 +96,24 @@ TEST(Pipeline, RefusesNonManifoldInput) {
   }
 }
 
-TEST(Pipeline, UnavailableStagesAndProjections) {
-  JobOptions o;
-  o.optimize_iterations = 1;
-  o.projection = Projection::walton;
-  EXPECT_THROW(run_pipeline(sphere_latlong(), o), InvalidInput);
-  JobOptions a;
-  a.adapt = true;
-  a.target_edge = 0.1;
-  EXPECT_THROW(run_pipeline(sphere_latlong(), a), InvalidInput);
+TEST(Pipeline, WaltonBaselineAndIterationLimit) {
+  // The Walton–Meek baseline places points on G1 quartic patches: far closer to the sphere
+  // than the faceted mesh (linear). (Its lack of convergence order shows under refinement,
+  // tests/adapt/table1_test.cpp; on one coarse mesh it can beat a degree-2 WALF.)
+  double dist[3];
+  const Projection methods[3] = {Projection::linear, Projection::walton, Projection::walf};
+  for (int i = 0; i < 3; ++i) {
+    JobOptions o;
+    o.optimize_iterations = 2;
+    o.projection = methods[i];
+    o.reference = "sphere:r=1";
+    const auto r = run_pipeline(sphere_latlong(), o);
+    EXPECT_EQ(r.summary.folded, 0);
+    dist[i] = r.summary.ref->ref_dist_max;
+  }
+  std::printf("ref_dist_max linear %.2e walton %.2e walf %.2e\n", dist[0], dist[1], dist[2]);
+  EXPECT_LT(dist[1], 0.1 * dist[0]);
+  EXPECT_LT(dist[2], 0.1 * dist[0]);
   JobOptions lim;
   lim.optimize_iterations = 3;
   lim.max_iterations = 3;
