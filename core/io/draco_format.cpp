@@ -3,13 +3,123 @@
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "core/io/mesh_builder.h"
 #include "core/util/errors.h"
 
 namespace remesh::io::detail {
+namespace {
+
+/// Reads the start of a Draco file far enough to know the claimed face and vertex counts, so
+/// that they are checked before libdraco allocates for them (its edgebreaker decoder sizes
+/// the corner table from the header's num_faces before reading a symbol).
+/// Layout (draco 1.5 sources, bitstream <= 2.2): "DRACO", major, minor, encoder type
+/// (0 point cloud, 1 triangular mesh), encoder method (0 sequential, 1 edgebreaker), flags
+/// (u16; 0x8000 = metadata follows, skipped here); then the connectivity:
+///   sequential: num_faces, num_points (u32 each before 2.2, varints from 2.2);
+///   edgebreaker: traverser type (u8), [2.0, 2.1: varint num_new_vertices],
+///                num_encoded_vertices, num_faces (u32 before 2.0, else varints).
+/// Returns false (counts unknown, libdraco decides) for layouts not covered.
+class DracoHeader {
+ public:
+  explicit DracoHeader(std::string_view s) : s_(s) {}
+
+  bool parse(uint64_t& faces, uint64_t& points) {
+    if (s_.size() < 11 || s_.substr(0, 5) != "DRACO") return false;
+    pos_ = 5;
+    uint8_t major = 0, minor = 0, type = 0, method = 0;
+    uint16_t flags = 0;
+    if (!u8(major) || !u8(minor) || !u8(type) || !u8(method) || !u16(flags)) return false;
+    if (type != 1) return false;
+    const int version = major * 256 + minor;
+    if (flags & 0x8000) {
+      if (version < 0x0200) return false;  // metadata layout of 1.x not covered
+      uint64_t n_att = 0;
+      if (!varint(n_att) || n_att > s_.size()) return false;
+      for (uint64_t i = 0; i < n_att; ++i) {
+        uint64_t id = 0;
+        if (!varint(id) || !skip_metadata(0)) return false;
+      }
+      if (!skip_metadata(0)) return false;
+    }
+    if (method == 0) {  // sequential
+      if (version < 0x0202) return u32(faces) && u32(points);
+      return varint(faces) && varint(points);
+    }
+    if (method == 1) {  // edgebreaker
+      uint8_t traverser = 0;
+      if (!u8(traverser)) return false;
+      if (version < 0x0200) return u32(points) && u32(faces);
+      uint64_t new_vertices = 0;
+      if (version < 0x0202 && !varint(new_vertices)) return false;
+      return varint(points) && varint(faces);
+    }
+    return false;
+  }
+
+ private:
+  bool u8(uint8_t& v) {
+    if (pos_ + 1 > s_.size()) return false;
+    v = static_cast<uint8_t>(s_[pos_++]);
+    return true;
+  }
+  bool u16(uint16_t& v) {
+    uint8_t a = 0, b = 0;
+    if (!u8(a) || !u8(b)) return false;
+    v = static_cast<uint16_t>(a | (b << 8));
+    return true;
+  }
+  bool u32(uint64_t& v) {
+    v = 0;
+    for (int k = 0; k < 4; ++k) {
+      uint8_t b = 0;
+      if (!u8(b)) return false;
+      v |= uint64_t{b} << (8 * k);
+    }
+    return true;
+  }
+  bool varint(uint64_t& v) {
+    v = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      uint8_t b = 0;
+      if (!u8(b)) return false;
+      v |= uint64_t{b & 0x7Fu} << shift;
+      if (!(b & 0x80)) return true;
+    }
+    return false;
+  }
+  bool skip(uint64_t n) {
+    if (n > s_.size() - pos_) return false;
+    pos_ += n;
+    return true;
+  }
+  /// Metadata element: varint entries, each (u8 size, key, u8 size, value); varint
+  /// sub-metadata, each (u8 size, name, element).
+  bool skip_metadata(int depth) {
+    if (depth > 32) return false;
+    uint64_t n = 0;
+    if (!varint(n) || n > s_.size()) return false;
+    for (uint64_t i = 0; i < n; ++i) {
+      uint8_t a = 0, b = 0;
+      if (!u8(a) || !skip(a) || !u8(b) || !skip(b)) return false;
+    }
+    if (!varint(n) || n > s_.size()) return false;
+    for (uint64_t i = 0; i < n; ++i) {
+      uint8_t a = 0;
+      if (!u8(a) || !skip(a) || !skip_metadata(depth + 1)) return false;
+    }
+    return true;
+  }
+
+  std::string_view s_;
+  size_t pos_ = 0;
+};
+
+}  // namespace
 
 TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, DecodeReport* report) {
   if (bytes.empty()) throw InvalidInput("Draco: empty input");
@@ -21,6 +131,22 @@ TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, Decod
     throw InvalidInput("Draco point cloud, not a triangle mesh");
   if (type.value() != draco::TRIANGULAR_MESH)
     throw InvalidInput("Draco: unsupported geometry type, not a triangle mesh");
+  // Claimed counts before libdraco allocates for them: the explicit limits, and a bound from
+  // the input size (edgebreaker takes ~1-2 bits per face on regular meshes; 1000 faces per
+  // byte, at least 1e6, is far beyond what a real file reaches).
+  uint64_t claimed_faces = 0, claimed_points = 0;
+  if (DracoHeader(bytes).parse(claimed_faces, claimed_points)) {
+    constexpr uint64_t kMaxClaim = uint64_t{1} << 40;
+    // Only the face limit here: encoded points may exceed the unique positions that the
+    // vertex limit counts (checked after decoding).
+    check_limits(0, static_cast<int64_t>(std::min(claimed_faces, kMaxClaim)), options, "Draco");
+    const uint64_t bound = std::max<uint64_t>(1'000'000, 1000 * uint64_t{bytes.size()});
+    if (claimed_faces > bound || claimed_points > bound)
+      throw LimitExceeded("Draco: header claims " + std::to_string(claimed_faces) + " faces and " +
+                          std::to_string(claimed_points) + " vertices in " +
+                          std::to_string(bytes.size()) + " bytes (more than " +
+                          std::to_string(bound) + ", 1000 per input byte)");
+  }
   draco::Decoder decoder;
   auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
   if (!decoded.ok()) throw InvalidInput("Draco: " + decoded.status().error_msg_string());

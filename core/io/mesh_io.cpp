@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <new>
 #include <string>
 
 #include "core/io/mesh_builder.h"
@@ -72,12 +73,30 @@ MeshFormat parse_format(std::string_view name) {
 TriMesh decode_mesh(std::string_view bytes, MeshFormat format, const DecodeOptions& options,
                     DecodeReport* report) {
   if (report) *report = DecodeReport{};
-  switch (format) {
-    case MeshFormat::obj: return detail::decode_obj(bytes, options, report);
-    case MeshFormat::draco: return detail::decode_draco(bytes, options, report);
-    case MeshFormat::ply:
-    case MeshFormat::off:
-    case MeshFormat::stl: return detail::decode_openmesh(bytes, format, options, report);
+  const std::string name = format == MeshFormat::obj     ? "OBJ"
+                           : format == MeshFormat::draco ? "Draco"
+                           : format == MeshFormat::ply   ? "PLY"
+                           : format == MeshFormat::off   ? "OFF"
+                                                         : "STL";
+  try {
+    switch (format) {
+      case MeshFormat::obj: return detail::decode_obj(bytes, options, report);
+      case MeshFormat::draco: return detail::decode_draco(bytes, options, report);
+      case MeshFormat::ply:
+      case MeshFormat::off:
+      case MeshFormat::stl: return detail::decode_openmesh(bytes, format, options, report);
+    }
+  } catch (const InvalidInput&) {
+    throw;
+  } catch (const TopologyError&) {
+    throw;
+  } catch (const LimitExceeded&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw LimitExceeded(name + ": out of memory decoding " + std::to_string(bytes.size()) +
+                        " bytes");
+  } catch (const std::exception& e) {
+    throw InvalidInput(name + ": decoder error: " + e.what());
   }
   throw InvalidInput("decode_mesh: unknown format");
 }

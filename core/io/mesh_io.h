@@ -18,9 +18,11 @@
 /// those float values. With q bits the error per axis is at most half a step,
 /// 0.5 * extent / (2^q - 1). Draco point clouds are rejected (not a triangle mesh).
 ///
-/// PLY/OFF/STL are parsed by OpenMesh (float32 positions for PLY/STL) into a triangle soup and
-/// then built with the same checks as OBJ (OpenMesh itself would silently duplicate vertices of
-/// non-manifold faces and drop degenerate ones). STL has no shared vertices: exact duplicate
+/// PLY/OFF/STL are parsed by our own readers (PLY ascii and binary, any elements/properties,
+/// vertex x y z and face vertex_indices used; OFF ascii, 3D, one vertex/face per line; STL
+/// binary (84 + 50 n bytes exactly) and ascii; float32 positions for STL) into a polygon soup,
+/// header counts checked against the limits and the input size before anything is allocated,
+/// and then built with the same checks as OBJ. OpenMesh writes them. STL has no shared vertices: exact duplicate
 /// positions are welded (counted in DecodeReport::vertices_welded).
 ///
 /// OpenMesh's log/error streams (omlog, omout, omerr) are disabled on first use of this module.
@@ -45,6 +47,9 @@ MeshFormat parse_format(std::string_view name);
 struct DecodeOptions {
   int64_t max_vertices = 0;  ///< refuse meshes with more vertices (0 = no limit); LimitExceeded
   int64_t max_faces = 0;     ///< refuse meshes with more faces (0 = no limit); LimitExceeded
+  /// refuse OBJ/PLY/OFF polygons with more corners (0 = no limit); LimitExceeded naming the
+  /// face (OBJ: the line). Fan triangulation and building are superlinear in a polygon's size.
+  int64_t max_face_vertices = 65536;
 };
 
 struct DecodeReport {
@@ -63,7 +68,8 @@ struct EncodeOptions {
   bool binary = true;               ///< PLY/STL binary output
 };
 
-/// Decodes a mesh from bytes.
+/// Decodes a mesh from bytes. Only the three typed errors below leave it: an allocation
+/// failure becomes LimitExceeded ("out of memory"), any other library exception InvalidInput.
 /// @throws InvalidInput (what and where), TopologyError (non-manifold / inconsistently
 ///         oriented face, named with its OBJ line or face number), LimitExceeded (checked
 ///         before the mesh arrays are allocated for OBJ; after Draco's own decode for Draco).

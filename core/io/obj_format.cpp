@@ -184,21 +184,35 @@ class ObjParser {
         fail(line, "vertex index " + std::to_string(idx) + " out of range");
       poly_.push_back(static_cast<int>(i));
       p = q;
+      // The limit holds as the corners are read (a k-gon gives k - 2 triangles).
+      if (options_.max_faces > 0 &&
+          static_cast<int64_t>(triangles_.size() + poly_.size()) - 2 > options_.max_faces)
+        check_limits(0, static_cast<int64_t>(triangles_.size() + poly_.size()) - 2, options_,
+                     "OBJ line " + std::to_string(line));
     }
     const size_t k = poly_.size();
     if (k < 3) fail(line, "face needs at least 3 vertices, got " + std::to_string(k));
-    for (size_t a = 0; a < k; ++a)
-      for (size_t c = a + 1; c < k; ++c)
-        if (poly_[a] == poly_[c])
-          fail(line, "degenerate face, vertex " + std::to_string(int64_t{poly_[a]} + 1) +
-                         " repeated");
+    if (options_.max_face_vertices > 0 && static_cast<int64_t>(k) > options_.max_face_vertices)
+      throw LimitExceeded("OBJ line " + std::to_string(line) + ": face has " + std::to_string(k) +
+                          " vertices (limit max_face_vertices = " +
+                          std::to_string(options_.max_face_vertices) + ")");
+    // Repeated corners: O(k) for triangles, O(k log k) (sorted copy) for polygons.
+    int repeated = -1;
+    if (k == 3) {
+      if (poly_[0] == poly_[1] || poly_[0] == poly_[2]) repeated = poly_[0];
+      else if (poly_[1] == poly_[2]) repeated = poly_[1];
+    } else {
+      sorted_.assign(poly_.begin(), poly_.end());
+      std::sort(sorted_.begin(), sorted_.end());
+      const auto it = std::adjacent_find(sorted_.begin(), sorted_.end());
+      if (it != sorted_.end()) repeated = *it;
+    }
+    if (repeated >= 0)
+      fail(line, "degenerate face, vertex " + std::to_string(int64_t{repeated} + 1) + " repeated");
     if (k > 3) {
       ++polygons_;
       polygon_table_.add(poly_.data(), k, triangles_.size());
     }
-    if (options_.max_faces > 0 &&
-        static_cast<int64_t>(triangles_.size() + k - 2) > options_.max_faces)
-      check_limits(0, static_cast<int64_t>(triangles_.size() + k - 2), options_, "OBJ");
     for (size_t j = 1; j + 1 < k; ++j) triangles_.push_back({poly_[0], poly_[j], poly_[j + 1]});
   }
 
@@ -207,6 +221,7 @@ class ObjParser {
   int64_t n_v_ = 0;
   int64_t n_f_ = 0;
   std::vector<int> poly_;
+  std::vector<int> sorted_;
 };
 
 }  // namespace

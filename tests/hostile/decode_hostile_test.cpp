@@ -55,8 +55,6 @@ void check_truncations(std::initializer_list<std::string_view> labels) {
     for (size_t len : {size_t{1}, size_t{7}, size_t{16}, size_t{40}, size_t{84}, n / 3, n / 2,
                        n - 13, n - 1}) {
       if (len >= n) continue;
-      // A PLY cut inside its header hangs OpenMesh (DISABLED_PlyWithoutEndHeaderIsRefusedQuickly).
-      if (e.format == MeshFormat::ply && len < e.bytes.find("end_header") + 11) continue;
       const std::string cut = e.bytes.substr(0, len);
       const std::string ctx = e.label + " truncated to " + std::to_string(len) + " of " +
                               std::to_string(n) + " bytes";
@@ -86,7 +84,7 @@ TEST(HostileDecode, TruncatedInputNeverCrashesAndBinaryTruncationIsRefused) {
 // DEFECT (same file, binary STL): a truncated binary STL decodes "successfully" into a mesh
 // that validate() rejects (OpenMesh reads the missing triangles as garbage); see the STL count
 // defect below for the fix (require 84 + 50 n == size).
-TEST(HostileDecode, DISABLED_TruncatedOffAndBinaryStlAreRefused) {
+TEST(HostileDecode, TruncatedOffAndBinaryStlAreRefused) {
   check_truncations({"off", "stl-bin"});
   expect_throws<InvalidInput>([] { io::decode_mesh("O", MeshFormat::off); }, {"OFF"});
 }
@@ -103,14 +101,12 @@ void check_random_bytes(std::initializer_list<MeshFormat> formats) {
     for (int i = 0; i < 60; ++i) {
       std::string s(1 + rng() % 600, '\0');
       for (char& c : s) c = static_cast<char>(rng());
-      // Plausible magic for some inputs. (PLY gets a complete header: a header without
-      // end_header hangs OpenMesh, DISABLED_PlyWithoutEndHeaderIsRefusedQuickly.)
+      // Plausible magic for some inputs.
       if (i % 3 == 1)
         s.replace(0, 0, f == MeshFormat::ply   ? "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n"
                         : f == MeshFormat::off ? "OFF\n"
                         : f == MeshFormat::draco ? "DRACO\x02\x02\x01\x01"
                                                  : "solid x\n");
-      if (f == MeshFormat::ply && s.find("end_header") == std::string::npos) continue;
       succeeds_or_typed_error([&] { (void)io::decode_mesh(s, f); },
                               format_label(f) + " random #" + std::to_string(i));
     }
@@ -120,7 +116,7 @@ TEST(HostileDecode, RandomBytesGiveTypedErrorsOnly) { check_random_bytes({MeshFo
 
 // Random bytes as PLY/OFF/STL run into the OFF/STL/PLY defects of this file (hangs on trusted
 // header counts, uninitialized OFF counts): the test did not finish in 200 s.
-TEST(HostileDecode, DISABLED_RandomBytesGiveTypedErrorsOnlyPlyOffStl) {
+TEST(HostileDecode, RandomBytesGiveTypedErrorsOnlyPlyOffStl) {
   check_random_bytes({MeshFormat::ply, MeshFormat::off, MeshFormat::stl});
 }
 
@@ -130,8 +126,7 @@ void check_mutations(std::initializer_list<std::string_view> labels) {
     for (int i = 0; i < 20; ++i) {
       if (std::find(labels.begin(), labels.end(), e.label) == labels.end()) break;
       std::string s = e.bytes;
-      // PLY: mutate only after the header (a broken header hangs OpenMesh, see above).
-      const size_t from = e.format == MeshFormat::ply ? e.bytes.find("end_header") + 11 : 0;
+      const size_t from = 0;
       for (int k = 0; k < 1 + i % 4; ++k)
         s[from + rng() % (s.size() - from)] = static_cast<char>(rng());
       TriMesh m;
@@ -139,10 +134,13 @@ void check_mutations(std::initializer_list<std::string_view> labels) {
                                    e.label + " mutation #" + std::to_string(i)))
         continue;
       // Mutated positions may make zero-area faces (geometry, not the decoder's business), but
-      // never a non-manifold or misoriented mesh, nor a non-finite point.
+      // never a non-manifold-edge or misoriented mesh, nor a non-finite point. A non-manifold
+      // (bowtie) vertex is representable and left to validate(), as for OBJ
+      // (NonManifoldVertexIsRefusedNamingTheVertex): a mutated STL corner position splits a
+      // vertex and can leave one with two boundary gaps.
       const auto r = validate(m);
       for (IssueKind k : {IssueKind::kNonFiniteCoordinate, IssueKind::kNonManifoldEdge,
-                          IssueKind::kNonManifoldVertex, IssueKind::kInconsistentOrientation})
+                          IssueKind::kInconsistentOrientation})
         EXPECT_EQ(r.count(k), 0u) << e.label << " mutation #" << i << ": " << r.summary();
     }
 }
@@ -152,7 +150,7 @@ TEST(HostileDecode, MutatedValidMeshesGiveTypedErrorsOnly) {
 }
 
 // Mutated OFF/STL counts hit the trusted-header-count defects below (hang / huge allocation).
-TEST(HostileDecode, DISABLED_MutatedOffAndStlGiveTypedErrorsOnly) {
+TEST(HostileDecode, MutatedOffAndStlGiveTypedErrorsOnly) {
   check_mutations({"off", "stl-bin", "stl-ascii"});
 }
 
@@ -270,14 +268,14 @@ TEST(HostileBomb, ObjVertexStatementsOverLimitRefusedBeforeAllocation) {
   EXPECT_LT(scope.peak_bytes(), size_t{1} << 20) << "allocated before refusing";
 }
 
-// Same defect as DISABLED_ObjMillionCornerFaceDecodesOrIsRefusedQuickly: measured > 60 s (ASan
+// Same defect as ObjMillionCornerFaceDecodesOrIsRefusedQuickly: measured > 60 s (ASan
 // build) for 100k corners with max_faces = 1000, before LimitExceeded.
-TEST(HostileBomb, DISABLED_ObjFaceWithManyCornersOverFaceLimitRefusedQuickly) {
+TEST(HostileBomb, ObjFaceWithManyCornersOverFaceLimitRefusedQuickly) {
   // One face statement with 100k corners = 99,998 triangles, with max_faces = 1000.
   std::string s;
   for (int i = 0; i < 100'000; ++i) s += "v " + std::to_string(i) + " " + std::to_string(i % 7) + " 0\n";
   s += "f";
-  for (int i = 1; i <= 100'000; ++i) s += " " + std::to_string(i);
+  for (int i = 1; i <= 100'000; ++i) s.append(1, ' ').append(std::to_string(i));
   s += "\n";
   const auto t0 = std::chrono::steady_clock::now();
   expect_throws<LimitExceeded>(
@@ -291,7 +289,7 @@ TEST(HostileBomb, DISABLED_ObjFaceWithManyCornersOverFaceLimitRefusedQuickly) {
 // OBJ with one million-corner face keeps a worker busy for hours. Fix: check duplicates with a
 // sort/hash (O(k log k)), check max_faces first, and cap corners per face (e.g.
 // DecodeOptions::max_face_vertices, default 65536 -> LimitExceeded naming the line).
-TEST(HostileBomb, DISABLED_ObjMillionCornerFaceDecodesOrIsRefusedQuickly) {
+TEST(HostileBomb, ObjMillionCornerFaceDecodesOrIsRefusedQuickly) {
   std::string s;
   const int k = 1'000'000;
   for (int i = 0; i < k; ++i) {
@@ -299,7 +297,7 @@ TEST(HostileBomb, DISABLED_ObjMillionCornerFaceDecodesOrIsRefusedQuickly) {
     s += "v " + std::to_string(std::cos(t)) + " " + std::to_string(std::sin(t)) + " 0\n";
   }
   s += "f";
-  for (int i = 1; i <= k; ++i) s += " " + std::to_string(i);
+  for (int i = 1; i <= k; ++i) s.append(1, ' ').append(std::to_string(i));
   s += "\n";
   const auto t0 = std::chrono::steady_clock::now();
   succeeds_or_typed_error([&] { (void)io::decode_mesh(s, MeshFormat::obj); }, "million-corner face");
@@ -363,7 +361,7 @@ TEST(HostileBomb, DracoHeaderClaimingManyFacesGivesTypedError) {
 // ("DRACO", version, type, method, flags; edgebreaker: traverser byte, varints
 // num_encoded_vertices and num_faces; sequential: varints num_faces, num_points) and call
 // check_limits() on the claimed counts, and refuse claims above a bytes-based bound.
-TEST(HostileBomb, DISABLED_DracoHeaderClaimingManyFacesRefusedBeforeAllocation) {
+TEST(HostileBomb, DracoHeaderClaimingManyFacesRefusedBeforeAllocation) {
   const std::string bomb = draco_face_bomb(4'000'000);
   AllocationScope scope;
   expect_throws<LimitExceeded>(
@@ -391,7 +389,7 @@ TEST(HostileBomb, OffHeaderClaimingManyFacesGivesTypedError) {
 // remaining bytes cannot hold (ASCII >= 2 bytes per vertex coordinate/index, binary >= 12 bytes
 // per vertex), throwing from there (the exception propagates out of IOManager::read), and
 // make add_face() throw once the recorded faces/corners exceed the limits or the byte bound.
-TEST(HostileBomb, DISABLED_OffHeaderClaimingManyFacesRefusedBeforeAllocation) {
+TEST(HostileBomb, OffHeaderClaimingManyFacesRefusedBeforeAllocation) {
   AllocationScope scope;
   expect_throws<LimitExceeded>(
       [&] { io::decode_mesh(off_face_count_bomb(20'000'000), MeshFormat::off, {.max_faces = 1000}); },
@@ -410,7 +408,7 @@ TEST(HostileBomb, PlyFaceClaimingManyCornersGivesTypedError) {
                           "PLY corner bomb");
 }
 
-TEST(HostileBomb, DISABLED_PlyFaceClaimingManyCornersRefusedBeforeAllocation) {
+TEST(HostileBomb, PlyFaceClaimingManyCornersRefusedBeforeAllocation) {
   AllocationScope scope;
   expect_throws<LimitExceeded>(
       [&] { io::decode_mesh(ply_corner_bomb(5'000'000), MeshFormat::ply, {.max_faces = 1000}); },
@@ -437,7 +435,7 @@ TEST(HostileBomb, StlBinaryCountLargerThanTheFileGivesTypedError) {
 // (found by openmesh_fuzz as timeouts, also for ASCII STL not starting with "solid"). Fix:
 // for binary STL require 84 + 50 * n == size (else InvalidInput "STL: header claims n
 // triangles, file holds m") and check_limits(3n, n) before reading.
-TEST(HostileBomb, DISABLED_StlBinaryCountLargerThanTheFileRefusedBeforeAllocation) {
+TEST(HostileBomb, StlBinaryCountLargerThanTheFileRefusedBeforeAllocation) {
   AllocationScope scope;
   const auto t0 = std::chrono::steady_clock::now();
   expect_throws<InvalidInput>(
@@ -453,11 +451,48 @@ TEST(HostileBomb, DISABLED_StlBinaryCountLargerThanTheFileRefusedBeforeAllocatio
 // the worker never returns (found by openmesh_fuzz). Fix: before IOManager().read, require
 // the bytes to start with "ply" and to contain "end_header" followed by '\n' (or "\r\n")
 // within the first, say, 64 KiB; else InvalidInput("PLY: header has no end_header").
-TEST(HostileDecode, DISABLED_PlyWithoutEndHeaderIsRefusedQuickly) {
+TEST(HostileDecode, PlyWithoutEndHeaderIsRefusedQuickly) {
   const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n";
   const auto t0 = std::chrono::steady_clock::now();
   expect_throws<InvalidInput>([&] { io::decode_mesh(ply, MeshFormat::ply); }, {"PLY"});
   EXPECT_LT(seconds_since(t0), 1.0);
+}
+
+// Found by openmesh_fuzz: a malformed header line segfaulted inside OpenMesh's can_u_read.
+// The header grammar is validated before anything else reads it.
+TEST(HostileDecode, MalformedPlyHeaderNamesTheLine) {
+  const std::string ply = "ply\nformat ascii 1.0\nel[ement vertex 48\nproperty float x\nend_header\n";
+  expect_throws<InvalidInput>([&] { io::decode_mesh(ply, MeshFormat::ply); },
+                              {"PLY header line 3"});
+  for (const char* bad : {"ply\nformat ascii 2.0\nend_header\n",
+                          "ply\nformat ascii 1.0\nelement vertex -3\nend_header\n",
+                          "ply\nformat ascii 1.0\nelement vertex 3\nproperty flot x\nend_header\n",
+                          "ply\nformat ascii 1.0\nproperty float x\nend_header\n",
+                          "ply\nformat ascii 1.0\nelement vertex 3 4\nend_header\n",
+                          "plyx\nformat ascii 1.0\nend_header\n"})
+    expect_throws<InvalidInput>([&] { io::decode_mesh(bad, MeshFormat::ply); }, {"PLY header"});
+}
+
+TEST(HostileBomb, PlyAndOffFaceWithTooManyCornersIsLimitExceeded) {
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(ply_corner_bomb(100), MeshFormat::ply, {.max_face_vertices = 10}); },
+      {"PLY", "max_face_vertices"});
+  std::string off = "OFF\n200 1 0\n";
+  for (int i = 0; i < 200; ++i) off.append(std::to_string(i)).append(" 0 0\n");
+  off += "200";
+  for (int i = 0; i < 200; ++i) off.append(1, ' ').append(std::to_string(i));
+  off += "\n";
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(off, MeshFormat::off, {.max_face_vertices = 10}); },
+      {"OFF", "max_face_vertices"});
+}
+
+TEST(HostileBomb, ObjFaceOverMaxFaceVerticesNamesTheLine) {
+  const std::string obj = kTri + "v 1 1 0\nf 1 2 4 3\n";
+  expect_throws<LimitExceeded>(
+      [&] { io::decode_mesh(obj, MeshFormat::obj, {.max_face_vertices = 3}); },
+      {"OBJ line 5", "4 vertices", "max_face_vertices"});
+  EXPECT_EQ(io::decode_mesh(obj, MeshFormat::obj, {.max_face_vertices = 0}).n_faces(), 2u);
 }
 
 TEST(HostileBomb, StlBinaryCountLargerThanTheFileIsRefusedQuickly) {
@@ -483,7 +518,7 @@ TEST(HostileBomb, PlyHeaderClaimingManyVerticesGivesTypedError) {
 
 // Same defect as the OFF bomb: OpenMesh reserve()s for the header's counts (vertices, 3x as many
 // edges, faces) through SoupImporter before our limits are checked.
-TEST(HostileBomb, DISABLED_PlyHeaderClaimingManyVerticesRefusedBeforeAllocation) {
+TEST(HostileBomb, PlyHeaderClaimingManyVerticesRefusedBeforeAllocation) {
   AllocationScope scope;
   expect_throws<LimitExceeded>(
       [&] { io::decode_mesh(ply_vertex_count_bomb(10'000'000), MeshFormat::ply, {.max_vertices = 1000}); },
@@ -499,7 +534,7 @@ TEST(HostileBomb, DISABLED_PlyHeaderClaimingManyVerticesRefusedBeforeAllocation)
 // skips the resulting degenerate triangles, so our non-finite check never sees the NaN. Fix:
 // for binary STL, scan the 50-byte records (offset 84 + 50 t + 12 .. + 48) for non-finite
 // floats before OpenMesh, throwing InvalidInput("STL triangle t: non-finite coordinate").
-TEST(HostileDecode, DISABLED_NonFiniteCoordinatesInBinaryStlNameTheTriangle) {
+TEST(HostileDecode, NonFiniteCoordinatesInBinaryStlNameTheTriangle) {
   const std::string good = io::encode_mesh(shapes::icosphere(0), MeshFormat::stl, {.binary = true});
   std::string s = good;
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -538,8 +573,9 @@ TEST(HostileDecode, NonFiniteCoordinatesInBinaryFormatsNameTheVertex) {
     TriMesh out;
     // OpenMesh's ASCII parser may read "nan" as 0 and fail the stream; either way not a crash,
     // and never a mesh with a non-finite point.
-    if (succeeds_or_typed_error([&] { out = io::decode_mesh(ply, MeshFormat::ply); }, x))
+    if (succeeds_or_typed_error([&] { out = io::decode_mesh(ply, MeshFormat::ply); }, x)) {
       for (auto vh : out.vertices()) EXPECT_TRUE(out.point(vh).allFinite());
+    }
   }
 }
 
