@@ -109,7 +109,21 @@ void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
     if (ctx.progress) ctx.progress(im);
     steps = r.step;
   };
-  const auto res = evolve::evolve(mesh, eo, on_step, ctx.cancel, hook);
+  // Time steps count against the job's iteration limit, checked up front when dt is given.
+  const int64_t budget = std::max(0, o.max_iterations - ctx.iterations_used);
+  eo.max_steps = budget;
+  if (eo.dt > 0 && o.evolve_time / eo.dt > static_cast<double>(budget))
+    throw LimitExceeded("max_iterations: evolve to t = " + std::to_string(o.evolve_time) +
+                        " with dt = " + std::to_string(eo.dt) + " needs " +
+                        std::to_string(o.evolve_time / eo.dt) + " steps, over the limit of " +
+                        std::to_string(budget));
+  evolve::EvolveResult res;
+  try {
+    res = evolve::evolve(mesh, eo, on_step, ctx.cancel, hook);
+  } catch (const LimitExceeded& e) {
+    throw LimitExceeded(std::string("max_iterations: ") + e.what());
+  }
+  ctx.iterations_used += static_cast<int>(steps);
   if (res.dt_halvings > 0)
     ctx.result.warnings.push_back("evolve: time step reduced " + std::to_string(res.dt_halvings) +
                                   " times to " + std::to_string(res.dt_final));

@@ -82,11 +82,9 @@ TEST(HostileOptions, BadReferenceSpecsNameTheBadPart) {
   expect_throws<InvalidInput>([&] { shapes::parse_reference(huge); }, {});
 }
 
-// DEFECT (core/pipeline/options.cpp, validate_options): JobOptions::reference is not checked,
-// so "bogus:x=1" passes validation (the server accepts and queues the job) and fails only when
-// a stage needs the surface. Fix: in validate_options, `if (!o.reference.empty())
-// shapes::parse_reference(o.reference)` and rethrow as InvalidInput("reference: ...").
-TEST(HostileOptions, DISABLED_ValidateOptionsRejectsBadReferenceSpec) {
+// Regression: validate_options once accepted "bogus:x=1" (the server queued the job and it
+// failed only when a stage needed the surface); it now parses the reference spec.
+TEST(HostileOptions, ValidateOptionsRejectsBadReferenceSpec) {
   // The reference spec is part of the job; a bad one must be refused up front (naming
   // "reference"), not when the first metrics are computed.
   expect_throws<InvalidInput>([&] { validate_options({.reference = "bogus:x=1"}); },
@@ -138,10 +136,9 @@ TEST(HostilePipeline, AbsurdlySmallTargetEdgeIsRefusedQuickly) {
   EXPECT_LT(seconds_since(t0), 5.0);
 }
 
-// DEFECT (pipeline, not core/io): did not finish in 500 s (Release build of the working tree
-// when the hostile area was registered with ctest); evolve with dt = 1e-300 is not stopped by
-// max_iterations. Disabled so that the hostile suite can run in ctest; see the io-fix report.
-TEST(HostilePipeline, DISABLED_AbsurdEvolveTimeIsRefusedByTheIterationLimit) {
+// Regression: evolve with dt = 1e-300 once ran unbounded; time steps now count against
+// max_iterations and a given dt is checked up front.
+TEST(HostilePipeline, AbsurdEvolveTimeIsRefusedByTheIterationLimit) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     pipeline::run_pipeline(shapes::icosphere(2), {.evolve_time = 1e300, .evolve_dt = 1e-300,

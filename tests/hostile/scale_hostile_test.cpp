@@ -68,10 +68,9 @@ TEST(HostileScale, EveryFormatKeepsTinyAndHugeMeshes) {
   }
 }
 
-// Enable once the optimize/untangle stages have landed in core/pipeline: against a build of the
-// stages in flux it crashed (SEGV in untangle::smoothing_step via run_untangle_stage, on this
-// folded sphere with optimize_iterations = 2) - not confirmed on a consistent build.
-TEST(HostileScale, DISABLED_PipelineResultsAreScaleInvariant) {
+// A SEGV in untangle::smoothing_step was once seen here on a build mixing object files of
+// stages in flux; on a consistent build it passes (kept as a regression test).
+TEST(HostileScale, PipelineResultsAreScaleInvariant) {
   const TriMesh base = folded_sphere();
   const pipeline::JobOptions job{.optimize_iterations = 2};
   pipeline::JobResult r1;
