@@ -38,14 +38,6 @@ double target_edge_length(const JobOptions& options, double input_mean_edge) {
   return h;
 }
 
-optimize::OptimizeOptions stage_optimize_options(const JobOptions& options) {
-  optimize::OptimizeOptions oo;
-  oo.fit = job_fit_options(options);
-  oo.projection = projection_kind(options.projection);
-  oo.surface_factory = step_surface_factory(options);
-  return oo;
-}
-
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps) {
   const auto placement = placement_of(options.projection);
   adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
@@ -70,10 +62,8 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   int it = 0;
   for (it = 1; it <= n; ++it) {
     ctx.begin_iteration("adapt");
-    const auto before = mesh.n_vertices();
     adapt_and_optimize(mesh, ctx.options, h, 1);
     ctx.report(mesh, "adapt", it);
-    (void)before;
   }
   ctx.time_stage("adapt", ctx.elapsed() - t0, n);
 }

@@ -68,6 +68,14 @@ fitting::FitOptions job_fit_options(const JobOptions& options) {
   return f;
 }
 
+optimize::OptimizeOptions stage_optimize_options(const JobOptions& options) {
+  optimize::OptimizeOptions oo;
+  oo.fit = job_fit_options(options);
+  oo.projection = projection_kind(options.projection);
+  oo.surface_factory = step_surface_factory(options);
+  return oo;
+}
+
 void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   const bool needed = quality::count_folded(mesh) > 0 ||
                       quality::min_angle(mesh) * 180.0 / M_PI < 5.0;
@@ -99,10 +107,7 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   const int n = ctx.options.optimize_iterations;
   if (n <= 0) return;
   const double t0 = ctx.elapsed();
-  optimize::OptimizeOptions oo;
-  oo.fit = job_fit_options(ctx.options);
-  oo.projection = projection_kind(ctx.options.projection);
-  oo.surface_factory = step_surface_factory(ctx.options);
+  const auto oo = stage_optimize_options(ctx.options);
   std::deque<double> energies;
   int done = 0;
   int64_t fallbacks = 0;
