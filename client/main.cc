@@ -65,6 +65,11 @@ void add_job_options(CLI::App* c, JobArgs& a) {
 }
 
 pipeline::JobOptions job_options(const JobArgs& a) {
+  // The same check for run and submit: on the wire degree 0 would mean "the default", so
+  // without it `submit --degree 0` would silently run degree 2 where `run` refuses.
+  if (a.degree < 1 || a.degree > 6)
+    throw remesh::InvalidInput("--degree: " + std::to_string(a.degree) +
+                               " is out of range (1..6)");
   pipeline::JobOptions o;
   o.optimize_iterations = a.optimize;
   o.untangle = a.untangle;

@@ -56,6 +56,8 @@ expect_error run_missing 1 "nope.obj" "$CLIENT" run nope.obj x.obj --quiet
 expect_error run_bad_obj 1 "line 4" "$CLIENT" run bad.obj x.obj --quiet
 expect_error run_bad_ext 1 "x.xyz" "$CLIENT" run in.obj x.xyz --quiet
 expect_error run_bad_degree 1 "degree" "$CLIENT" run in.obj x.obj --quiet --degree 9
+# --degree 0 is refused by run and submit alike (the wire's 0 = default must not leak in).
+expect_error run_degree_zero 1 "error: --degree: 0 is out of range" "$CLIENT" run in.obj x.obj --quiet --degree 0
 expect_error run_msh_without_refine 1 "refine" "$CLIENT" run in.obj x.msh --quiet
 "$CLIENT" >/dev/null 2>&1
 rc=$?
@@ -88,7 +90,11 @@ if [[ $WITH_SERVICE == 1 || $WITH_SERVICE == ON || $WITH_SERVICE == true ]]; the
       echo "skip: --optimize not available in this build: $(cat opt_run.err)"
     fi
     expect_error submit_bad_obj 1 "INVALID_ARGUMENT.*line 4" "$CLIENT" submit bad.obj x.obj --server "$ADDR" --quiet
-    expect_error submit_bad_degree 1 "INVALID_ARGUMENT.*degree" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --degree 9
+    expect_error submit_bad_degree 1 "error: --degree: 9 is out of range" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --degree 9
+    expect_error submit_degree_zero 1 "error: --degree: 0 is out of range" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --degree 0
+    [[ -e x.obj ]] && fail "submit --degree 0 wrote an output"
+    # A parameter only the server checks: INVALID_ARGUMENT naming it.
+    expect_error submit_bad_param 1 "INVALID_ARGUMENT.*target_edge_rel" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --target-edge-rel 5000
     grep -q '"event":"job"' server.log || fail "server wrote no job log line"
     # Graceful stop: SIGTERM -> exit 0.
     kill -TERM "$SERVER_PID"
