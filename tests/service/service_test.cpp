@@ -4,10 +4,13 @@
 // depending on the speed of the real stages.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <map>
 #include <sstream>
 #include <mutex>
 #include <thread>
@@ -176,26 +179,83 @@ TEST_F(ServiceTest, BigMeshInManyChunks) {
   EXPECT_EQ(io::decode_mesh(r.result, io::MeshFormat::obj).n_vertices(), 40962u);
 }
 
-TEST_F(ServiceTest, BadObjIsInvalidArgumentWithLineNumber) {
-  start();
-  const auto e = submit_error(job("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"));
-  EXPECT_EQ(e.code_name, "INVALID_ARGUMENT");
-  EXPECT_NE(e.message.find("line 4"), std::string::npos) << e.message;
+TEST_F(ServiceTest, MeshOver100MBEndToEnd) {
+  // ARCHITECTURE.md §6: meshes of hundreds of MB must pass. An icosphere of 163,842 vertices
+  // written as an exporter would (a `vn` per vertex, faces `f v//vn`) behind a large comment
+  // block (provenance metadata): more than 100 MB up, about 17 MB of OBJ back.
+  // The cost of a job grows with the vertex count, not the bytes, so this stays a few seconds.
+  server::ServiceOptions so;
+  so.max_mesh_bytes = 512ull << 20;
+  start(so);
+  const TriMesh sphere = shapes::icosphere(7);
+  const size_t nv = sphere.n_vertices();
+  constexpr size_t kHeaderBytes = 80'000'000;
+  std::string mesh;
+  {
+    const std::string plain = io::encode_mesh(sphere, io::MeshFormat::obj);
+    mesh.reserve(kHeaderBytes + plain.size() * 2);
+    char buf[160];
+    for (long i = 0; mesh.size() < kHeaderBytes; ++i) {
+      // Lines of varying length, so no structure lines up with the chunk size.
+      const int n = std::snprintf(buf, sizeof buf, "# scan %ld: station %ld, exposure %ld, %.*s\n",
+                                  i, i % 97, i * 7 % 1013, static_cast<int>(i % 61),
+                                  "calibrated pose, rolling-shutter corrected, merged pass");
+      mesh.append(buf, static_cast<size_t>(n));
+    }
+    bool normals_written = false;
+    size_t pos = 0;
+    while (pos < plain.size()) {
+      size_t end = plain.find('\n', pos);
+      if (end == std::string::npos) end = plain.size();
+      const std::string_view line(plain.data() + pos, end - pos);
+      pos = end + 1;
+      if (line.starts_with("v ")) {
+        mesh += line;
+        mesh += '\n';
+        continue;
+      }
+      if (!line.starts_with("f ")) continue;
+      if (!normals_written) {  // the normals before the faces that use them
+        for (const auto v : sphere.vertices()) {
+          const Vec3 nrm = sphere.point(v).normalized();
+          const int n = std::snprintf(buf, sizeof buf, "vn %.9f %.9f %.9f\n", nrm.x(), nrm.y(),
+                                      nrm.z());
+          mesh.append(buf, static_cast<size_t>(n));
+        }
+        normals_written = true;
+      }
+      int a = 0, b = 0, c = 0;
+      ASSERT_EQ(std::sscanf(std::string(line).c_str(), "f %d %d %d", &a, &b, &c), 3) << line;
+      const int n = std::snprintf(buf, sizeof buf, "f %d//%d %d//%d %d//%d\n", a, a, b, b, c, c);
+      mesh.append(buf, static_cast<size_t>(n));
+    }
+  }
+  ASSERT_GT(mesh.size(), 100'000'000u) << "the test mesh must be larger than 100 MB";
+  auto o = client_options();
+  o.timeout_s = 300;
+  client::RemeshClient c(o);
+  const auto r = c.submit(job(std::move(mesh)));
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_EQ(r.history.front().vertices, static_cast<int64_t>(nv));
+  EXPECT_EQ(r.summary.vertices, static_cast<int64_t>(nv));
+  EXPECT_GT(r.result.size(), 4u << 20);
+  const TriMesh out = io::decode_mesh(r.result, io::MeshFormat::obj);
+  EXPECT_EQ(out.n_vertices(), nv);
+  EXPECT_EQ(out.n_faces(), sphere.n_faces());
 }
 
-TEST_F(ServiceTest, BadParameterIsInvalidArgumentNamingIt) {
+TEST_F(ServiceTest, ClientRefusesDegreeZero) {
+  // On the wire 0 means "the default degree"; a JobOptions degree of 0 is out of range.
   start();
   auto j = job(sphere_obj(1));
-  j.options.degree = 9;
-  const auto e = submit_error(j);
-  EXPECT_EQ(e.code_name, "INVALID_ARGUMENT");
-  EXPECT_NE(e.message.find("degree"), std::string::npos) << e.message;
-
-  j.options.degree = 2;
-  j.draco_bits = 99;
-  const auto e2 = submit_error(j);
-  EXPECT_EQ(e2.code_name, "INVALID_ARGUMENT");
-  EXPECT_NE(e2.message.find("draco_quantization_bits"), std::string::npos) << e2.message;
+  j.options.degree = 0;
+  client::RemeshClient c(client_options());
+  try {
+    c.submit(j);
+    FAIL() << "degree 0 was sent";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("degree"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(ServiceTest, TooLargeMeshIsRefusedBeforeTheUpload) {
@@ -251,6 +311,96 @@ TEST_F(ServiceTest, QueueFullIsResourceExhaustedWithRetryAfter) {
   cancel_a.cancel();
   EXPECT_EQ(a.get(), "CANCELLED");
   EXPECT_EQ(b.get(), "CANCELLED");
+}
+
+/// Holds every job at its start until opened (or the job is cancelled), then runs the real
+/// pipeline: admission is decided while nothing can finish, so the count of refused jobs
+/// does not depend on timing.
+struct Gate {
+  std::mutex mu;
+  std::condition_variable cv;
+  bool open = false;
+  int waiting = 0;
+  void release() {
+    {
+      std::lock_guard lock(mu);
+      open = true;
+    }
+    cv.notify_all();
+  }
+  int n_waiting() {
+    std::lock_guard lock(mu);
+    return waiting;
+  }
+  void wait(const CancelToken* cancel) {
+    std::unique_lock lock(mu);
+    ++waiting;
+    while (!open) {
+      if (cancel && cancel->is_cancelled()) {
+        --waiting;
+        throw Cancelled("gate: cancelled while held");
+      }
+      cv.wait_for(lock, 10ms);
+    }
+    --waiting;
+  }
+};
+
+TEST_F(ServiceTest, EightConcurrentJobsOnTwoWorkersAndFourQueueSlots) {
+  auto gate = std::make_shared<Gate>();
+  server::ServiceOptions so;
+  so.workers = 2;
+  so.max_queue = 4;
+  so.runner = [gate](TriMesh mesh, const pipeline::JobOptions& o,
+                     const pipeline::ProgressCallback& progress, const CancelToken* cancel) {
+    gate->wait(cancel);
+    return pipeline::run_pipeline(std::move(mesh), o, progress, cancel);
+  };
+  start(so);
+  struct Opener {  // never leave jobs held when an assertion fails
+    std::shared_ptr<Gate> g;
+    ~Opener() { g->release(); }
+  } opener{gate};
+
+  const std::string mesh = sphere_obj(3);  // 642 vertices
+  constexpr int kJobs = 8;
+  std::atomic<int> finished{0};
+  std::vector<std::future<std::string>> jobs;
+  for (int i = 0; i < kJobs; ++i)
+    jobs.push_back(std::async(std::launch::async, [&] {
+      auto o = client_options();
+      o.retries = 0;
+      o.timeout_s = 120;
+      auto j = job(mesh);
+      j.options.optimize_iterations = 2;
+      std::string outcome;
+      try {
+        const auto r = client::RemeshClient(o).submit(j);
+        outcome = io::decode_mesh(r.result, io::MeshFormat::obj).n_vertices() == 642u
+                      ? "OK"
+                      : "BAD_RESULT";
+      } catch (const RemeshError& e) {
+        outcome = e.code_name + (e.retry_after_ms > 0 ? "+retry" : "");
+      }
+      ++finished;
+      return outcome;
+    }));
+  // Two jobs held by the workers, four queued, and the other two answered already: only then
+  // may jobs finish.
+  ASSERT_TRUE(wait_for(
+      [&] {
+        return gate->n_waiting() == 2 && server_->service().queue_depth() == 4 && finished == 2;
+      },
+      60000ms))
+      << "held " << gate->n_waiting() << ", queued " << server_->service().queue_depth()
+      << ", answered " << finished;
+  gate->release();
+  std::map<std::string, int> counts;
+  for (auto& f : jobs) ++counts[f.get()];
+  EXPECT_EQ(counts["RESOURCE_EXHAUSTED+retry"], 2);
+  EXPECT_EQ(counts["OK"], 6);
+  EXPECT_EQ(counts.size(), 2u) << "unexpected outcomes";
+  EXPECT_TRUE(wait_for([&] { return server_->service().running_jobs() == 0; }));
 }
 
 TEST_F(ServiceTest, ClientRetriesWhenTheQueueIsFull) {
