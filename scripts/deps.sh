@@ -4,7 +4,8 @@ set -euo pipefail
 PKGS=(g++ cmake make pkg-config
       libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
       libeigen3-dev libopenmesh-dev libdraco-dev draco
-      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev python3-yaml)
+      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev python3-yaml
+      python3-grpcio python3-grpc-tools)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
