@@ -3,3 +3,9 @@ if(REMESH_BUILD_SERVICE)
   remesh_add_bench(service_bench ${CMAKE_CURRENT_LIST_DIR}/service_bench.cpp)
   target_link_libraries(service_bench PRIVATE remesh::server_lib remesh::client)
 endif()
+
+# Service overhead: submit - run for a 1M-vertex job (OBJ and Draco), loopback throughput.
+if(REMESH_BUILD_SERVICE)
+  remesh_add_bench(service_overhead_bench ${CMAKE_CURRENT_LIST_DIR}/service_overhead_bench.cpp)
+  target_link_libraries(service_overhead_bench PRIVATE remesh::server_lib remesh::client)
+endif()
