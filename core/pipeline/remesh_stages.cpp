@@ -2,6 +2,8 @@
 // optimization, ALGORITHMS.md §0/§6), evolve (mean-curvature flow, §11) and refine (§8).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "core/adapt/adapt.h"
 #include "core/evolve/mcf.h"
@@ -27,13 +29,20 @@ adapt::Placement placement_of(Projection p) {
 // Outer iterations of the adapt stage when the job gives no --optimize count.
 constexpr int kDefaultAdaptIterations = 5;
 
+/// "%.6g": 1e-09, 2.5e+17 (std::to_string prints 1e-9 as 0.000000 and 1e300 with 300 digits).
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
 }  // namespace
 
 double target_edge_length(const JobOptions& options, double input_mean_edge) {
   const double h = options.target_edge > 0 ? options.target_edge
                                            : options.target_edge_rel * input_mean_edge;
   if (!(h > 0) || !std::isfinite(h))
-    throw InvalidInput("target_edge: resolved target edge length " + std::to_string(h) +
+    throw InvalidInput("target_edge: resolved target edge length " + num(h) +
                        " is not a positive length");
   return h;
 }
@@ -51,10 +60,10 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   if (!ctx.options.adapt) return;
   const double h = target_edge_length(ctx.options, input_mean_edge);
   // Guard against absurd targets before any work: the vertex count scales as (h0/h)^2.
-  const double growth = std::pow(input_mean_edge / h, 2.0);
-  if (growth * static_cast<double>(mesh.n_vertices()) > 5e7)
-    throw LimitExceeded("target_edge: " + std::to_string(h) + " would make about " +
-                        std::to_string(static_cast<int64_t>(growth * mesh.n_vertices())) +
+  // (The prediction can exceed any integer type: it is printed as a double, never cast.)
+  const double predicted = std::pow(input_mean_edge / h, 2.0) * static_cast<double>(mesh.n_vertices());
+  if (!(predicted <= 5e7))
+    throw LimitExceeded("target_edge: " + num(h) + " would make about " + num(predicted) +
                         " vertices (limit 5e7)");
   const int n = ctx.options.optimize_iterations > 0 ? ctx.options.optimize_iterations
                                                     : kDefaultAdaptIterations;
@@ -103,10 +112,9 @@ void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
   const int64_t budget = std::max(0, o.max_iterations - ctx.iterations_used);
   eo.max_steps = budget;
   if (eo.dt > 0 && o.evolve_time / eo.dt > static_cast<double>(budget))
-    throw LimitExceeded("max_iterations: evolve to t = " + std::to_string(o.evolve_time) +
-                        " with dt = " + std::to_string(eo.dt) + " needs " +
-                        std::to_string(o.evolve_time / eo.dt) + " steps, over the limit of " +
-                        std::to_string(budget));
+    throw LimitExceeded("max_iterations: evolve to t = " + num(o.evolve_time) + " with dt = " +
+                        num(eo.dt) + " needs " + num(o.evolve_time / eo.dt) +
+                        " steps, over the limit of " + std::to_string(budget));
   evolve::EvolveResult res;
   try {
     res = evolve::evolve(mesh, eo, on_step, ctx.cancel, hook);

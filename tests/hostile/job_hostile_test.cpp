@@ -136,6 +136,33 @@ TEST(HostilePipeline, AbsurdlySmallTargetEdgeIsRefusedQuickly) {
   EXPECT_LT(seconds_since(t0), 5.0);
 }
 
+// Regression: the refusal printed h = 1e-9 as "0.000000" and cast the predicted vertex count
+// (~1e19 on this mesh) to int64_t, undefined behaviour that printed -9223372036854775808.
+TEST(HostilePipeline, AbsurdTargetEdgeMessageNamesTheLengthAndTheSize) {
+  try {
+    pipeline::run_pipeline(shapes::icosphere(2), {.adapt = true, .target_edge = 1e-9});
+    ADD_FAILURE() << "an adapt job asking for ~1e19 vertices ran";
+  } catch (const LimitExceeded& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("target_edge: 1e-09 would make about "));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("e+1"));
+    EXPECT_THAT(e.what(), ::testing::Not(::testing::HasSubstr("about -")));
+  } catch (const InvalidInput& e) {
+    if (stage_unavailable(e.what())) GTEST_SKIP() << "adapt stage not in this build";
+    ADD_FAILURE() << e.what();
+  }
+  try {
+    pipeline::run_pipeline(shapes::icosphere(2), {.evolve_time = 1e300, .evolve_dt = 1e-300,
+                                                  .max_iterations = 100});
+    ADD_FAILURE() << "1e600 evolve steps ran";
+  } catch (const LimitExceeded& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("evolve to t = 1e+300 with dt = 1e-300"));
+    EXPECT_LT(std::string_view(e.what()).size(), 200u) << e.what();
+  } catch (const InvalidInput& e) {
+    if (stage_unavailable(e.what())) GTEST_SKIP() << "evolve stage not in this build";
+    ADD_FAILURE() << e.what();
+  }
+}
+
 // Regression: evolve with dt = 1e-300 once ran unbounded; time steps now count against
 // max_iterations and a given dt is checked up front.
 TEST(HostilePipeline, AbsurdEvolveTimeIsRefusedByTheIterationLimit) {
