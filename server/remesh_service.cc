@@ -118,7 +118,10 @@ class RemesherService::Job final
     pump();
   }
 
-  void OnCancel() override { cancel(CancelReason::client); }
+  void OnCancel() override {
+    client_cancelled_ = true;
+    cancel(CancelReason::client);
+  }
 
   void OnDone() override {
     service_->log(log_line());
@@ -153,7 +156,9 @@ class RemesherService::Job final
     const auto in = convert::to_core(spec.input_format());
     if (!in)
       throw InvalidInput(std::string("input_format: ") +
-                         std::string(convert::format_name(spec.input_format())) +
+                         (v1::MeshFormat_IsValid(spec.input_format())
+                              ? std::string(convert::format_name(spec.input_format()))
+                              : "unknown enum value " + std::to_string(spec.input_format())) +
                          " cannot be decoded (expected obj, draco, ply, off or stl)");
     in_fmt_ = *in;
     const auto out_proto = spec.output_format() == v1::MESH_FORMAT_UNSPECIFIED
@@ -411,7 +416,12 @@ class RemesherService::Job final
   std::string log_line() {
     std::lock_guard lock(mu_);
     const auto now = Clock::now();
-    const grpc::Status st = final_.value_or(grpc::Status(grpc::StatusCode::UNKNOWN, "no status"));
+    grpc::Status st = final_.value_or(grpc::Status(grpc::StatusCode::UNKNOWN, "no status"));
+    // A job that succeeded but whose stream broke never delivered its result: not "OK".
+    if (st.ok() && (write_failed_ || client_cancelled_))
+      st = grpc::Status(grpc::StatusCode::CANCELLED,
+                        "result not delivered: the client cancelled or disconnected during the "
+                        "download");
     std::ostringstream o;
     o << "{\"event\":\"job\",\"id\":" << json_string(id_) << ",\"peer\":" << json_string(ctx_->peer())
       << ",\"tag\":" << json_string(spec_.client_tag())
@@ -442,6 +452,7 @@ class RemesherService::Job final
   std::atomic<int> refs_{1};  // gRPC's (released in OnDone) + the worker's while queued/running
   CancelToken token_;
   std::atomic<CancelReason> reason_{CancelReason::none};
+  std::atomic<bool> client_cancelled_{false};  // OnCancel ran (client cancel or disconnect)
 
   // Upload state: touched by the read reactions, then by the worker (after admission).
   v1::RemeshRequest req_;

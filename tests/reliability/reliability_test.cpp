@@ -1,0 +1,952 @@
+// Reliability tests against the real remesh-server binary (a child process on 127.0.0.1, port 0
+// + --port-file; tests/support/server_process.h):
+//  - every hostile input and bad job spec goes through the server and ends with a typed status
+//    (INVALID_ARGUMENT / FAILED_PRECONDITION / RESOURCE_EXHAUSTED for limits) whose message names
+//    what and where; after each, and after all of them on one server, a valid job succeeds;
+//  - auth (--auth-token-file): a missing or wrong token is UNAUTHENTICATED and no job runs;
+//    TLS: plaintext clients and clients with another CA are refused;
+//  - faults: clients killed mid-upload and mid-download, a client that stops reading (server
+//    memory bounded, worker released), the server killed mid-job (UNAVAILABLE) and restarted on
+//    the same port (`remesh-client submit --retries N` gets through).
+// RELIABILITY_VERBOSE=1 prints each hostile case's status and message.
+// Jobs are sent with the raw gRPC API where the client library cannot express the input
+// (unknown enum values, protocol errors, lies about sizes) and with the client library otherwise.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <iostream>
+#include <future>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include "client/remesh_client.h"
+#include "core/io/mesh_io.h"
+#include "core/shapes/generators.h"
+#include "remesh/v1/remesh.grpc.pb.h"
+#include "tests/support/server_process.h"
+
+namespace remesh::reliability {
+namespace {
+
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+using test_support::json_field;
+using test_support::Process;
+using test_support::ServerProcess;
+using test_support::TempDir;
+using test_support::wait_until;
+using Code = grpc::StatusCode;
+using Clock = std::chrono::steady_clock;
+
+const char* code_name(Code c) {
+  static const char* names[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT",
+                                "DEADLINE_EXCEEDED", "NOT_FOUND", "ALREADY_EXISTS",
+                                "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+                                "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED", "INTERNAL",
+                                "UNAVAILABLE", "DATA_LOSS", "UNAUTHENTICATED"};
+  const int i = static_cast<int>(c);
+  return i >= 0 && i <= 16 ? names[i] : "?";
+}
+
+std::string obj_of(const TriMesh& m) { return io::encode_mesh(m, io::MeshFormat::obj); }
+std::string sphere_obj(int level, double radius = 1.0) {
+  return obj_of(shapes::icosphere(level, radius));
+}
+
+// ---- raw streams -----------------------------------------------------------------------------
+
+struct RawOutcome {
+  Code code = Code::UNKNOWN;
+  std::string message;
+  std::string result;
+  bool accepted = false;
+  int metrics = 0;
+  std::string describe() const { return std::string(code_name(code)) + ": " + message; }
+};
+
+/// Sends `msgs` on one Remesh stream (stops writing at the first failed write), half-closes,
+/// reads everything and returns the final status. Every call has a 30 s deadline.
+RawOutcome raw_stream(const std::string& addr, const std::vector<v1::RemeshRequest>& msgs,
+                      const std::string& token = {},
+                      std::shared_ptr<grpc::ChannelCredentials> creds = nullptr) {
+  auto channel = grpc::CreateChannel(addr, creds ? creds : grpc::InsecureChannelCredentials());
+  auto stub = v1::Remesher::NewStub(channel);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + 30s);
+  if (!token.empty()) ctx.AddMetadata("authorization", token);
+  auto stream = stub->Remesh(&ctx);
+  bool open = true;
+  for (const auto& m : msgs) {
+    if (!(open = stream->Write(m))) break;
+  }
+  if (open) stream->WritesDone();
+  RawOutcome out;
+  v1::RemeshEvent ev;
+  while (stream->Read(&ev)) {
+    if (ev.has_accepted()) out.accepted = true;
+    if (ev.has_metrics()) ++out.metrics;
+    if (ev.event_case() == v1::RemeshEvent::kResultChunk) out.result += ev.result_chunk();
+  }
+  const grpc::Status st = stream->Finish();
+  out.code = st.error_code();
+  out.message = st.error_message();
+  return out;
+}
+
+v1::RemeshRequest spec_message(const v1::JobSpec& spec) {
+  v1::RemeshRequest r;
+  *r.mutable_spec() = spec;
+  return r;
+}
+v1::RemeshRequest chunk_message(std::string bytes) {
+  v1::RemeshRequest r;
+  r.set_mesh_chunk(std::move(bytes));
+  return r;
+}
+
+/// spec (total_bytes = the mesh size unless `declared` is given) + 256 KiB chunks.
+std::vector<v1::RemeshRequest> job_messages(v1::JobSpec spec, const std::string& mesh,
+                                            std::optional<uint64_t> declared = std::nullopt) {
+  spec.set_total_bytes(declared.value_or(mesh.size()));
+  std::vector<v1::RemeshRequest> r{spec_message(spec)};
+  for (size_t off = 0; off < mesh.size(); off += 256 << 10)
+    r.push_back(chunk_message(mesh.substr(off, 256 << 10)));
+  return r;
+}
+
+v1::JobSpec spec_of(v1::MeshFormat in) {
+  v1::JobSpec s;
+  s.set_input_format(in);
+  return s;
+}
+
+// ---- the client library ----------------------------------------------------------------------
+
+client::ClientOptions client_options(const std::string& addr) {
+  client::ClientOptions o;
+  o.server = addr;
+  o.timeout_s = 30;
+  o.retries = 0;
+  return o;
+}
+
+client::Job obj_job(std::string mesh) {
+  client::Job j;
+  j.mesh = std::move(mesh);
+  j.input_format = "obj";
+  return j;
+}
+
+/// A small valid job (OBJ, one optimize iteration) and a Draco one: both must succeed.
+void expect_server_still_serving(ServerProcess& server) {
+  ASSERT_TRUE(server.running()) << "the server process is gone:\n" << server.log();
+  client::RemeshClient c(client_options(server.address()));
+  EXPECT_EQ(c.health(), "SERVING");
+  auto j = obj_job(sphere_obj(1));
+  j.options.optimize_iterations = 1;
+  const auto r = c.submit(j);
+  EXPECT_EQ(io::decode_mesh(r.result, io::MeshFormat::obj).n_vertices(), 42u);
+  client::Job d;
+  d.mesh = io::encode_mesh(shapes::icosphere(1), io::MeshFormat::draco);
+  d.input_format = "draco";
+  EXPECT_EQ(io::decode_mesh(c.submit(d).result, io::MeshFormat::draco).n_faces(), 80u);
+}
+
+std::string server_bin() { return REMESH_SERVER_BIN; }
+std::string client_bin() { return REMESH_CLIENT_BIN; }
+std::string peer_bin() { return REMESH_PEER_BIN; }
+
+// ---- hostile inputs --------------------------------------------------------------------------
+
+std::string random_bytes(size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::string s(n, '\0');
+  for (auto& c : s) c = static_cast<char>(rng() & 0xFF);
+  return s;
+}
+
+uint64_t read_varint(const std::string& s, size_t& pos) {
+  uint64_t v = 0;
+  for (int shift = 0; pos < s.size(); shift += 7) {
+    const auto b = static_cast<uint8_t>(s[pos++]);
+    v |= uint64_t{b & 0x7Fu} << shift;
+    if (!(b & 0x80)) break;
+  }
+  return v;
+}
+std::string varint(uint64_t v) {
+  std::string out;
+  do {
+    uint8_t b = v & 0x7F;
+    v >>= 7;
+    if (v) b |= 0x80;
+    out += static_cast<char>(b);
+  } while (v);
+  return out;
+}
+
+/// An edgebreaker Draco icosahedron whose header claims `faces` faces (and as many symbols):
+/// ~180 bytes that would make libdraco allocate its corner table for all of them.
+std::string draco_face_bomb(uint32_t faces) {
+  const std::string d = io::encode_mesh(shapes::icosphere(0), io::MeshFormat::draco);
+  size_t pos = 12;
+  (void)read_varint(d, pos);  // num_encoded_vertices
+  const size_t faces_at = pos;
+  (void)read_varint(d, pos);  // num_faces
+  const char n_attribute_data = d[pos++];
+  (void)read_varint(d, pos);  // num_encoded_symbols
+  return d.substr(0, faces_at) + varint(faces) + n_attribute_data + varint(faces) + d.substr(pos);
+}
+
+std::string truncated_obj() {
+  // Cut inside the 100th line (a vertex line): "v 0.52" has one coordinate.
+  const std::string s = sphere_obj(2);
+  size_t pos = 0;
+  for (int line = 1; line < 100; ++line) pos = s.find('\n', pos) + 1;
+  return s.substr(0, pos + 6);
+}
+
+std::string nan_stl() {
+  std::string s = io::encode_mesh(shapes::icosphere(1), io::MeshFormat::stl, {.binary = true});
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(s.data() + 84 + 50 * 5 + 12, &nan, 4);  // triangle 5, first corner x
+  return s;
+}
+
+std::string nan_ply() {
+  TriMesh m = shapes::icosphere(0);
+  m.point(VertexHandle(3)) = Vec3(0.25, 0.25, 0.25);  // a float that appears once
+  std::string s = io::encode_mesh(m, io::MeshFormat::ply, {.binary = true});
+  const float quarter = 0.25f, nan = std::numeric_limits<float>::quiet_NaN();
+  for (size_t i = s.find("end_header"); i + 4 <= s.size(); ++i)
+    if (std::memcmp(s.data() + i, &quarter, 4) == 0) {
+      std::memcpy(s.data() + i, &nan, 4);
+      break;
+    }
+  return s;
+}
+
+std::string million_corner_face() {
+  // Three vertices and one face statement with a million corners (~7 MB).
+  std::string s = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+  s.reserve(8'000'000);
+  for (int i = 1; i <= 1'000'000; ++i) s.append(1, ' ').append(std::to_string(i));
+  return s + "\n";
+}
+
+std::string stl_count_bomb(uint32_t claimed) {
+  std::string s(80, ' ');
+  s.replace(0, 6, "binary");
+  s.append(reinterpret_cast<const char*>(&claimed), 4);
+  s.append(50, '\0');
+  return s;
+}
+
+const std::string kTri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+struct HostileCase {
+  std::string name;
+  std::function<std::vector<v1::RemeshRequest>()> messages;
+  std::vector<Code> codes;          ///< any of these
+  std::vector<std::string> names;   ///< every one must be in the message
+};
+
+/// A mesh input case: the bytes in `format`, a plain spec.
+HostileCase mesh_case(std::string name, v1::MeshFormat f, std::function<std::string()> bytes,
+                      std::vector<Code> codes, std::vector<std::string> names) {
+  return {std::move(name), [f, bytes] { return job_messages(spec_of(f), bytes()); },
+          std::move(codes), std::move(names)};
+}
+
+/// A job-spec case: a valid small OBJ mesh with a spec changed by `edit`.
+HostileCase spec_case(std::string name, std::function<void(v1::JobSpec&)> edit,
+                      std::vector<std::string> names, std::vector<Code> codes = {Code::INVALID_ARGUMENT}) {
+  return {std::move(name),
+          [edit] {
+            v1::JobSpec s = spec_of(v1::MESH_FORMAT_OBJ);
+            edit(s);
+            return job_messages(s, sphere_obj(1));
+          },
+          std::move(codes), std::move(names)};
+}
+
+constexpr auto kObj = v1::MESH_FORMAT_OBJ;
+constexpr auto kDraco = v1::MESH_FORMAT_DRACO;
+constexpr auto kPly = v1::MESH_FORMAT_PLY;
+constexpr auto kOff = v1::MESH_FORMAT_OFF;
+constexpr auto kStl = v1::MESH_FORMAT_STL;
+const std::vector<Code> kInvalid{Code::INVALID_ARGUMENT};
+const std::vector<Code> kTopology{Code::FAILED_PRECONDITION};
+const std::vector<Code> kLimit{Code::RESOURCE_EXHAUSTED};
+// Random bytes: the decoder decides which typed error; never INTERNAL/UNKNOWN.
+const std::vector<Code> kTyped{Code::INVALID_ARGUMENT, Code::FAILED_PRECONDITION,
+                               Code::RESOURCE_EXHAUSTED};
+
+/// Flags of the server the hostile cases run against (limits that the bombs hit).
+const std::vector<std::string> kHostileServerFlags{
+    "--workers", "2", "--max-vertices", "50000", "--max-mesh-bytes", "16000000",
+    "--max-iterations", "200", "--job-time-limit", "20"};
+
+const std::vector<HostileCase>& hostile_cases() {
+  static const std::vector<HostileCase> cases = [] {
+    std::vector<HostileCase> c;
+    // -- bytes: empty, truncated, random, wrong format
+    c.push_back(mesh_case("EmptyUpload", kObj, [] { return std::string(); }, kInvalid,
+                          {"total_bytes", "> 0"}));
+    c.push_back({"DeclaredBytesNeverSent",
+                 [] { return job_messages(spec_of(kObj), "", uint64_t{1000}); }, kInvalid,
+                 {"received 0 bytes", "total_bytes is 1000"}});
+    c.push_back(mesh_case("TruncatedObj", kObj, truncated_obj, kInvalid, {"OBJ line 100"}));
+    c.push_back(mesh_case("TruncatedDraco", kDraco, [] {
+      const auto d = io::encode_mesh(shapes::icosphere(2), io::MeshFormat::draco);
+      return d.substr(0, d.size() / 2);
+    }, kInvalid, {"Draco"}));
+    c.push_back(mesh_case("TruncatedBinaryPly", kPly, [] {
+      const auto d = io::encode_mesh(shapes::icosphere(2), io::MeshFormat::ply, {.binary = true});
+      return d.substr(0, d.size() * 2 / 3);
+    }, kInvalid, {"PLY"}));
+    c.push_back(mesh_case("TruncatedBinaryStl", kStl, [] {
+      const auto d = io::encode_mesh(shapes::icosphere(2), io::MeshFormat::stl, {.binary = true});
+      return d.substr(0, d.size() - 13);
+    }, kInvalid, {"STL"}));
+    c.push_back(mesh_case("RandomBytesObj", kObj, [] { return random_bytes(4096, 1); }, kTyped, {"OBJ"}));
+    c.push_back(mesh_case("RandomBytesDraco", kDraco, [] { return random_bytes(4096, 2); }, kTyped, {"Draco"}));
+    c.push_back(mesh_case("RandomBytesPly", kPly, [] { return random_bytes(4096, 3); }, kTyped, {"PLY"}));
+    c.push_back(mesh_case("RandomBytesOff", kOff, [] { return random_bytes(4096, 4); }, kTyped, {"OFF"}));
+    c.push_back(mesh_case("RandomBytesStl", kStl, [] { return random_bytes(4096, 5); }, kTyped, {"STL"}));
+    c.push_back(mesh_case("ObjBytesDeclaredDraco", kDraco, [] { return sphere_obj(1); }, kInvalid, {"Draco"}));
+    // -- NaN / Inf coordinates
+    c.push_back(mesh_case("NanCoordinateObj", kObj, [] { return "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n"; },
+                          kInvalid, {"OBJ line 3"}));
+    c.push_back(mesh_case("InfCoordinateObj", kObj, [] { return "v 0 0 0\nv 1 0 0\nv 0 0 -inf\nf 1 2 3\n"; },
+                          kInvalid, {"OBJ line 3"}));
+    c.push_back(mesh_case("NanCoordinateBinaryStl", kStl, nan_stl, kInvalid, {"STL", "triangle 5", "non-finite"}));
+    c.push_back(mesh_case("NanCoordinateBinaryPly", kPly, nan_ply, kInvalid, {"PLY", "vertex 3"}));
+    // -- bombs: small inputs that claim huge meshes; limits hit before allocation
+    c.push_back(mesh_case("DracoBombClaims100MFaces", kDraco, [] { return draco_face_bomb(100'000'000); },
+                          kLimit, {"Draco", "100000000 faces"}));
+    c.push_back(mesh_case("ObjVertexStatementsOverMaxVertices", kObj, [] {
+      std::string s;
+      for (int i = 0; i < 100'000; ++i) s += "v\n";
+      return s;
+    }, kLimit, {"OBJ", "max_vertices"}));
+    c.push_back(mesh_case("OffHeaderClaims20MFaces", kOff,
+                          [] { return "OFF\n3 20000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"; },
+                          kTyped, {"OFF", "20000000"}));
+    c.push_back(mesh_case("PlyHeaderClaims1GVertices", kPly, [] {
+      return std::string("ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+                         "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+                         "property list uchar int vertex_indices\nend_header\n");
+    }, kTyped, {"PLY", "1000000000"}));
+    c.push_back(mesh_case("StlHeaderClaims20MTriangles", kStl, [] { return stl_count_bomb(20'000'000); },
+                          kTyped, {"STL", "20000000"}));
+    c.push_back(mesh_case("ObjFaceWithAMillionCorners", kObj, million_corner_face, kTyped, {"OBJ line 4"}));
+    // -- indices near 2^31 and 2^63
+    for (const char* idx : {"2147483647", "2147483648", "4294967297", "9223372036854775807",
+                            "9223372036854775808", "-2147483649"}) {
+      c.push_back(mesh_case(std::string("ObjIndex") + (idx[0] == '-' ? "Minus" : "") +
+                                (idx[0] == '-' ? idx + 1 : idx),
+                            kObj, [idx] { return kTri + "f 1 2 " + idx + "\n"; }, kInvalid,
+                            {"OBJ line 4"}));
+    }
+    // -- topology
+    c.push_back(mesh_case("NonManifoldEdge", kObj, [] {
+      return "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
+    }, kTopology, {"OBJ line 8"}));
+    c.push_back(mesh_case("NonManifoldVertex", kObj, [] {
+      return "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\nf 1 2 3\nf 1 4 5\n";
+    }, kTopology, {"vertex 0"}));
+    c.push_back(mesh_case("InconsistentOrientation", kObj,
+                          [] { return "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nf 1 2 3\nf 1 2 4\n"; },
+                          kTopology, {"OBJ line 6"}));
+    c.push_back(mesh_case("DuplicateFace", kObj, [] { return kTri + "f 1 2 3\nf 1 2 3\n"; }, kTopology,
+                          {"OBJ line 5"}));
+    c.push_back(mesh_case("DegenerateFace", kObj, [] { return kTri + "f 1 2 2\n"; }, kInvalid,
+                          {"OBJ line 4", "degenerate"}));
+    c.push_back(mesh_case("NoFaces", kObj, [] { return kTri; }, kInvalid, {"faces"}));
+    // -- job specs
+    c.push_back(spec_case("DegreeNine", [](auto& s) { s.mutable_options()->set_degree(9); }, {"degree", "9"}));
+    c.push_back(spec_case("DegreeNegative", [](auto& s) { s.mutable_options()->set_degree(-3); }, {"degree", "-3"}));
+    c.push_back(spec_case("NegativeIterations",
+                          [](auto& s) { s.mutable_options()->set_optimize_iterations(-5); }, {"optimize", "-5"}));
+    c.push_back(spec_case("IterationsOverTheServerLimit",
+                          [](auto& s) { s.mutable_options()->set_optimize_iterations(2'000'000'000); },
+                          {"optimize", "limit of 200"}));
+    c.push_back(spec_case("UnknownProjection",
+                          [](auto& s) { s.mutable_options()->set_projection(static_cast<v1::Projection>(99)); },
+                          {"projection", "99"}));
+    c.push_back(spec_case("UnknownRefineOrder",
+                          [](auto& s) { s.mutable_options()->set_refine(static_cast<v1::RefineOrder>(42)); },
+                          {"refine", "42"}));
+    c.push_back(spec_case("UnknownInputFormat",
+                          [](auto& s) { s.set_input_format(static_cast<v1::MeshFormat>(99)); },
+                          {"input_format", "unknown enum value 99"}));
+    c.push_back(spec_case("UnspecifiedInputFormat",
+                          [](auto& s) { s.set_input_format(v1::MESH_FORMAT_UNSPECIFIED); }, {"input_format"}));
+    c.push_back(spec_case("UnknownOutputFormat",
+                          [](auto& s) { s.set_output_format(static_cast<v1::MeshFormat>(77)); },
+                          {"output_format", "77"}));
+    c.push_back(spec_case("RefinedOutputWithoutRefine",
+                          [](auto& s) { s.set_output_format(v1::MESH_FORMAT_GMSH); }, {"output_format", "refine"}));
+    c.push_back(spec_case("NegativeTargetEdge", [](auto& s) {
+      s.mutable_options()->set_adapt(true);
+      s.mutable_options()->set_target_edge(-1);
+    }, {"target_edge"}));
+    c.push_back(spec_case("NanTargetEdge", [](auto& s) {
+      s.mutable_options()->set_adapt(true);
+      s.mutable_options()->set_target_edge(std::nan(""));
+    }, {"target_edge"}));
+    c.push_back(spec_case("InfiniteTargetEdge", [](auto& s) {
+      s.mutable_options()->set_adapt(true);
+      s.mutable_options()->set_target_edge(std::numeric_limits<double>::infinity());
+    }, {"target_edge"}));
+    c.push_back(spec_case("HugeRelativeTargetEdge", [](auto& s) {
+      s.mutable_options()->set_adapt(true);
+      s.mutable_options()->set_target_edge_rel(1e9);
+    }, {"target_edge_rel", "0.001..1000"}));
+    c.push_back(spec_case("BothTargetEdges", [](auto& s) {
+      s.mutable_options()->set_adapt(true);
+      s.mutable_options()->set_target_edge(0.1);
+      s.mutable_options()->set_target_edge_rel(1);
+    }, {"target_edge", "target_edge_rel"}));
+    c.push_back(spec_case("AbsurdlySmallTargetEdge", [](auto& s) {
+      s.mutable_options()->set_adapt(true);
+      s.mutable_options()->set_target_edge(1e-9);
+    }, {"target_edge: 1e-09", "limit 5e7"}, {Code::INVALID_ARGUMENT, Code::RESOURCE_EXHAUSTED}));
+    c.push_back(spec_case("AdaptWithoutTarget", [](auto& s) { s.mutable_options()->set_adapt(true); },
+                          {"adapt", "target_edge"}));
+    c.push_back(spec_case("DracoBitsOutOfRange", [](auto& s) { s.set_draco_quantization_bits(31); },
+                          {"draco_quantization_bits", "31"}));
+    c.push_back(spec_case("NegativeTimeLimit", [](auto& s) { s.set_time_limit_s(-1); }, {"time_limit_s"}));
+    c.push_back(spec_case("NanTimeLimit", [](auto& s) { s.set_time_limit_s(std::nan("")); }, {"time_limit_s"}));
+    c.push_back(spec_case("AbsurdEvolveStep", [](auto& s) {
+      s.mutable_options()->set_evolve_time(1e300);
+      s.mutable_options()->set_evolve_dt(1e-300);
+    }, {"max_iterations", "t = 1e+300", "dt = 1e-300"}, {Code::INVALID_ARGUMENT, Code::RESOURCE_EXHAUSTED}));
+    c.push_back(spec_case("NegativeAdaptEvery",
+                          [](auto& s) { s.mutable_options()->set_adapt_every(-2); }, {"adapt_every"}));
+    c.push_back(spec_case("BadReferenceSpec",
+                          [](auto& s) { s.mutable_options()->set_reference("sphere:r=-1"); }, {"sphere"}));
+    // -- protocol
+    c.push_back({"ChunkBeforeSpec", [] { return std::vector{chunk_message("v 0 0 0\n")}; }, kInvalid,
+                 {"first message must be a JobSpec"}});
+    c.push_back({"SpecSentTwice", [] {
+      const auto s = spec_message([] { auto s = spec_of(kObj); s.set_total_bytes(10); return s; }());
+      return std::vector{s, s};
+    }, kInvalid, {"JobSpec sent twice"}});
+    c.push_back({"MoreBytesThanDeclared",
+                 [] { return job_messages(spec_of(kObj), sphere_obj(1), uint64_t{100}); }, kInvalid,
+                 {"more bytes than JobSpec.total_bytes (100)"}});
+    c.push_back({"EmptyRequest", [] { return std::vector{v1::RemeshRequest()}; }, kInvalid,
+                 {"empty RemeshRequest"}});
+    c.push_back({"HalfCloseWithoutSpec", [] { return std::vector<v1::RemeshRequest>{}; }, kInvalid,
+                 {"closed before a JobSpec"}});
+    c.push_back({"UploadOverMaxMeshBytes",
+                 [] { return job_messages(spec_of(kObj), "", uint64_t{1} << 40); }, kLimit,
+                 {"total_bytes", "limit of 16000000 bytes"}});
+    return c;
+  }();
+  return cases;
+}
+
+void expect_typed_refusal(const HostileCase& c, const RawOutcome& r) {
+  if (std::getenv("RELIABILITY_VERBOSE")) std::cerr << c.name << " -> " << r.describe() << "\n";
+  EXPECT_THAT(c.codes, ::testing::Contains(r.code)) << c.name << " -> " << r.describe();
+  for (const auto& n : c.names) EXPECT_THAT(r.message, HasSubstr(n)) << c.name;
+  EXPECT_TRUE(r.result.empty()) << c.name;
+}
+
+class HostileThroughServer : public ::testing::TestWithParam<size_t> {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("remesh-hostile");
+    server_ = new ServerProcess(server_bin(), kHostileServerFlags, dir_->path());
+    server_->start();
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete dir_;
+    server_ = nullptr;
+    dir_ = nullptr;
+  }
+  static TempDir* dir_;
+  static ServerProcess* server_;
+};
+TempDir* HostileThroughServer::dir_ = nullptr;
+ServerProcess* HostileThroughServer::server_ = nullptr;
+
+TEST_P(HostileThroughServer, RefusedNamingWhatAndWhereThenServerStillServes) {
+  const HostileCase& c = hostile_cases()[GetParam()];
+  const auto t0 = Clock::now();
+  const RawOutcome r = raw_stream(server_->address(), c.messages());
+  expect_typed_refusal(c, r);
+  EXPECT_LT(Clock::now() - t0, 10s) << c.name;
+  expect_server_still_serving(*server_);
+}
+
+INSTANTIATE_TEST_SUITE_P(Inputs, HostileThroughServer,
+                         ::testing::Range(size_t{0}, hostile_cases().size()),
+                         [](const ::testing::TestParamInfo<size_t>& i) {
+                           return hostile_cases()[i.param].name;
+                         });
+
+// All of them on one server, one after the other, then valid jobs; every job has a log line
+// with its status, and the server's memory did not explode (the bombs were refused before
+// allocating).
+TEST(HostileServer, AllHostileInputsOnOneServerThenValidJobsSucceed) {
+  TempDir dir("remesh-hostile-all");
+  ServerProcess server(server_bin(), kHostileServerFlags, dir.path());
+  server.start();
+  expect_server_still_serving(server);
+  const long rss0 = server.rss_kb();
+  long peak = rss0;
+  std::vector<std::string> statuses;
+  for (const auto& c : hostile_cases()) {
+    const RawOutcome r = raw_stream(server.address(), c.messages());
+    expect_typed_refusal(c, r);
+    statuses.push_back(code_name(r.code));
+    peak = std::max(peak, server.rss_kb());
+    ASSERT_TRUE(server.running()) << "after " << c.name << ":\n" << server.log();
+  }
+  expect_server_still_serving(server);
+  ASSERT_TRUE(server.wait_job_lines(statuses.size() + 4));
+  const auto lines = server.job_lines();
+  for (size_t i = 0; i < statuses.size(); ++i)
+    EXPECT_EQ(json_field(lines[2 + i], "status"), statuses[i]) << lines[2 + i];
+  for (size_t i = lines.size() - 2; i < lines.size(); ++i)
+    EXPECT_EQ(json_field(lines[i], "status"), "OK") << lines[i];
+  // The largest input (7 MB) is buffered once; 100M-face claims would be gigabytes.
+  EXPECT_LT(peak - rss0, 200 * 1024) << "server RSS grew from " << rss0 << " to " << peak << " KiB";
+  RecordProperty("rss_kb_before", static_cast<int>(rss0));
+  RecordProperty("rss_kb_peak", static_cast<int>(peak));
+}
+
+TEST(HostileServer, DuplicateVerticesAreAcceptedAndKept) {
+  // Every vertex twice: two coincident copies of a sphere, each copy using its own vertices.
+  TempDir dir("remesh-dup");
+  ServerProcess server(server_bin(), {"--workers", "1"}, dir.path());
+  server.start();
+  const TriMesh sphere = shapes::icosphere(1);
+  std::ostringstream obj;
+  obj.precision(17);
+  for (int copy = 0; copy < 2; ++copy)
+    for (auto v : sphere.vertices())
+      obj << "v " << sphere.point(v).x() << " " << sphere.point(v).y() << " " << sphere.point(v).z() << "\n";
+  for (int copy = 0; copy < 2; ++copy)
+    for (auto f : sphere.faces()) {
+      obj << "f";
+      for (auto v : sphere.fv_range(f)) obj << " " << v.idx() + 1 + copy * 42;
+      obj << "\n";
+    }
+  client::RemeshClient c(client_options(server.address()));
+  const auto r = c.submit(obj_job(obj.str()));
+  EXPECT_EQ(r.history.front().vertices, 84);
+  EXPECT_EQ(io::decode_mesh(r.result, io::MeshFormat::obj).n_faces(), 160u);
+}
+
+// Coordinates at 1e-9 and 1e9: the same job through the server gives the same angles, and the
+// result is the scaled result of the unit-size job.
+TEST(HostileServer, ScaleInvariantResultsAt1eMinus9And1e9) {
+  TempDir dir("remesh-scale");
+  ServerProcess server(server_bin(), {"--workers", "2"}, dir.path());
+  server.start();
+  client::RemeshClient c(client_options(server.address()));
+  auto run = [&](double s) {
+    auto j = obj_job(sphere_obj(2, s));
+    j.options.optimize_iterations = 2;
+    return c.submit(j);
+  };
+  const auto ref = run(1.0);
+  const TriMesh ref_mesh = io::decode_mesh(ref.result, io::MeshFormat::obj);
+  for (double s : {1e-9, 1e9}) {
+    const auto r = run(s);
+    EXPECT_NEAR(r.summary.min_angle_deg, ref.summary.min_angle_deg, 1e-6 * ref.summary.min_angle_deg) << s;
+    EXPECT_NEAR(r.summary.max_angle_deg, ref.summary.max_angle_deg, 1e-6 * ref.summary.max_angle_deg) << s;
+    ASSERT_EQ(r.history.size(), ref.history.size());
+    EXPECT_EQ(r.summary.folded, ref.summary.folded);
+    const TriMesh m = io::decode_mesh(r.result, io::MeshFormat::obj);
+    ASSERT_EQ(m.n_vertices(), ref_mesh.n_vertices());
+    double worst = 0;
+    for (auto v : m.vertices())
+      worst = std::max(worst, (m.point(v) / s - ref_mesh.point(v)).norm());
+    EXPECT_LT(worst, 1e-6) << "scale " << s << ": result / scale differs from the unit result";
+  }
+}
+
+// ---- auth and TLS ----------------------------------------------------------------------------
+
+class AuthTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    test_support::write_file(dir_ / "token", "tok-123\n");
+    server_ = std::make_unique<ServerProcess>(
+        server_bin(), std::vector<std::string>{"--workers", "1", "--auth-token-file", (dir_ / "token").string()},
+        dir_.path());
+    server_->start();
+  }
+  TempDir dir_{"remesh-auth"};
+  std::unique_ptr<ServerProcess> server_;
+};
+
+TEST_F(AuthTest, MissingOrWrongTokenIsUnauthenticatedAndNoJobRuns) {
+  const std::string mesh = sphere_obj(4);  // ~150 KB: the upload is refused, not read
+  const auto msgs = job_messages(spec_of(kObj), mesh);
+  const std::vector<std::string> bad_tokens{"", "Bearer tok-12", "Bearer tok-1234", "Bearer TOK-123",
+                                            "tok-123", "Bearer  tok-123", "Basic tok-123"};
+  for (const auto& t : bad_tokens) {
+    const auto t0 = Clock::now();
+    const RawOutcome r = raw_stream(server_->address(), msgs, t);
+    EXPECT_EQ(r.code, Code::UNAUTHENTICATED) << "'" << t << "': " << r.describe();
+    EXPECT_THAT(r.message, HasSubstr("bearer token"));
+    EXPECT_FALSE(r.accepted);
+    EXPECT_EQ(r.metrics, 0);
+    EXPECT_LT(Clock::now() - t0, 5s);
+  }
+  // The client library and the CLI without a token, and with a wrong one.
+  auto o = client_options(server_->address());
+  try {
+    client::RemeshClient(o).submit(obj_job(mesh));
+    ADD_FAILURE() << "submitted without a token";
+  } catch (const client::RemeshError& e) {
+    EXPECT_EQ(e.code_name, "UNAUTHENTICATED");
+  }
+  o.auth_token = "nope";
+  EXPECT_THROW(client::RemeshClient(o).info(), client::RemeshError);
+  test_support::write_file(dir_ / "in.obj", mesh);
+  test_support::write_file(dir_ / "wrong", "tok-12\n");
+  Process cli({client_bin(), "submit", (dir_ / "in.obj").string(), (dir_ / "out.obj").string(),
+               "--server", server_->address(), "--retries", "3", "--quiet", "--auth-token-file",
+               (dir_ / "wrong").string()},
+              {}, dir_ / "cli.err");
+  EXPECT_EQ(cli.exit_code(20s), 1);
+  EXPECT_THAT(test_support::slurp(dir_ / "cli.err"), HasSubstr("UNAUTHENTICATED"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out.obj"));
+
+  // No job ran: every logged stream ended UNAUTHENTICATED before its spec was read (no bytes,
+  // no decode, never queued or run), and nothing is running or queued.
+  const size_t refused = bad_tokens.size() + 2;
+  ASSERT_TRUE(server_->wait_job_lines(refused)) << server_->log();
+  const auto lines = server_->job_lines();
+  EXPECT_EQ(lines.size(), refused);
+  for (const auto& l : lines) {
+    EXPECT_EQ(json_field(l, "status"), "UNAUTHENTICATED") << l;
+    EXPECT_EQ(json_field(l, "input_bytes"), "0") << l;
+    EXPECT_EQ(json_field(l, "vertices_in"), "0") << l;
+    EXPECT_EQ(l.find("\"queue_s\""), std::string::npos) << l;
+    EXPECT_EQ(l.find("\"run_s\""), std::string::npos) << l;
+  }
+  o.auth_token = "tok-123";
+  const auto info = client::RemeshClient(o).info();
+  EXPECT_TRUE(info.auth_required);
+  EXPECT_EQ(info.running_jobs, 0);
+  EXPECT_EQ(info.queue_depth, 0);
+}
+
+TEST_F(AuthTest, RightTokenRunsTheJobAndHealthNeedsNoToken) {
+  auto o = client_options(server_->address());
+  EXPECT_EQ(client::RemeshClient(o).health(), "SERVING");
+  const RawOutcome r = raw_stream(server_->address(), job_messages(spec_of(kObj), sphere_obj(1)),
+                                  "Bearer tok-123");
+  EXPECT_EQ(r.code, Code::OK) << r.describe();
+  EXPECT_EQ(io::decode_mesh(r.result, io::MeshFormat::obj).n_vertices(), 42u);
+  // The CLI reads the token file (trailing newline trimmed).
+  test_support::write_file(dir_ / "in.obj", sphere_obj(1));
+  Process cli({client_bin(), "submit", (dir_ / "in.obj").string(), (dir_ / "out.obj").string(),
+               "--server", server_->address(), "--quiet", "--auth-token-file", (dir_ / "token").string()},
+              {}, dir_ / "cli.err");
+  EXPECT_EQ(cli.exit_code(20s), 0) << test_support::slurp(dir_ / "cli.err");
+  EXPECT_TRUE(server_->wait_job_lines(2));
+  for (const auto& l : server_->job_lines()) EXPECT_EQ(json_field(l, "status"), "OK") << l;
+}
+
+/// A self-signed certificate for localhost/127.0.0.1 in `dir` (cert.pem, key.pem); false
+/// when openssl is missing.
+bool make_cert(const std::filesystem::path& dir, const std::string& name) {
+  const std::string cmd =
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+      "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " + (dir / (name + "-key.pem")).string() +
+      " -out " + (dir / (name + "-cert.pem")).string() + " >/dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+// service_test covers TLS + token in-process (plaintext fails, no token is UNAUTHENTICATED);
+// here: the binary's --tls-cert/--tls-key, the status codes, other CAs, the CLI, and that a
+// refused client never reaches the service (no job line).
+TEST(TlsServer, PlaintextAndUntrustedClientsAreRefusedBeforeTheService) {
+  TempDir dir("remesh-tls");
+  if (!make_cert(dir.path(), "server") || !make_cert(dir.path(), "other"))
+    GTEST_SKIP() << "openssl is not available";
+  test_support::write_file(dir / "token", "tls-tok");
+  ServerProcess server(server_bin(),
+                       {"--workers", "1", "--tls-cert", (dir / "server-cert.pem").string(), "--tls-key",
+                        (dir / "server-key.pem").string(), "--auth-token-file", (dir / "token").string()},
+                       dir.path());
+  server.start();
+  const std::string mesh = sphere_obj(1);
+  const auto msgs = job_messages(spec_of(kObj), mesh);
+
+  // Plaintext: the handshake fails; UNAVAILABLE, for jobs, info and health alike.
+  EXPECT_EQ(raw_stream(server.address(), msgs, "Bearer tls-tok").code, Code::UNAVAILABLE);
+  auto plain = client_options(server.address());
+  plain.auth_token = "tls-tok";
+  try {
+    client::RemeshClient(plain).info();
+    ADD_FAILURE() << "plaintext info succeeded";
+  } catch (const client::RemeshError& e) {
+    EXPECT_EQ(e.code_name, "UNAVAILABLE") << e.what();
+  }
+  EXPECT_THROW(client::RemeshClient(plain).health(), client::RemeshError);
+
+  // TLS with another CA: the server's certificate is not trusted.
+  grpc::SslCredentialsOptions other;
+  other.pem_root_certs = test_support::slurp(dir / "other-cert.pem");
+  EXPECT_EQ(raw_stream(server.address(), msgs, "Bearer tls-tok", grpc::SslCredentials(other)).code,
+            Code::UNAVAILABLE);
+
+  // The CLI without --tls-ca, then with it.
+  test_support::write_file(dir / "in.obj", mesh);
+  std::vector<std::string> cli_args{client_bin(), "submit", (dir / "in.obj").string(),
+                                    (dir / "out.obj").string(), "--server", server.address(),
+                                    "--quiet", "--retries", "0", "--auth-token-file",
+                                    (dir / "token").string()};
+  {
+    Process cli(cli_args, {}, dir / "cli-plain.err");
+    EXPECT_EQ(cli.exit_code(20s), 1);
+    EXPECT_THAT(test_support::slurp(dir / "cli-plain.err"), HasSubstr("UNAVAILABLE"));
+  }
+  EXPECT_TRUE(server.job_lines().empty()) << "a refused connection reached the service:\n"
+                                          << server.log();
+
+  // Trusted TLS without the token: UNAUTHENTICATED; with it: OK (library and CLI).
+  grpc::SslCredentialsOptions trusted;
+  trusted.pem_root_certs = test_support::slurp(dir / "server-cert.pem");
+  EXPECT_EQ(raw_stream(server.address(), msgs, "", grpc::SslCredentials(trusted)).code,
+            Code::UNAUTHENTICATED);
+  const RawOutcome ok = raw_stream(server.address(), msgs, "Bearer tls-tok", grpc::SslCredentials(trusted));
+  EXPECT_EQ(ok.code, Code::OK) << ok.describe();
+  cli_args.insert(cli_args.end(), {"--tls-ca", (dir / "server-cert.pem").string()});
+  Process cli(cli_args, {}, dir / "cli-tls.err");
+  EXPECT_EQ(cli.exit_code(20s), 0) << test_support::slurp(dir / "cli-tls.err");
+  EXPECT_EQ(io::decode_mesh(test_support::slurp(dir / "out.obj"), io::MeshFormat::obj).n_vertices(), 42u);
+}
+
+// ---- faults ----------------------------------------------------------------------------------
+
+/// Waits until `file` (a peer's stdout) has a line starting with `prefix`.
+bool wait_line(const std::filesystem::path& file, const std::string& prefix,
+               std::chrono::milliseconds timeout = 15000ms) {
+  return wait_until([&] { return test_support::slurp(file).rfind(prefix, 0) == 0; }, timeout);
+}
+
+client::ServerInfo info_of(const ServerProcess& s) {
+  return client::RemeshClient(client_options(s.address())).info();
+}
+
+bool idle(const ServerProcess& s) {
+  const auto i = info_of(s);
+  return i.running_jobs == 0 && i.queue_depth == 0;
+}
+
+/// A 40962-vertex sphere with a vertex normal per vertex (~4 MB of OBJ).
+std::string big_obj() {
+  const TriMesh sphere = shapes::icosphere(6);
+  std::string mesh = obj_of(sphere);
+  for (const auto v : sphere.vertices()) {
+    const Vec3 n = sphere.point(v).normalized();
+    mesh += "vn " + std::to_string(n.x()) + " " + std::to_string(n.y()) + " " + std::to_string(n.z()) + "\n";
+  }
+  return mesh;
+}
+
+class FaultTest : public ::testing::Test {
+ protected:
+  void start(std::vector<std::string> flags = {"--workers", "1"}) {
+    server_ = std::make_unique<ServerProcess>(server_bin(), std::move(flags), dir_.path());
+    server_->start();
+  }
+  /// Starts reliability_peer MODE against the server with `mesh`; its stdout in NAME.out.
+  std::unique_ptr<Process> peer(const std::string& mode, const std::string& mesh, const std::string& name) {
+    test_support::write_file(dir_ / (name + ".mesh"), mesh);
+    return std::make_unique<Process>(
+        std::vector<std::string>{peer_bin(), mode, server_->address(), (dir_ / (name + ".mesh")).string(), "obj"},
+        dir_ / (name + ".out"), dir_ / (name + ".err"));
+  }
+  std::string peer_out(const std::string& name) { return test_support::slurp(dir_ / (name + ".out")); }
+  std::string peer_err(const std::string& name) { return test_support::slurp(dir_ / (name + ".err")); }
+
+  TempDir dir_{"remesh-fault"};
+  std::unique_ptr<ServerProcess> server_;
+};
+
+TEST_F(FaultTest, ClientKilledMidUploadCancelsTheStreamAndNothingRuns) {
+  start();
+  auto p = peer("upload-stall", big_obj(), "up");
+  ASSERT_TRUE(wait_line(dir_ / "up.out", "UPLOADING")) << peer_err("up");
+  EXPECT_TRUE(server_->job_lines().empty());
+  p->signal(SIGKILL);
+  EXPECT_EQ(p->exit_code(5s), -SIGKILL);
+  ASSERT_TRUE(server_->wait_job_lines(1)) << server_->log();
+  const auto line = server_->job_lines()[0];
+  EXPECT_EQ(json_field(line, "status"), "CANCELLED") << line;
+  EXPECT_EQ(json_field(line, "vertices_in"), "0") << line;
+  EXPECT_EQ(line.find("\"run_s\""), std::string::npos) << line;
+  EXPECT_TRUE(idle(*server_));
+  expect_server_still_serving(*server_);
+}
+
+TEST_F(FaultTest, ClientKilledMidDownloadReleasesTheJob) {
+  start();
+  auto p = peer("download-stall", big_obj(), "down");
+  ASSERT_TRUE(wait_line(dir_ / "down.out", "DOWNLOADING")) << peer_err("down");
+  p->signal(SIGKILL);
+  EXPECT_EQ(p->exit_code(5s), -SIGKILL);
+  ASSERT_TRUE(server_->wait_job_lines(1, 10s)) << server_->log();
+  const auto line = server_->job_lines()[0];
+  // The result was computed, but not delivered: the log must not claim success.
+  EXPECT_EQ(json_field(line, "status"), "CANCELLED") << line;
+  EXPECT_EQ(json_field(line, "vertices_in"), "40962") << line;
+  EXPECT_TRUE(wait_until([&] { return idle(*server_); }));
+  expect_server_still_serving(*server_);
+}
+
+// The same two faults through the raw API in-process: TryCancel mid-upload and mid-download.
+TEST_F(FaultTest, StreamCancelledMidUploadOrMidDownloadFreesTheWorker) {
+  start();
+  const std::string mesh = big_obj();
+  // A slow reader's transport (as reliability_peer): a 64 KiB window that does not grow, so the
+  // server cannot hand the whole 4 MB result to the transport before the cancel.
+  grpc::ChannelArguments args;
+  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  args.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 64 << 10);
+  auto channel = grpc::CreateCustomChannel(server_->address(), grpc::InsecureChannelCredentials(), args);
+  auto stub = v1::Remesher::NewStub(channel);
+  for (const bool mid_download : {false, true}) {
+    SCOPED_TRACE(mid_download ? "mid-download" : "mid-upload");
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + 30s);
+    auto stream = stub->Remesh(&ctx);
+    const auto msgs = job_messages(spec_of(kObj), mesh);
+    const size_t n = mid_download ? msgs.size() : msgs.size() / 2;
+    for (size_t i = 0; i < n; ++i) ASSERT_TRUE(stream->Write(msgs[i]));
+    if (mid_download) {
+      ASSERT_TRUE(stream->WritesDone());
+      v1::RemeshEvent ev;
+      bool chunk = false;
+      while (!chunk && stream->Read(&ev)) chunk = ev.event_case() == v1::RemeshEvent::kResultChunk;
+      ASSERT_TRUE(chunk);
+    }
+    ctx.TryCancel();
+    v1::RemeshEvent ev;
+    while (stream->Read(&ev)) {
+    }
+    EXPECT_EQ(stream->Finish().error_code(), Code::CANCELLED);
+  }
+  ASSERT_TRUE(server_->wait_job_lines(2, 10s)) << server_->log();
+  for (const auto& l : server_->job_lines()) EXPECT_EQ(json_field(l, "status"), "CANCELLED") << l;
+  EXPECT_TRUE(wait_until([&] { return idle(*server_); }));
+  expect_server_still_serving(*server_);
+}
+
+// Clients that send a job and never read: each job still runs and releases its worker (a next
+// job runs on the single worker), and the server holds at most each stalled stream's result.
+TEST_F(FaultTest, ClientsThatStopReadingDoNotHoldTheWorkerOrGrowMemory) {
+  start();
+  const std::string mesh = big_obj();
+  // Warm up with one job of the same size, so the baseline includes the allocator's pools.
+  {
+    client::RemeshClient c(client_options(server_->address()));
+    EXPECT_EQ(c.submit(obj_job(mesh)).history.front().vertices, 40962);
+  }
+  const long rss0 = server_->rss_kb();
+  constexpr int kStalled = 4;
+  std::vector<std::unique_ptr<Process>> peers;
+  long peak = rss0;
+  for (int i = 0; i < kStalled; ++i) {
+    const std::string name = "noread" + std::to_string(i);
+    peers.push_back(peer("no-read", mesh, name));
+    ASSERT_TRUE(wait_line(dir_ / (name + ".out"), "SENT")) << peer_err(name);
+    // The job is decoded, run and encoded; its worker is free although nothing is read.
+    ASSERT_TRUE(wait_until([&] { return idle(*server_); }, 15s)) << "worker held by a non-reading client";
+    peak = std::max(peak, server_->rss_kb());
+  }
+  // The single worker is free: a job from another client runs now.
+  const auto t0 = Clock::now();
+  expect_server_still_serving(*server_);
+  EXPECT_LT(Clock::now() - t0, 10s);
+  peak = std::max(peak, server_->rss_kb());
+  // Each stalled stream keeps its ~2.5 MB result (and gRPC's buffers): bounded per stream.
+  EXPECT_LT(peak - rss0, kStalled * 24 * 1024)
+      << "server RSS grew from " << rss0 << " to " << peak << " KiB with " << kStalled
+      << " stalled streams";
+  RecordProperty("rss_kb_before", static_cast<int>(rss0));
+  RecordProperty("rss_kb_peak", static_cast<int>(peak));
+  for (auto& p : peers) p->signal(SIGKILL);
+  // Once the clients are gone their streams end (no result was delivered).
+  ASSERT_TRUE(server_->wait_job_lines(1 + 2 + kStalled, 10s)) << server_->log();
+  int cancelled = 0;
+  for (const auto& l : server_->job_lines())
+    if (json_field(l, "tag").rfind("peer-no-read", 0) == 0) {
+      EXPECT_EQ(json_field(l, "status"), "CANCELLED") << l;
+      ++cancelled;
+    }
+  EXPECT_EQ(cancelled, kStalled);
+  expect_server_still_serving(*server_);
+}
+
+/// A job that runs for a while: `steps` mean-curvature-flow steps (~10 ms each in a Release
+/// build) on a 642-vertex sphere.
+client::Job slow_job(int steps) {
+  auto j = obj_job(sphere_obj(3));
+  j.options.evolve_dt = 0.0005;
+  j.options.evolve_time = steps * j.options.evolve_dt;
+  return j;
+}
+
+TEST_F(FaultTest, ServerKilledMidJobGivesUnavailable) {
+  start();
+  auto fut = std::async(std::launch::async, [&] {
+    try {
+      client::RemeshClient(client_options(server_->address())).submit(slow_job(400));
+      return std::string("OK");
+    } catch (const client::RemeshError& e) {
+      return e.code_name;
+    }
+  });
+  ASSERT_TRUE(wait_until([&] { return info_of(*server_).running_jobs == 1; }, 10s));
+  server_->kill();  // SIGKILL
+  ASSERT_EQ(fut.wait_for(10s), std::future_status::ready);
+  EXPECT_EQ(fut.get(), "UNAVAILABLE");
+}
+
+TEST_F(FaultTest, CliRetriesWithBackoffUntilTheRestartedServerRunsTheJob) {
+  start();
+  test_support::write_file(dir_ / "in.obj", sphere_obj(3));
+  Process cli({client_bin(), "submit", (dir_ / "in.obj").string(), (dir_ / "out.obj").string(),
+               "--server", server_->address(), "--retries", "10", "--quiet", "--evolve", "0.05", "--dt", "0.0005"},
+              {}, dir_ / "cli.err");
+  ASSERT_TRUE(wait_until([&] { return info_of(*server_).running_jobs == 1; }, 10s))
+      << test_support::slurp(dir_ / "cli.err");
+  server_->kill();  // SIGKILL mid-job
+  std::this_thread::sleep_for(500ms);  // the CLI sees UNAVAILABLE and backs off meanwhile
+  EXPECT_TRUE(cli.running()) << "the CLI gave up: " << test_support::slurp(dir_ / "cli.err");
+  server_->restart();  // same port
+  EXPECT_EQ(cli.exit_code(20s), 0) << test_support::slurp(dir_ / "cli.err");
+  EXPECT_EQ(io::decode_mesh(test_support::slurp(dir_ / "out.obj"), io::MeshFormat::obj).n_vertices(), 642u);
+  // The restarted server ran the retried job.
+  ASSERT_TRUE(server_->wait_job_lines(1)) << server_->log();
+  const auto line = server_->job_lines().back();
+  EXPECT_EQ(json_field(line, "status"), "OK") << line;
+  EXPECT_THAT(json_field(line, "tag"), HasSubstr("in.obj"));
+  EXPECT_THAT(json_field(line, "stages"), HasSubstr("evolve:100"));
+}
+
+}  // namespace
+}  // namespace remesh::reliability
