@@ -15,7 +15,7 @@
 // input's format). Throughput: a server whose runner returns the mesh unchanged;
 // (upload + download bytes) / (submit wall - total_seconds), for several upload chunk sizes.
 //
-// Run: build/bin/service_overhead_bench [grid_side=1001] [reps=1] [optimize_iterations=1]
+// Run: build/bin/service_overhead_bench [grid_side=1001] [reps=3] [optimize_iterations=1]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -99,7 +99,7 @@ double mb(size_t bytes) { return static_cast<double>(bytes) / 1e6; }
 
 int main(int argc, char** argv) {
   const int side = argc > 1 ? std::atoi(argv[1]) : 1001;
-  const int reps = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
+  const int reps = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
   const int iterations = argc > 3 ? std::atoi(argv[3]) : 1;
   const TriMesh mesh = make_grid(side);
   std::printf("mesh: %zu vertices, %zu triangles; job: %d optimize iteration(s); %d rep(s)\n",
@@ -120,9 +120,9 @@ int main(int argc, char** argv) {
     const std::string bytes = io::encode_mesh(mesh, format, lossless);
     double best_run = 1e300, best_submit = 1e300, best_total = 1e300, run_cpu = 0, submit_cpu = 0;
     size_t out_bytes = 0;
-    for (int r = 0; r < reps; ++r) {
-      auto t0 = Clock::now();
-      double c0 = cpu_now();
+    auto run_once = [&] {
+      const auto t0 = Clock::now();
+      const double c0 = cpu_now();
       {
         TriMesh m = io::decode_mesh(bytes, format);
         auto result = pipeline::run_pipeline(std::move(m), options);
@@ -134,15 +134,16 @@ int main(int argc, char** argv) {
         best_run = run_s;
         run_cpu = cpu_now() - c0;
       }
-
+    };
+    auto submit_once = [&] {
       client::RemeshClient c(client_options(*srv, 256u << 10));
       client::Job job;
       job.mesh = bytes;
       job.input_format = std::string(io::format_name(format));
       job.options = options;
       job.draco_bits = 0;
-      t0 = Clock::now();
-      c0 = cpu_now();
+      const auto t0 = Clock::now();
+      const double c0 = cpu_now();
       const auto out = c.submit(job);
       const double submit_s = seconds_since(t0);
       if (submit_s < best_submit) {
@@ -150,9 +151,18 @@ int main(int argc, char** argv) {
         best_total = out.total_seconds;
         submit_cpu = cpu_now() - c0;
       }
-      if (out.result.size() != out_bytes)
+      if (out_bytes && out.result.size() != out_bytes)
         std::printf("note: %s result sizes differ: run %zu, submit %zu bytes\n",
                     std::string(io::format_name(format)).c_str(), out_bytes, out.result.size());
+    };
+    for (int r = 0; r < reps; ++r) {  // alternating order, so neither side always goes first
+      if (r % 2 == 0) {
+        run_once();
+        submit_once();
+      } else {
+        submit_once();
+        run_once();
+      }
     }
     const double overhead = best_submit - best_run;
     std::printf("%-6s %7.1f %7.1f %7.2f %8.2f %8.2f %8.1f%% %10.2f %9.2f %8.2f %10.2f %8.2f\n",
