@@ -69,12 +69,28 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
                                                     : kDefaultAdaptIterations;
   const double t0 = ctx.elapsed();
   int it = 0;
+  // The last iterations only optimize [ours]: an adaptation pass can leave a few poor
+  // triangles that one optimization iteration does not repair, and the output should not
+  // depend on which iteration happened to be last.
+  const int polish = n >= 4 ? 2 : (n >= 2 ? 1 : 0);
+  const auto oo = stage_optimize_options(ctx.options);
   for (it = 1; it <= n; ++it) {
     ctx.begin_iteration("adapt");
-    adapt_and_optimize(mesh, ctx.options, h, 1);
+    if (it <= n - polish)
+      adapt_and_optimize(mesh, ctx.options, h, 1);
+    else
+      optimize::optimize_iteration(mesh, oo);
     ctx.report(mesh, "adapt", it);
   }
   ctx.time_stage("adapt", ctx.elapsed() - t0, n);
+}
+
+evolve::RemeshHook evolve_remesh_hook(const JobOptions& options, int optimize_steps) {
+  return [options, optimize_steps](TriMesh& m, const evolve::RemeshRequest& req) {
+    JobOptions jo = options;
+    jo.degree = req.degree;
+    adapt_and_optimize(m, jo, req.h, optimize_steps);
+  };
 }
 
 void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
@@ -90,13 +106,7 @@ void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
   if (ctx.measure.reference && o.reference.rfind("sphere", 0) == 0)
     eo.sphere_radius = ctx.measure.reference->closest_point(Vec3(1, 0, 0)).norm();
   if (o.adapt && o.target_edge > 0) eo.h = o.target_edge;
-  evolve::RemeshHook hook;
-  if (o.adapt)
-    hook = [&o](TriMesh& m, const evolve::RemeshRequest& req) {
-      JobOptions jo = o;
-      jo.degree = req.degree;
-      adapt_and_optimize(m, jo, req.h, 3);
-    };
+  const evolve::RemeshHook hook = o.adapt ? evolve_remesh_hook(o) : evolve::RemeshHook{};
   // The surface moves: distances to the input and to a static reference are meaningless.
   MeasureContext mc;
   mc.fit = ctx.measure.fit;

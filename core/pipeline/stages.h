@@ -9,6 +9,7 @@
 #include <chrono>
 #include <string>
 
+#include "core/evolve/mcf.h"
 #include "core/optimize/optimize.h"
 #include "core/pipeline/measure.h"
 #include "core/pipeline/pipeline.h"
@@ -63,6 +64,9 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int 
 /// Adaptation interleaved with optimization (ALGORITHMS.md §0): optimize_iterations (or 5)
 /// outer iterations of adapt + flips + variational step, when options.adapt.
 void run_adapt_stage(TriMesh& mesh, StageContext& context, double input_mean_edge);
+/// The §11.4 remesh hook of the evolve stage: adapt_and_optimize to the requested h and
+/// degree, with the job's other options.
+evolve::RemeshHook evolve_remesh_hook(const JobOptions& options, int optimize_steps = 3);
 /// Mean-curvature flow to options.evolve_time (§11), adapting every adapt_every steps when
 /// options.adapt; one "evolve" metrics record per time step.
 void run_evolve_stage(TriMesh& mesh, StageContext& context);

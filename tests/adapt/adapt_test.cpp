@@ -11,7 +11,7 @@
 #include "core/quality/quality.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
-#include "remesh_loop_support.h"
+#include "adapt_support.h"
 
 namespace remesh::adapt {
 namespace {
@@ -110,7 +110,7 @@ struct QualityCase {
 void expect_adapted_quality(QualityCase c) {
   TriMesh& mesh = c.mesh;
   const int chi = euler_characteristic(mesh);
-  test_support::remesh_loop(mesh, {.h = c.h, .degree = 2, .iterations = 6});
+  test_support::pipeline_adapt(mesh, c.h, 2, pipeline::Projection::walf, 6);
   int64_t in_band = 0, edges = 0;
   for (EdgeHandle e : mesh.edges()) {
     const double l = mesh.calc_edge_length(e);
@@ -146,7 +146,7 @@ TEST(AdaptQuality, Ellipsoid) {
 }
 
 TEST(AdaptQuality, Spot) {
-  TriMesh mesh = test_support::read_obj_simple(std::string(REMESH_SHARED_DATA) + "/spot.obj");
+  TriMesh mesh = test_support::read_real_mesh("spot.obj");
   const double h = quality::mean_edge_length(mesh);
   expect_adapted_quality({"spot", std::move(mesh), h});
 }

@@ -3,9 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
 #include <vector>
 
 namespace remesh::test_support {
@@ -158,41 +155,6 @@ void remesh_loop(TriMesh& mesh, const LoopOptions& o) {
       delaunay_flips(mesh);
     }
   }
-}
-
-int euler_characteristic(const TriMesh& mesh) {
-  int v = 0, e = 0, f = 0;
-  for (auto x : mesh.vertices()) v += !mesh.status(x).deleted();
-  for (auto x : mesh.edges()) e += !mesh.status(x).deleted();
-  for (auto x : mesh.faces()) f += !mesh.status(x).deleted();
-  return v - e + f;
-}
-
-TriMesh read_obj_simple(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::vector<Vec3> pts;
-  std::vector<std::array<int, 3>> faces;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string tag;
-    ls >> tag;
-    if (tag == "v") {
-      Vec3 p;
-      ls >> p.x() >> p.y() >> p.z();
-      pts.push_back(p);
-    } else if (tag == "f") {
-      std::vector<int> idx;
-      std::string tok;
-      while (ls >> tok) {
-        const int i = std::stoi(tok.substr(0, tok.find('/')));
-        idx.push_back(i > 0 ? i - 1 : static_cast<int>(pts.size()) + i);
-      }
-      for (size_t k = 1; k + 1 < idx.size(); ++k) faces.push_back({idx[0], idx[k], idx[k + 1]});
-    }
-  }
-  return mesh_from_arrays(pts, faces);
 }
 
 }  // namespace remesh::test_support

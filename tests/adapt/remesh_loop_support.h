@@ -1,10 +1,9 @@
 #pragma once
 /// @file remesh_loop_support.h
-/// TEST SUPPORT ONLY: a minimal outer loop (adapt + flips + tangential smoothing projected
-/// with the method's placer) standing in for the pipeline's §0 loop, which core/ops and
-/// core/optimize provide in production. Not part of the library.
-
-#include <string>
+/// TEST SUPPORT ONLY: the Table 1 protocol loop of ALGORITHMS.md §10.6 (adapt + flips +
+/// tangential smoothing, every point placed with the method's placer). It is the paper's
+/// comparison protocol, not the product's loop: the adaptation tests of the product run the
+/// pipeline's adapt stage (adapt_support.h). Not part of the library.
 
 #include "core/adapt/adapt.h"
 #include "core/mesh/tri_mesh.h"
@@ -29,10 +28,5 @@ int valence_flips(TriMesh& mesh);
 int smooth_step(TriMesh& mesh, const adapt::PointPlacer& placer);
 /// iterations x (adapt, valence flips, smoothing with a fresh placer, Delaunay flips).
 void remesh_loop(TriMesh& mesh, const LoopOptions& options);
-
-/// Euler characteristic V - E + F.
-int euler_characteristic(const TriMesh& mesh);
-/// Minimal OBJ reader (v / f lines, polygons fanned) for test data.
-TriMesh read_obj_simple(const std::string& path);
 
 }  // namespace remesh::test_support

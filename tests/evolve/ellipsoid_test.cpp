@@ -10,7 +10,7 @@
 #include "core/quality/quality.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
-#include "tests/evolve/remesh_hook_support.h"
+#include "core/pipeline/stages.h"
 
 namespace remesh::evolve {
 namespace {
@@ -23,7 +23,7 @@ const TriMesh& initial_mesh() {
   static const TriMesh mesh = [] {
     const shapes::Ellipsoid ell(1.5, 2.0, 8.0);
     TriMesh m = shapes::marching_mesh(ell, kH);
-    const RemeshHook hook = testing::adapt_optimize_hook({.optimize_iterations = 3});
+    const RemeshHook hook = pipeline::evolve_remesh_hook({}, 3);
     for (int k = 0; k < 6; ++k) hook(m, RemeshRequest{0, 0.0, kH, 2, "initial"});
     return m;
   }();
@@ -60,7 +60,7 @@ Trace run(bool with_adaptation) {
   o.dt = 0.1 * (0.6 * kH) * (0.6 * kH);  // 0.1 h_min^2 with h_min ~ 0.6 h, fixed for both runs
   Trace tr;
   int64_t last_print = -100;
-  const RemeshHook hook = with_adaptation ? testing::adapt_optimize_hook() : RemeshHook{};
+  const RemeshHook hook = with_adaptation ? pipeline::evolve_remesh_hook({}) : RemeshHook{};
   const EvolveResult res = evolve(mesh, o, [&](const StepReport& rep, const TriMesh& m) {
     const int64_t folded = quality::count_folded(m);
     tr.min_angle_worst = std::min(tr.min_angle_worst, rep.min_angle_deg);
