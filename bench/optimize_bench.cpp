@@ -51,7 +51,14 @@ void BM_AccuracyAfterFiveIterations(benchmark::State& state) {
     const auto q0 = quality::quality_report(m);
     for (int it = 0; it < 5; ++it) optimize::optimize_iteration(m, o);
     double dmax = 0;
-    for (auto v : m.vertices()) dmax = std::max(dmax, std::abs(m.point(v).norm() - 1.0));
+    VertexHandle worst;
+    for (auto v : m.vertices()) {
+      const double dv = std::abs(m.point(v).norm() - 1.0);
+      if (dv > dmax) dmax = dv, worst = v;
+    }
+    std::printf("d=%lld: worst vertex %d at z = %.4f, valence %zu\n",
+                static_cast<long long>(state.range(0)), worst.idx(), m.point(worst).z(),
+                static_cast<size_t>(m.valence(worst)));
     const auto q = quality::quality_report(m);
     std::printf("d=%lld: 5 iterations on %zu vertices: max |x| - 1 = %.3e (target <= 1e-8); "
                 "angles %.2f..%.2f -> %.2f..%.2f deg\n",

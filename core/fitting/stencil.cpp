@@ -71,11 +71,13 @@ void StencilBuilder::build(int v, double ring, std::vector<int>& out, int max_po
   const int layers = static_cast<int>(std::floor(ring + 1e-9));
   const bool half = ring - layers > 0.25;
   all_.clear();
+  layer_start_.clear();
   all_.push_back(v);
   stamp_[v] = in_r;
   size_t layer_begin = 0;
   for (int l = 0; l < layers; ++l) {
     const size_t layer_end = all_.size();
+    layer_start_.push_back(layer_end);
     for (size_t i = layer_begin; i < layer_end; ++i) {
       const int u = all_[i];
       for (int k = adj_->vv_offset[u]; k < adj_->vv_offset[u + 1]; ++k) {
@@ -91,6 +93,7 @@ void StencilBuilder::build(int v, double ring, std::vector<int>& out, int max_po
   }
   if (half) {
     const size_t nr = all_.size();
+    layer_start_.push_back(nr);
     for (size_t i = 0; i < nr; ++i) {
       const int u = all_[i];
       for (int k = adj_->vf_offset[u]; k < adj_->vf_offset[u + 1]; ++k) {
@@ -109,8 +112,27 @@ void StencilBuilder::build(int v, double ring, std::vector<int>& out, int max_po
       }
     }
   }
-  const size_t n = std::min(all_.size() - 1, static_cast<size_t>(std::max(max_points, 0)));
-  out.assign(all_.begin() + 1, all_.begin() + 1 + static_cast<std::ptrdiff_t>(n));
+  const size_t cap = static_cast<size_t>(std::max(max_points, 0));
+  if (all_.size() - 1 <= cap) {
+    out.assign(all_.begin() + 1, all_.end());
+    return;
+  }
+  // Truncation: whole layers while they fit, then an evenly spaced subset of the layer that
+  // overflows (discovery order follows the rotation around the layer), so that a
+  // high-valence vertex keeps points all around it instead of one wedge.
+  layer_start_.push_back(all_.size());
+  for (size_t l = 0; l + 1 < layer_start_.size(); ++l) {
+    const size_t b = std::max<size_t>(layer_start_[l], 1), e = layer_start_[l + 1];
+    if (b >= e) continue;
+    const size_t room = cap - out.size();
+    if (e - b <= room) {
+      out.insert(out.end(), all_.begin() + static_cast<std::ptrdiff_t>(b),
+                 all_.begin() + static_cast<std::ptrdiff_t>(e));
+      continue;
+    }
+    for (size_t k = 0; k < room; ++k) out.push_back(all_[b + k * (e - b) / room]);
+    break;
+  }
 }
 
 }  // namespace remesh::fitting

@@ -41,6 +41,7 @@ class StencilBuilder {
   std::vector<uint32_t> stamp_;
   uint32_t gen_ = 0;
   std::vector<int> all_;
+  std::vector<size_t> layer_start_;  ///< offsets in all_ where each layer after the centre begins
 };
 
 }  // namespace remesh::fitting

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <unordered_map>
 #include <vector>
 
 #include "core/quality/quality.h"
@@ -40,34 +41,47 @@ Vec3 face_normal(const TriMesh& mesh, FaceHandle f) {
   return (y - x).cross(z - x);
 }
 
-// quality::folded_faces for one face: its normal against the sum of the (unnormalized)
-// normals of the other faces sharing a vertex with it, each counted once.
-bool is_folded(const TriMesh& mesh, FaceHandle f) {
-  std::array<FaceHandle, 96> seen;
-  int ns = 0;
-  Vec3 sum = Vec3::Zero();
-  for (auto v : mesh.fv_range(f))
-    for (auto g : mesh.vf_range(v)) {
-      if (g == f || std::find(seen.begin(), seen.begin() + ns, g) != seen.begin() + ns) continue;
-      if (ns < static_cast<int>(seen.size())) seen[ns++] = g;
-      sum += face_normal(mesh, g);
+// Folded faces (quality::folded_faces: a face's normal against the sum of the normals of
+// the other faces sharing a vertex with it, each counted once) among the faces incident to
+// a, b, c or d: the only faces whose fold status a flip of the quad (a, b, c, d) can change.
+// With S_v the sum of the normals of the faces at v, the neighbourhood sum of face g = (x, y,
+// z) is S_x + S_y + S_z - 3 n_g - (normals of the three faces across g's edges): on a
+// manifold those are the only faces with two vertices in g. Each S_v is computed once per
+// call, so the cost is linear in the valences (a valence-448 pole costs about 3k normals).
+class FoldCounter {
+ public:
+  int folded_around(const TriMesh& mesh, const std::array<VertexHandle, 4>& quad) {
+    faces_.clear();
+    sums_.clear();
+    for (auto v : quad)
+      for (auto g : mesh.vf_range(v)) faces_.push_back(g.idx());
+    std::sort(faces_.begin(), faces_.end());
+    faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
+    int n = 0;
+    for (int gi : faces_) {
+      const FaceHandle g(gi);
+      const Vec3 ng = face_normal(mesh, g);
+      Vec3 sum = -3.0 * ng;
+      for (auto h : mesh.fh_range(g)) {
+        sum += vertex_sum(mesh, mesh.to_vertex_handle(h));
+        const auto o = mesh.opposite_halfedge_handle(h);
+        if (!mesh.is_boundary(o)) sum -= face_normal(mesh, mesh.face_handle(o));
+      }
+      n += sum.norm() > 0 && ng.dot(sum) < 0;
     }
-  return sum.norm() > 0 && face_normal(mesh, f).dot(sum) < 0;
-}
+    return n;
+  }
 
-// Folded faces (in the sense above) among the faces incident to a, b, c or d: the only
-// faces whose fold status a flip of the quad (a, b, c, d) can change.
-int folded_around(const TriMesh& mesh, const std::array<VertexHandle, 4>& quad) {
-  std::array<FaceHandle, 96> seen;
-  int ns = 0, n = 0;
-  for (auto v : quad)
-    for (auto g : mesh.vf_range(v)) {
-      if (std::find(seen.begin(), seen.begin() + ns, g) != seen.begin() + ns) continue;
-      if (ns < static_cast<int>(seen.size())) seen[ns++] = g;
-      n += is_folded(mesh, g);
-    }
-  return n;
-}
+ private:
+  Vec3 vertex_sum(const TriMesh& mesh, VertexHandle v) {
+    const auto [it, fresh] = sums_.try_emplace(v.idx(), Vec3::Zero());
+    if (fresh)
+      for (auto g : mesh.vf_range(v)) it->second += face_normal(mesh, g);
+    return it->second;
+  }
+  std::vector<int> faces_;
+  std::unordered_map<int, Vec3> sums_;
+};
 
 }  // namespace
 
@@ -163,9 +177,10 @@ bool try_flip(TriMesh& mesh, EdgeHandle e, FlipCriterion criterion, const FlipPo
   // new triangles with the two old ones, which lets flips at creases and seams fold them
   // against their neighbourhood. Flips are their own inverse, so undo such a flip.
   const Quad q = quad_of(mesh, e);
-  const int before = folded_around(mesh, {q.a, q.b, q.c, q.d});
+  thread_local FoldCounter folds;
+  const int before = folds.folded_around(mesh, {q.a, q.b, q.c, q.d});
   mesh.flip(e);
-  if (folded_around(mesh, {q.a, q.b, q.c, q.d}) > before) {
+  if (folds.folded_around(mesh, {q.a, q.b, q.c, q.d}) > before) {
     mesh.flip(e);
     return false;
   }
