@@ -1,7 +1,11 @@
 // §12.2: stencil sizes on a regular hexagonal patch equal the table of §1.3.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "core/fitting/stencil.h"
 #include "tests/fitting/test_meshes.h"
@@ -65,6 +69,34 @@ TEST(Stencil, BoundaryVertexOneSided) {
     EXPECT_EQ(static_cast<int>(st.size()), adj.valence(v.idx()));
     EXPECT_GE(st.size(), 2u);
   }
+}
+
+TEST(Stencil, TruncationKeepsPointsAllAround) {
+  // A valence-300 wheel: the 1-ring exceeds the 128-point cap. The stencil must sample the
+  // whole ring (an evenly spaced subset), not the first 128 in rotation order (a 154-degree
+  // wedge, which makes the fit one-sided).
+  const int n = 300;
+  std::vector<Vec3> pts{Vec3::Zero()};
+  std::vector<std::array<int, 3>> faces;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * i / n;
+    pts.emplace_back(std::cos(t), std::sin(t), 0);
+    faces.push_back({0, 1 + i, 1 + (i + 1) % n});
+  }
+  const TriMesh mesh = mesh_from_arrays(pts, faces);
+  const MeshAdjacency adj = MeshAdjacency::build(mesh);
+  StencilBuilder sb(adj);
+  std::vector<int> st;
+  sb.build(0, 1, st, 128);
+  ASSERT_EQ(st.size(), 128u);
+  std::vector<double> angles;
+  for (int j : st) angles.push_back(std::atan2(pts[j].y(), pts[j].x()));
+  std::sort(angles.begin(), angles.end());
+  double gap = 2 * M_PI - (angles.back() - angles.front());
+  for (size_t i = 1; i < angles.size(); ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
+  EXPECT_LT(gap, 2.5 * 2 * M_PI / 128) << "largest angular gap in the truncated stencil";
+  std::sort(st.begin(), st.end());
+  EXPECT_EQ(std::unique(st.begin(), st.end()), st.end());
 }
 
 }  // namespace
