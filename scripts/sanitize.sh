@@ -7,10 +7,14 @@
 #   ASAN_TESTS=REGEX                       ctest -R filter for the asan run (default: every test;
 #                                          "fast" = the unit tests, without the convergence
 #                                          studies, service, cli, container and deploy tests)
-#   ASAN_TARGETS="t1 t2"                   build only these targets (default: all)
-#   TSAN_TESTS=REGEX                       default '^(service_test|cli_test)\.'
-#   TSAN_TARGETS="..."                     default: remesh-server remesh-client and every
-#                                          service_test* / cli target the tests need (all)
+#   ASAN_TARGETS="t1 t2"                   build only these targets (default: all); ctest then
+#                                          runs only the tests of the built test targets
+#                                          (<target>.* and <target>_*), within ASAN_TESTS
+#   TSAN_TESTS=REGEX                       default: the service-level tests (service_test,
+#                                          cli_test, reliability_test, load_soak_short)
+#   TSAN_TARGETS="..."                     build only these targets (default: all)
+# Sanitizer reports fail the run (halt_on_error / abort_on_error); ASan's leak check runs at
+# every clean exit, including remesh-server's after SIGTERM (load_soak_short checks exit 0).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
@@ -18,6 +22,15 @@ JOBS=${SANITIZE_JOBS:-2}
 status=0
 now() { date +%s; }
 phase() { echo "sanitize.sh: $1 took $(( $(now) - $2 )) s"; }
+# ctest -R regex of the tests that the test targets among "$@" register (gtest: <target>.*;
+# add_test: <target>_*); "" when none of them is a test target.
+tests_of_targets() {
+  local t r=""
+  for t in "$@"; do
+    case $t in *_test|load_soak) r="${r:+$r|}$t" ;; esac
+  done
+  [ -n "$r" ] && echo "^($r)([._]|\$)"
+}
 
 run_asan() {
   local t0 t
@@ -32,6 +45,11 @@ run_asan() {
   phase "asan build" "$t"
   local filter=${ASAN_TESTS:-}
   [ "$filter" = fast ] && filter='' && set -- -E '(convergence|table1|fig1|service_test|cli_test|container|deploy)'
+  if [ -z "$filter" ] && [ -n "${ASAN_TARGETS:-}" ]; then
+    # shellcheck disable=SC2086
+    filter=$(tests_of_targets ${ASAN_TARGETS})
+    [ -z "$filter" ] && { echo "sanitize.sh: ASAN_TARGETS has no test target" >&2; return 2; }
+  fi
   t=$(now)
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1} \
   UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
@@ -55,7 +73,7 @@ run_tsan() {
   local supp=tests/fuzz/tsan.supp
   TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1${supp:+:suppressions=$PWD/$supp}} \
     ctest --test-dir build-tsan --output-on-failure -j"$JOBS" \
-      -R "${TSAN_TESTS:-^(service_test|cli_test)\.}" || status=1
+      -R "${TSAN_TESTS:-^(service_test\.|cli_test\$|reliability_test\.|load_soak_short\$)}" || status=1
   phase "tsan ctest" "$t"
   phase "tsan total" "$t0"
 }

@@ -336,7 +336,7 @@ int main(int argc, char** argv) {
     failures.push_back("only " + std::to_string(lines.size()) + " job lines for " + std::to_string(a.jobs) + " jobs");
   long peak = 0;
   for (long kb : rss_samples) peak = std::max(peak, kb);
-  if (round_end_rss.size() >= 2) {
+  if (round_end_rss.size() >= 2 && !test_support::kSanitized) {
     const long first = round_end_rss.front(), last = round_end_rss.back();
     const long allowed = std::max<long>(16 * 1024, first / 10);
     if (last - first > allowed)
@@ -369,7 +369,7 @@ int main(int argc, char** argv) {
     << ", server job lines " << lines.size() << "\n";
   r << "  server RSS      peak " << peak / 1024.0 << " MiB (" << rss_samples.size() << " samples); end of rounds:";
   for (long kb : round_end_rss) r << " " << kb / 1024.0;
-  r << " MiB\n";
+  r << " MiB" << (test_support::kSanitized ? " (sanitizer build: growth not checked)" : "") << "\n";
   r << "  server exit on SIGTERM " << (rc ? std::to_string(*rc) : std::string("none")) << "\n";
   r << "  result: " << (failures.empty() ? "PASS" : "FAIL") << "\n";
   for (const auto& f : failures) r << "  FAIL: " << f << "\n";

@@ -524,7 +524,9 @@ TEST(HostileServer, AllHostileInputsOnOneServerThenValidJobsSucceed) {
   for (size_t i = lines.size() - 2; i < lines.size(); ++i)
     EXPECT_EQ(json_field(lines[i], "status"), "OK") << lines[i];
   // The largest input (7 MB) is buffered once; 100M-face claims would be gigabytes.
-  EXPECT_LT(peak - rss0, 200 * 1024) << "server RSS grew from " << rss0 << " to " << peak << " KiB";
+  if (!test_support::kSanitized) {
+    EXPECT_LT(peak - rss0, 200 * 1024) << "server RSS grew from " << rss0 << " to " << peak << " KiB";
+  }
   RecordProperty("rss_kb_before", static_cast<int>(rss0));
   RecordProperty("rss_kb_peak", static_cast<int>(peak));
 }
@@ -883,9 +885,11 @@ TEST_F(FaultTest, ClientsThatStopReadingDoNotHoldTheWorkerOrGrowMemory) {
   EXPECT_LT(Clock::now() - t0, 10s);
   peak = std::max(peak, server_->rss_kb());
   // Each stalled stream keeps its ~2.5 MB result (and gRPC's buffers): bounded per stream.
-  EXPECT_LT(peak - rss0, kStalled * 24 * 1024)
+  if (!test_support::kSanitized) {
+    EXPECT_LT(peak - rss0, kStalled * 24 * 1024)
       << "server RSS grew from " << rss0 << " to " << peak << " KiB with " << kStalled
       << " stalled streams";
+  }
   RecordProperty("rss_kb_before", static_cast<int>(rss0));
   RecordProperty("rss_kb_peak", static_cast<int>(peak));
   for (auto& p : peers) p->signal(SIGKILL);
@@ -929,8 +933,10 @@ TEST_F(FaultTest, ServerKilledMidJobGivesUnavailable) {
 TEST_F(FaultTest, CliRetriesWithBackoffUntilTheRestartedServerRunsTheJob) {
   start();
   test_support::write_file(dir_ / "in.obj", sphere_obj(3));
+  const int steps = test_support::kSanitized ? 20 : 100;  // ~1 s either way
   Process cli({client_bin(), "submit", (dir_ / "in.obj").string(), (dir_ / "out.obj").string(),
-               "--server", server_->address(), "--retries", "10", "--quiet", "--evolve", "0.05", "--dt", "0.0005"},
+               "--server", server_->address(), "--retries", "10", "--quiet", "--evolve",
+               std::to_string(steps * 0.0005), "--dt", "0.0005"},
               {}, dir_ / "cli.err");
   ASSERT_TRUE(wait_until([&] { return info_of(*server_).running_jobs == 1; }, 10s))
       << test_support::slurp(dir_ / "cli.err");
@@ -945,7 +951,7 @@ TEST_F(FaultTest, CliRetriesWithBackoffUntilTheRestartedServerRunsTheJob) {
   const auto line = server_->job_lines().back();
   EXPECT_EQ(json_field(line, "status"), "OK") << line;
   EXPECT_THAT(json_field(line, "tag"), HasSubstr("in.obj"));
-  EXPECT_THAT(json_field(line, "stages"), HasSubstr("evolve:100"));
+  EXPECT_THAT(json_field(line, "stages"), HasSubstr("evolve:" + std::to_string(steps)));
 }
 
 }  // namespace

@@ -29,6 +29,21 @@ namespace remesh::test_support {
 
 using namespace std::chrono_literals;
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#else
+inline constexpr bool kSanitized = false;
+#endif
+/// True in a sanitizer build: the binaries of the same build (remesh-server) are sanitized
+/// too, their RSS includes shadow memory and ASan's quarantine of freed blocks (256 MiB), and
+/// they run several times slower; memory bounds are not asserted then.
+
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
