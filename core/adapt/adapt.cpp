@@ -57,6 +57,7 @@ bool wants_contract(const EdgeStats& s, const AdaptThresholds& t, double l_mesh)
   for (int side = 0; side < 2; ++side)  // absolute small angle
     if (s.opp_angle[side] >= 0 && s.opp_angle[side] < t.theta_s && s.face_lmax[side] < t.l)
       return true;
+  if (s.len < t.short_abs) return true;                  // absolute shortness [ours]
   if (s.len < t.r * s.lmax) return true;                 // relative shortness
   if (s.len <= s.lmin && s.lmax < t.S) return true;      // absolute small triangle
   return s.lmax < t.R * l_mesh && s.lmax < t.l;          // relative small triangle
@@ -176,6 +177,7 @@ AdaptThresholds resolve_thresholds(const AdaptOptions& o) {
   t.R = o.rel_small;
   t.S = o.small_abs > 0 ? o.small_abs : o.rel_small * o.h;
   t.normal_cos = o.normal_cos;
+  t.short_abs = std::max(o.short_abs, 0.0);
   return t;
 }
 

@@ -27,6 +27,11 @@ struct AdaptOptions {
   double rel_short = 0.25;      ///< r: relative shortness fraction
   double rel_small = 0.45;      ///< R: relative small-triangle fraction
   double small_abs = 0;         ///< S: absolute small-triangle threshold (default R h)
+  /// Absolute shortness [ours]: also contract edges shorter than this (0 = off, the paper's
+  /// criteria only). The paper's four criteria remove poor triangles but do not coarsen a
+  /// good mesh towards a larger h; this one does (the pipeline sets 0.5 h: the halves of any
+  /// split, > 0.5 h, do not qualify).
+  double short_abs = 0;
   double normal_cos = 0.8660254037844386;  ///< min n_new . n_old for contraction (cos 30)
   bool split = true;            ///< run the split pass
   bool contract = true;         ///< run the contraction pass
@@ -39,6 +44,7 @@ struct AdaptOptions {
 /// Thresholds of §6.2 resolved from AdaptOptions (all absolute).
 struct AdaptThresholds {
   double l, L, s, theta_l, theta_s, r, R, S, normal_cos;
+  double short_abs = 0;  ///< absolute shortness (0 = off)
 };
 /// @throws InvalidInput if h is not finite and positive.
 AdaptThresholds resolve_thresholds(const AdaptOptions& options);

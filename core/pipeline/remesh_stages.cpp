@@ -50,6 +50,7 @@ double target_edge_length(const JobOptions& options, double input_mean_edge) {
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps) {
   const auto placement = placement_of(options.projection);
   adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
+  ao.short_abs = 0.5 * h;  // reach the requested h when coarsening, too
   adapt::adapt(mesh, ao, adapt::placer_factory(placement, options.degree));
   const auto oo = stage_optimize_options(options);
   for (int i = 0; i < optimize_steps; ++i)

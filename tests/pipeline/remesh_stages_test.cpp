@@ -56,6 +56,32 @@ TEST(AdaptStage, RefinesTowardsTheTargetAndKeepsTheSurface) {
   EXPECT_LT(r.summary.ref->ref_dist_max, 0.25 * lin.summary.ref->ref_dist_max);
 }
 
+TEST(AdaptStage, CoarsensAGoodMeshTowardsALargerTarget) {
+  // A uniform icosphere asked for twice its edge length: the paper's contraction criteria
+  // alone leave a good mesh as it is; the stage's absolute-shortness rule must coarsen it
+  // (about 4x fewer vertices at the target) and keep it on the sphere.
+  const TriMesh mesh = shapes::icosphere(5);
+  const double h0 = quality::mean_edge_length(mesh);
+  JobOptions o;
+  o.adapt = true;
+  o.target_edge = 2 * h0;
+  o.optimize_iterations = 5;
+  o.degree = 3;
+  o.reference = "sphere:r=1";
+  const auto r = run_pipeline(mesh, o);
+  const double h1 = quality::mean_edge_length(r.mesh);
+  std::printf("coarsen icosphere: %zu -> %zu vertices, mean edge %.4f -> %.4f (target %.4f), "
+              "angles %.1f..%.1f, ref_dist_max %.2e\n",
+              mesh.n_vertices(), r.mesh.n_vertices(), h0, h1, 2 * h0, r.summary.min_angle_deg,
+              r.summary.max_angle_deg, r.summary.ref->ref_dist_max);
+  EXPECT_LT(r.mesh.n_vertices(), mesh.n_vertices() / 2);
+  EXPECT_GT(h1, 1.4 * h0);
+  EXPECT_EQ(euler(r.mesh), 2);
+  EXPECT_EQ(quality::count_folded(r.mesh), 0);
+  EXPECT_GE(r.summary.min_angle_deg, 25);
+  EXPECT_LT(r.summary.ref->ref_dist_max, 1e-4);
+}
+
 TEST(AdaptStage, RefusesTargetsThatExplodeTheMesh) {
   JobOptions o;
   o.adapt = true;
