@@ -66,41 +66,48 @@ struct Case {
   const char* spec;
   double g1;
 };
-const Case kCases[] = {{"ellipsoid:a=1,b=2,c=3", 0.4}, {"torus:R=1,r=0.3", 0.2}};
+// Grids of ALGORITHMS.md §10.4: g_1 = 0.2 (ellipsoid) and 0.1 (torus), halved three times
+// (finest: 348k and 337k marching-mesh vertices). The coarser g_1 = 0.4 / 0.2 used before
+// were pre-asymptotic (4 of 12 checks failed there; 2 fail here).
+const Case kCases[] = {{"ellipsoid:a=1,b=2,c=3", 0.2}, {"torus:R=1,r=0.3", 0.1}};
 
-// Disabled until the orders meet the thresholds. Diagnosis (2 cores, 8 iterations):
-// * The max position error is set by the first iteration (projection of the §7 smoothing
-//   moves onto the WALF of the raw marching mesh) and then stays: torus d=3 level 3 max dist
-//   3.3e-6 after iteration 1, 2.7e-6 after 8 (per-iteration WALF), 1.9e-6 throughout (fixed
-//   reference). The worst normal/H vertices are the worst-dist vertices, well shaped
-//   (local min angle 40-50 deg), degree_used = d, no locate fallback, no degree reduction:
-//   derivative errors ~ dist/h and dist/h^2, i.e. noise in the positions.
-// * The exact-sampled marching meshes themselves (no optimization, degree-d fits at exact
-//   vertices) miss the same thresholds: ellipsoid d=2 H 0.53, d=3 n 3.13 H 1.99, d=4 n 3.60
-//   H 2.35; torus d=2 n 1.67 H 0.97, d=3 n 1.95 H 1.15, d=4 n 4.24 H 3.32. The accuracy floor
-//   is the degree-d fitting/WALF of the sliver-laden input, not the optimizer.
-// * Failing with the fixed reference (this protocol, 63 s + 13 s): ellipsoid d=2 H, d=4
-//   normal (3.67) and H, torus d=3 H.
-// * Optimized, fixed reference: ellipsoid d=2 n 1.78 H 0.65, d=3 n 2.70 H 1.86, d=4 n 3.67
-//   H 2.54; torus d=2 n 2.14 H 1.08, d=3 n 2.72 H 1.40, d=4 n 4.28 H 3.16. Per-iteration
-//   WALF: ellipsoid H 0.67 / n 2.71 H 1.64 / H 2.34; torus n 2.01 / n 2.32 H 1.14 / H 2.77.
-//   Tried without success: Delaunay flips of the input, collapsing short input edges,
-//   larger (noisy) reference stencils. Run with --gtest_also_run_disabled_tests.
-TEST(Fig5, DISABLED_WalfOrdersIncreaseWithDegree) {
-  for (const auto& c : kCases) {
-    for (int d : {2, 3, 4}) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto rows = study(c.spec, c.g1, d, ProjectionKind::walf);
-      print(c.spec, d, rows);
-      std::printf("   (%.1f s)\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      EXPECT_GE(order(rows, &Row::normal), d - 0.3) << c.spec << " d=" << d;
-      EXPECT_GE(order(rows, &Row::mean), d - 1 - 0.3) << c.spec << " d=" << d;
-    }
-  }
+void check_orders(const Case& c, int d) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rows = study(c.spec, c.g1, d, ProjectionKind::walf);
+  print(c.spec, d, rows);
+  std::printf("   (%.1f s)\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  EXPECT_GE(order(rows, &Row::normal), d - 0.3) << c.spec << " d=" << d;
+  EXPECT_GE(order(rows, &Row::mean), d - 1 - 0.3) << c.spec << " d=" << d;
+}
+
+// Measured (8 iterations, fixed reference), normal / H orders: torus d=2 2.03 / 0.90,
+// d=3 2.99 / 2.09, d=4 4.18 / 3.10; ellipsoid d=4 3.94 / 2.86.
+TEST(Fig5, TorusWalfOrdersDegree2) { check_orders(kCases[1], 2); }
+TEST(Fig5, TorusWalfOrdersDegree3) { check_orders(kCases[1], 3); }
+TEST(Fig5, TorusWalfOrdersDegree4) { check_orders(kCases[1], 4); }
+TEST(Fig5, EllipsoidWalfOrdersDegree4) { check_orders(kCases[0], 4); }
+
+// KNOWN FAILURE, disabled: the ellipsoid's mean-curvature orders at d = 2 and 3 (normals
+// pass: 1.86 and 2.71). Measured H orders 0.64 (needs 0.7) and 1.42-1.60 (needs 1.7; 1.60
+// with 20 iterations). Diagnosis: the worst H vertex sits at the tips of the long axis
+// (curvature 3), in well-shaped triangles (1-ring min angle 40-50 deg); its H error is the
+// position error over h^2 (d=3 finest: dist 3.5e-7, h 0.0128 -> 2e-3, measured 2.35e-3),
+// and the position order there is still rising (per step 3.42, 3.60, 3.81 towards 4), as
+// are the H per-step orders (1.44, 1.67, 1.69): pre-asymptotic at the tips. A fifth level
+// (1.4M vertices) is beyond a test's budget. Earlier findings: the exact-sampled marching
+// meshes themselves miss similar thresholds (their max-norm errors come from one-sided
+// stencils at clusters of nearly coincident marching vertices; closing rings over such
+// clusters smoothed the raw convergence but did not raise the optimized orders), and a
+// local (instead of global) §7 smoothing phase did not help either.
+TEST(Fig5, DISABLED_EllipsoidWalfOrdersDegree2And3) {
+  check_orders(kCases[0], 2);
+  check_orders(kCases[0], 3);
 }
 
 TEST(Fig5, LinearProjectionLosesCurvatureConvergence) {
-  const auto rows = study(kCases[1].spec, kCases[1].g1, 2, ProjectionKind::linear);
+  // The collapse shows on the coarser grids already (g_1 = 0.2: 4x fewer vertices).
+  const auto rows = study(kCases[1].spec, 2 * kCases[1].g1, 2, ProjectionKind::linear);
   print(std::string(kCases[1].spec) + " linear", 2, rows);
   EXPECT_LT(order(rows, &Row::mean), 1.0);
 }
