@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <deque>
+#include <string>
+#include <utility>
 
 #include "core/adapt/point_placer.h"
 #include "core/optimize/optimize.h"
@@ -85,6 +87,14 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   uo.fit = job_fit_options(ctx.options);
   uo.projection = projection_kind(ctx.options.projection);
   uo.surface_factory = step_surface_factory(ctx.options);
+  // The stage never returns a mesh worse than the best state it has seen (fewest folds, then
+  // largest minimum angle), the input included: on coarse, heavily folded meshes the iteration
+  // can diverge (found by pipeline_fuzz: 26 vertices, 4 folds -> 24 folds and 1e-14 degree
+  // slivers after 50 iterations).
+  TriMesh best = mesh;
+  std::pair<int64_t, double> best_score{-quality::count_folded(mesh),
+                                        quality::min_angle(mesh) * 180.0 / M_PI};
+  int best_it = 0;
   int it = 0;
   bool done = false;
   for (it = 1; it <= uo.max_iterations; ++it) {
@@ -95,6 +105,16 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
       done = true;
       break;
     }
+    if (const std::pair<int64_t, double> score{-r.folded, r.min_angle_deg}; score > best_score) {
+      best = mesh;
+      best_score = score;
+      best_it = it;
+    }
+  }
+  if (!done && best_it != uo.max_iterations) {
+    mesh = std::move(best);
+    ctx.result.warnings.push_back("untangle: the mesh of iteration " + std::to_string(best_it) +
+                                  " (0 = the input) is kept, the best state seen");
   }
   if (!done)
     ctx.result.warnings.push_back("untangle: " + std::to_string(quality::count_folded(mesh)) +

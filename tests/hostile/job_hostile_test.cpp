@@ -5,8 +5,10 @@
 #include <limits>
 #include <string>
 
+#include "core/io/mesh_io.h"
 #include "core/mesh/validate.h"
 #include "core/pipeline/pipeline.h"
+#include "core/quality/quality.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/implicit_surface.h"
 #include "tests/hostile/hostile_util.h"
@@ -161,6 +163,99 @@ TEST(HostilePipeline, AbsurdTargetEdgeMessageNamesTheLengthAndTheSize) {
     if (stage_unavailable(e.what())) GTEST_SKIP() << "evolve stage not in this build";
     ADD_FAILURE() << e.what();
   }
+}
+
+// Regression (found by pipeline_fuzz): a perturbed 26-vertex lat-long ellipsoid (scale 1000,
+// 4 folded triangles) with degree 6 and linear projection. The untangle stage diverged (24 folds
+// and 1e-14 degree slivers after its 50 iterations) and returned its last state; it now keeps
+// the best state seen, so one optimize job never ends with more folds than its input.
+TEST(HostilePipeline, DivergingUntangleKeepsItsBestState) {
+  const std::string obj = R"(v 15.420912012364834 -17.39590448447711 543.4606811060077
+v 192.8068678735258 -19.442818369702366 527.5579514670786
+v -103.87026868709508 161.253090381649 533.4622683645711
+v -136.67521755481945 -153.90026216283897 530.546518775821
+v 384.9767618006623 -7.615738243597367 476.7012282778125
+v -223.494438297894 409.02551926714426 483.8027440744571
+v -205.68282676683415 -360.2697471714209 496.19305471708014
+v 578.6312692751552 0.5288610991470383 375.89530265589855
+v -346.5691246989826 598.9645010385932 397.1645090853749
+v -347.7177035246151 -601.2496558754746 395.90643345765596
+v 764.2129043823609 20.390483587345148 162.49651728367056
+v -480.3601465320167 835.7815991579275 169.34876079266834
+v -514.9724130646911 -808.5251411748062 152.0222645793477
+v 774.7814086170147 -17.697012678184002 -137.6093330606617
+v -486.8793922652769 829.9445794574715 -167.3592290647664
+v -467.8663623614237 -863.1866459984835 -153.08295553460272
+v 602.5675727293 -3.169555604191542 -358.1492754945492
+v -322.5982398320191 630.8691293291541 -395.1075500200411
+v -356.0261088608936 -583.7429978348838 -398.51825061751424
+v 374.35810731404354 -1.361035951191704 -480.59465176191355
+v -209.0916850525736 362.2089571847538 -495.2112746481294
+v -217.23086493203786 -372.6275534507336 -491.8089846876025
+v 200.2801261323874 15.394697686025879 -526.3046555935209
+v -107.42516282926344 154.20853676304336 -533.616694100344
+v -71.68462942361481 -160.33877668791382 -535.9593206296485
+v 23.927980476285253 19.202443016121222 -543.3048097161344
+f 1 2 3
+f 1 3 4
+f 1 4 2
+f 2 5 6
+f 2 6 3
+f 3 6 7
+f 3 7 4
+f 4 7 5
+f 4 5 2
+f 5 8 9
+f 5 9 6
+f 6 9 10
+f 6 10 7
+f 7 10 8
+f 7 8 5
+f 8 11 12
+f 8 12 9
+f 9 12 13
+f 9 13 10
+f 10 13 11
+f 10 11 8
+f 11 14 15
+f 11 15 12
+f 12 15 16
+f 12 16 13
+f 13 16 14
+f 13 14 11
+f 14 17 18
+f 14 18 15
+f 15 18 19
+f 15 19 16
+f 16 19 17
+f 16 17 14
+f 17 20 21
+f 17 21 18
+f 18 21 22
+f 18 22 19
+f 19 22 20
+f 19 20 17
+f 20 23 24
+f 20 24 21
+f 21 24 25
+f 21 25 22
+f 22 25 23
+f 22 23 20
+f 23 26 24
+f 24 26 25
+f 25 26 23
+)";
+  const TriMesh input = io::decode_mesh(obj, io::MeshFormat::obj);
+  const int64_t folded_before = quality::count_folded(input);
+  ASSERT_EQ(folded_before, 4);
+  const auto r = pipeline::run_pipeline(
+      input, {.optimize_iterations = 1, .degree = 6, .projection = pipeline::Projection::linear});
+  TriMesh out = r.mesh;
+  if (out.has_vertex_status() || out.has_face_status()) out.garbage_collection();
+  EXPECT_TRUE(validate(out).ok()) << validate(out).summary();
+  EXPECT_LE(quality::count_folded(out), folded_before);
+  EXPECT_GT(quality::min_angle(out) * 180.0 / M_PI, 1e-3);
+  EXPECT_EQ(out.n_vertices(), input.n_vertices());
 }
 
 // Regression: evolve with dt = 1e-300 once ran unbounded; time steps now count against
