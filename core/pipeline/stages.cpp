@@ -1,5 +1,6 @@
 #include "core/pipeline/stages.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <string>
@@ -88,9 +89,11 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   uo.projection = projection_kind(ctx.options.projection);
   uo.surface_factory = step_surface_factory(ctx.options);
   // The stage never returns a mesh worse than the best state it has seen (fewest folds, then
-  // largest minimum angle), the input included: on coarse, heavily folded meshes the iteration
-  // can diverge (found by pipeline_fuzz: 26 vertices, 4 folds -> 24 folds and 1e-14 degree
-  // slivers after 50 iterations).
+  // largest minimum angle), the input included, and gives up after kNoProgress iterations
+  // without a new best: on coarse meshes with high-degree fits the iteration can diverge
+  // (found by pipeline_fuzz: 26 vertices, 4 folds -> 24 folds and 1e-14 degree slivers after
+  // 50 iterations; a 42-vertex sphere at degree 6, 1 fold -> 39 folds).
+  constexpr int kNoProgress = 10;
   TriMesh best = mesh;
   std::pair<int64_t, double> best_score{-quality::count_folded(mesh),
                                         quality::min_angle(mesh) * 180.0 / M_PI};
@@ -109,18 +112,21 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
       best = mesh;
       best_score = score;
       best_it = it;
+    } else if (it - best_it >= kNoProgress) {
+      break;
     }
   }
-  if (!done && best_it != uo.max_iterations) {
+  const int last = std::min(it, uo.max_iterations);
+  if (!done && best_it != last) {
     mesh = std::move(best);
     ctx.result.warnings.push_back("untangle: the mesh of iteration " + std::to_string(best_it) +
                                   " (0 = the input) is kept, the best state seen");
   }
   if (!done)
     ctx.result.warnings.push_back("untangle: " + std::to_string(quality::count_folded(mesh)) +
-                                  " folded triangles left after " +
-                                  std::to_string(uo.max_iterations) + " iterations");
-  ctx.time_stage("untangle", ctx.elapsed() - t0, std::min(it, uo.max_iterations));
+                                  " folded triangles left after " + std::to_string(last) +
+                                  " iterations");
+  ctx.time_stage("untangle", ctx.elapsed() - t0, last);
 }
 
 void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
