@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "core/quality/quality.h"
 #include "core/untangle/untangle.h"
@@ -10,7 +11,41 @@
 namespace remesh::optimize {
 namespace {
 constexpr double kRadToDeg = 180.0 / M_PI;
+
+/// After the variational step: the vertices of every triangle it folded (quality::folded_faces;
+/// triangles folded before may move) go back to `old`, and so does the neighbourhood of a
+/// folded triangle whose own vertices did not move; repeated until no new fold is left (resets
+/// only restore old positions, so this terminates). The α rule bounds each vertex's move but
+/// does not see folds against the neighbourhood: pipeline_fuzz found a coarse 30-vertex
+/// ellipsoid (valence-14 poles) that one step folded. @return vertices put back.
+int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
+  TriMesh before = mesh;
+  for (auto v : before.vertices()) before.set_point(v, old[v.idx()]);
+  const auto folded_before = quality::folded_faces(before);
+  int64_t resets = 0;
+  auto reset = [&](VertexHandle v) {
+    if (mesh.point(v) == old[v.idx()]) return false;
+    mesh.set_point(v, old[v.idx()]);
+    ++resets;
+    return true;
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    const auto folded_after = quality::folded_faces(mesh);
+    for (auto f : mesh.faces()) {
+      if (!folded_after[f.idx()] || folded_before[f.idx()]) continue;
+      bool moved = false;
+      for (auto v : mesh.fv_range(f)) moved |= reset(v);
+      if (!moved)
+        for (auto v : mesh.fv_range(f))
+          for (auto w : mesh.vv_range(v)) moved |= reset(w);
+      changed |= moved;
+    }
+  }
+  return resets;
 }
+
+}  // namespace
 
 FixedReference::FixedReference(const fitting::SurfaceFitter& reference)
     : ref_(&reference), hint_(reference.mesh().n_vertices()) {
@@ -80,6 +115,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
       step.threads = options.threads;
       r.step = variational_step(mesh, surface, step);
       r.max_displacement = r.step.max_displacement;
+      put_back_new_folds(mesh, old);
     }
     if (fitter) r.fallbacks = fitter->fallback_count();
   }
