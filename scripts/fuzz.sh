@@ -12,6 +12,10 @@
 #   FUZZ_NO_BUILD=1          skip configure/build (targets already in $FUZZ_BUILD/bin)
 #   FUZZ_KEEP_GOING=1        libFuzzer fork mode (-fork=1 -ignore_crashes/timeouts/ooms): keep
 #                            fuzzing after a crash, so one known defect does not hide others
+#   FUZZ_SERVICE=0           configure without the service (no gRPC/protobuf): the five core
+#                            targets only; default 1 adds job_spec_fuzz (wire bytes -> job spec)
+# clang++ and libFuzzer come from Debian's clang and libclang-rt-14-dev; when they are missing
+# and this runs as root, they are installed with apt-get.
 # Reproduce a crash: build-fuzz/bin/<target> build-fuzz/fuzz-artifacts/<target>/crash-*
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -19,15 +23,24 @@ SECONDS_PER_TARGET=${FUZZ_SECONDS:-30}
 JOBS=${FUZZ_JOBS:-2}
 MAX_LEN=${FUZZ_MAX_LEN:-65536}
 BUILD=${FUZZ_BUILD:-build-fuzz}
+SERVICE=${FUZZ_SERVICE:-1}
 ALL_TARGETS="obj_fuzz draco_fuzz openmesh_fuzz job_options_fuzz pipeline_fuzz"
+[ "$SERVICE" = 1 ] && ALL_TARGETS="$ALL_TARGETS job_spec_fuzz"
 CXX_BIN=${FUZZ_CXX:-clang++}
+if ! command -v "$CXX_BIN" >/dev/null && [ "$(id -u)" -eq 0 ] && [ -z "${FUZZ_CXX:-}" ]; then
+  echo "fuzz.sh: installing clang and libclang-rt-14-dev from Debian"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev \
+    >/dev/null 2>&1 || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+    apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev >/dev/null; }
+fi
 command -v "$CXX_BIN" >/dev/null || { echo "fuzz.sh: $CXX_BIN not found (apt-get install -y clang libclang-rt-14-dev)" >&2; exit 2; }
 
 TARGETS=${FUZZ_TARGETS:-$ALL_TARGETS}
 t0=$(date +%s)
 if [ "${FUZZ_NO_BUILD:-0}" != 1 ]; then
 cmake -S . -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX_BIN" \
-  -DREMESH_BUILD_SERVICE=OFF -DREMESH_BUILD_BENCH=OFF -DREMESH_FUZZ=ON \
+  -DREMESH_BUILD_SERVICE="$([ "$SERVICE" = 1 ] && echo ON || echo OFF)" -DREMESH_BUILD_TESTS=ON \
+  -DREMESH_BUILD_BENCH=OFF -DREMESH_FUZZ=ON \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO= \
   "-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1" \
   >/dev/null || exit 2
@@ -48,7 +61,8 @@ summary=""
 for t in $TARGETS; do
   case $t in
     obj_fuzz) seed=obj ;; draco_fuzz) seed=draco ;; openmesh_fuzz) seed=openmesh ;;
-    job_options_fuzz) seed=job_options ;; pipeline_fuzz) seed=pipeline ;; *) seed=$t ;;
+    job_options_fuzz) seed=job_options ;; pipeline_fuzz) seed=pipeline ;;
+    job_spec_fuzz) seed=job_spec ;; *) seed=$t ;;
   esac
   corpus="$BUILD/fuzz-corpus/$t"
   artifacts="$BUILD/fuzz-artifacts/$t"

@@ -1,7 +1,8 @@
 // Writes the seed corpora of the fuzz targets: small generated meshes and trimmed real meshes
 // in every format, plus a few hand-written edge cases. Usage: fuzz_seed OUT_DIR [REAL_DIR]
 // Creates OUT_DIR/{obj,draco,openmesh,job_options,pipeline}/ (openmesh seeds carry the format
-// selector byte of openmesh_fuzz: 0 = PLY, 1 = OFF, 2 = STL).
+// selector byte of openmesh_fuzz: 0 = PLY, 1 = OFF, 2 = STL), and OUT_DIR/job_spec/ (serialized
+// RemeshRequest/RemeshEvent messages) when built with the protos (REMESH_FUZZ_PROTO).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +13,9 @@
 #include "core/io/mesh_io.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/implicit_surface.h"
+#if REMESH_FUZZ_PROTO
+#include "remesh/v1/remesh.pb.h"
+#endif
 
 namespace fs = std::filesystem;
 using namespace remesh;
@@ -100,6 +104,52 @@ int main(int argc, char** argv) {
     put(out / "pipeline", "random" + std::to_string(i), s);
   }
   put(out / "job_options", "spec", std::string(40, '\0') + "walf\x04quadratic\x10torus:R=1,r=0.3");
+#if REMESH_FUZZ_PROTO
+  {
+    // job_spec_fuzz: RemeshRequest{spec} with typical and edge-case options, and RemeshEvents.
+    auto spec_seed = [&](const std::string& name, const auto& edit) {
+      v1::RemeshRequest r;
+      auto* s = r.mutable_spec();
+      s->set_input_format(v1::MESH_FORMAT_OBJ);
+      s->set_total_bytes(1234);
+      edit(*s, *s->mutable_options());
+      put(out / "job_spec", name, r.SerializeAsString());
+    };
+    spec_seed("default", [](auto&, auto&) {});
+    spec_seed("optimize", [](auto&, auto& o) { o.set_optimize_iterations(10); o.set_degree(3); });
+    spec_seed("adapt", [](auto&, auto& o) { o.set_adapt(true); o.set_target_edge_rel(0.5); });
+    spec_seed("refine", [](auto& s, auto& o) {
+      o.set_refine(v1::REFINE_ORDER_CUBIC);
+      s.set_output_format(v1::MESH_FORMAT_VTU);
+    });
+    spec_seed("walton", [](auto& s, auto& o) {
+      o.set_projection(v1::PROJECTION_WALTON);
+      o.set_reference("torus:R=1,r=0.3");
+      s.set_input_format(v1::MESH_FORMAT_DRACO);
+      s.set_draco_quantization_bits(14);
+    });
+    spec_seed("evolve", [](auto& s, auto& o) {
+      o.set_evolve_time(0.01);
+      o.set_evolve_dt(0.001);
+      o.set_adapt_every(3);
+      s.set_time_limit_s(5);
+    });
+    spec_seed("bad_enum", [](auto& s, auto& o) {
+      o.set_projection(static_cast<v1::Projection>(99));
+      s.set_output_format(static_cast<v1::MeshFormat>(42));
+    });
+    v1::RemeshEvent ev;
+    auto* m = ev.mutable_metrics();
+    m->set_stage("optimize");
+    m->set_iteration(3);
+    m->mutable_ref()->set_ref_dist_max(1e-3);
+    m->mutable_evolve()->set_radius_err(1e-4);
+    put(out / "job_spec", "event_metrics", ev.SerializeAsString());
+    ev.Clear();
+    ev.mutable_summary()->add_timings()->set_stage("adapt");
+    put(out / "job_spec", "event_summary", ev.SerializeAsString());
+  }
+#endif
   std::cout << "seed corpora written to " << out << "\n";
   return 0;
 }

@@ -41,9 +41,15 @@ if(REMESH_FUZZ)
   remesh_add_fuzzer(openmesh_fuzz openmesh ${CMAKE_CURRENT_LIST_DIR}/openmesh_fuzz.cpp)
   remesh_add_fuzzer(job_options_fuzz job_options ${CMAKE_CURRENT_LIST_DIR}/job_options_fuzz.cpp)
   remesh_add_fuzzer(pipeline_fuzz pipeline ${CMAKE_CURRENT_LIST_DIR}/pipeline_fuzz.cpp)
-  # TODO(service): a proto-bytes job fuzzer (RemeshRequest bytes -> convert::to_core ->
-  # validate_options) under if(TARGET remesh_proto_convert), once a fuzz configuration builds
-  # the service libraries.
+  # The service's job-spec path on wire bytes (RemeshRequest/RemeshEvent -> proto_convert ->
+  # validate_options): only when the service libraries are configured (REMESH_BUILD_SERVICE=ON;
+  # scripts/fuzz.sh does so unless FUZZ_SERVICE=0). fuzz_seed then also writes its seeds.
+  if(TARGET remesh_proto_convert)
+    remesh_add_fuzzer(job_spec_fuzz job_spec ${CMAKE_CURRENT_LIST_DIR}/job_spec_fuzz.cpp)
+    target_link_libraries(job_spec_fuzz PRIVATE remesh::proto_convert remesh::proto)
+    target_link_libraries(fuzz_seed PRIVATE remesh::proto)
+    target_compile_definitions(fuzz_seed PRIVATE REMESH_FUZZ_PROTO=1)
+  endif()
 
   if(REMESH_FUZZ_CTEST)
     add_test(NAME fuzz.seed COMMAND fuzz_seed ${CMAKE_BINARY_DIR}/fuzz-seeds
