@@ -7,6 +7,10 @@
 #   ASAN_TESTS=REGEX                       ctest -R filter for the asan run (default: every test;
 #                                          "fast" = the unit tests, without the convergence
 #                                          studies, service, cli, container and deploy tests)
+#   ASAN_BUILD=DIR                         use this already configured ASan+UBSan build instead
+#                                          of the asan preset (CI: build-fuzz, which
+#                                          scripts/fuzz.sh configures with clang, ASan+UBSan
+#                                          and the service, so the core is compiled once)
 #   ASAN_TARGETS="t1 t2"                   build only these targets (default: all); ctest then
 #                                          runs only the tests of the built test targets
 #                                          (<target>.* and <target>_*), within ASAN_TESTS
@@ -33,14 +37,20 @@ tests_of_targets() {
 }
 
 run_asan() {
-  local t0 t
+  local t0 t dir=${ASAN_BUILD:-build-asan}
   t0=$(now)
-  cmake --preset asan >/dev/null || return 2
+  if [ -n "${ASAN_BUILD:-}" ]; then
+    [ -f "$dir/CMakeCache.txt" ] || { echo "sanitize.sh: ASAN_BUILD=$dir is not configured" >&2; return 2; }
+    grep -q 'fsanitize=[^ ]*address' "$dir/CMakeCache.txt" \
+      || { echo "sanitize.sh: $dir is not an ASan build" >&2; return 2; }
+  else
+    cmake --preset asan >/dev/null || return 2
+  fi
   t=$(now)
   if [ -n "${ASAN_TARGETS:-}" ]; then
-    cmake --build build-asan -j"$JOBS" --target ${ASAN_TARGETS} || return 2
+    cmake --build "$dir" -j"$JOBS" --target ${ASAN_TARGETS} || return 2
   else
-    cmake --build build-asan -j"$JOBS" || return 2
+    cmake --build "$dir" -j"$JOBS" || return 2
   fi
   phase "asan build" "$t"
   local filter=${ASAN_TESTS:-}
@@ -53,7 +63,7 @@ run_asan() {
   t=$(now)
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1} \
   UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
-    ctest --test-dir build-asan --output-on-failure -j"$JOBS" ${filter:+-R "$filter"} "$@" || status=1
+    ctest --test-dir "$dir" --output-on-failure -j"$JOBS" ${filter:+-R "$filter"} "$@" || status=1
   phase "asan ctest" "$t"
   phase "asan total" "$t0"
 }
@@ -71,7 +81,9 @@ run_tsan() {
   phase "tsan build" "$t"
   t=$(now)
   local supp=tests/fuzz/tsan.supp
-  TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1${supp:+:suppressions=$PWD/$supp}} \
+  # history_size=7: the deepest history, so that the earlier access's stack is restored and
+  # matched against the suppressions (gRPC threads).
+  TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:history_size=7:second_deadlock_stack=1${supp:+:suppressions=$PWD/$supp}} \
     ctest --test-dir build-tsan --output-on-failure -j"$JOBS" \
       -R "${TSAN_TESTS:-^(service_test\.|cli_test\$|reliability_test\.|load_soak_short\$)}" || status=1
   phase "tsan ctest" "$t"

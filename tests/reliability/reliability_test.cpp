@@ -46,6 +46,9 @@ using test_support::wait_until;
 using Code = grpc::StatusCode;
 using Clock = std::chrono::steady_clock;
 
+/// Sanitizer builds run the server several times slower: longer waits, smaller meshes.
+constexpr int kSlow = test_support::kSanitized ? 4 : 1;
+
 const char* code_name(Code c) {
   static const char* names[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT",
                                 "DEADLINE_EXCEEDED", "NOT_FOUND", "ALREADY_EXISTS",
@@ -488,7 +491,7 @@ TEST_P(HostileThroughServer, RefusedNamingWhatAndWhereThenServerStillServes) {
   const auto t0 = Clock::now();
   const RawOutcome r = raw_stream(server_->address(), c.messages());
   expect_typed_refusal(c, r);
-  EXPECT_LT(Clock::now() - t0, 10s) << c.name;
+  EXPECT_LT(Clock::now() - t0, kSlow * 10s) << c.name;
   expect_server_still_serving(*server_);
 }
 
@@ -610,7 +613,7 @@ TEST_F(AuthTest, MissingOrWrongTokenIsUnauthenticatedAndNoJobRuns) {
     EXPECT_THAT(r.message, HasSubstr("bearer token"));
     EXPECT_FALSE(r.accepted);
     EXPECT_EQ(r.metrics, 0);
-    EXPECT_LT(Clock::now() - t0, 5s);
+    EXPECT_LT(Clock::now() - t0, kSlow * 5s);
   }
   // The client library and the CLI without a token, and with a wrong one.
   auto o = client_options(server_->address());
@@ -744,7 +747,7 @@ TEST(TlsServer, PlaintextAndUntrustedClientsAreRefusedBeforeTheService) {
 
 /// Waits until `file` (a peer's stdout) has a line starting with `prefix`.
 bool wait_line(const std::filesystem::path& file, const std::string& prefix,
-               std::chrono::milliseconds timeout = 15000ms) {
+               std::chrono::milliseconds timeout = kSlow * 15000ms) {
   return wait_until([&] { return test_support::slurp(file).rfind(prefix, 0) == 0; }, timeout);
 }
 
@@ -757,9 +760,14 @@ bool idle(const ServerProcess& s) {
   return i.running_jobs == 0 && i.queue_depth == 0;
 }
 
-/// A 40962-vertex sphere with a vertex normal per vertex (~4 MB of OBJ).
+/// Vertices of big_obj(): 40962 (level 6), 10242 (level 5) in sanitizer builds.
+constexpr int kBigLevel = test_support::kSanitized ? 5 : 6;
+const std::string kBigVertices = test_support::kSanitized ? "10242" : "40962";
+
+/// A 40962-vertex sphere with a vertex normal per vertex (~5 MB of OBJ; 10242 vertices and
+/// ~1.3 MB in sanitizer builds, still far more than a 64 KiB stream window).
 std::string big_obj() {
-  const TriMesh sphere = shapes::icosphere(6);
+  const TriMesh sphere = shapes::icosphere(kBigLevel);
   std::string mesh = obj_of(sphere);
   for (const auto v : sphere.vertices()) {
     const Vec3 n = sphere.point(v).normalized();
@@ -770,6 +778,11 @@ std::string big_obj() {
 
 class FaultTest : public ::testing::Test {
  protected:
+  void TearDown() override {
+    if (HasFailure() && server_)
+      std::cerr << "server " << (server_->running() ? "running" : "gone") << ", its log:\n"
+                << server_->log();
+  }
   void start(std::vector<std::string> flags = {"--workers", "1"}) {
     server_ = std::make_unique<ServerProcess>(server_bin(), std::move(flags), dir_.path());
     server_->start();
@@ -810,12 +823,12 @@ TEST_F(FaultTest, ClientKilledMidDownloadReleasesTheJob) {
   ASSERT_TRUE(wait_line(dir_ / "down.out", "DOWNLOADING")) << peer_err("down");
   p->signal(SIGKILL);
   EXPECT_EQ(p->exit_code(5s), -SIGKILL);
-  ASSERT_TRUE(server_->wait_job_lines(1, 10s)) << server_->log();
+  ASSERT_TRUE(server_->wait_job_lines(1, kSlow * 10s)) << server_->log();
   const auto line = server_->job_lines()[0];
   // The result was computed, but not delivered: the log must not claim success.
   EXPECT_EQ(json_field(line, "status"), "CANCELLED") << line;
-  EXPECT_EQ(json_field(line, "vertices_in"), "40962") << line;
-  EXPECT_TRUE(wait_until([&] { return idle(*server_); }));
+  EXPECT_EQ(json_field(line, "vertices_in"), kBigVertices) << line;
+  EXPECT_TRUE(wait_until([&] { return idle(*server_); }, kSlow * 5s));
   expect_server_still_serving(*server_);
 }
 
@@ -851,9 +864,9 @@ TEST_F(FaultTest, StreamCancelledMidUploadOrMidDownloadFreesTheWorker) {
     }
     EXPECT_EQ(stream->Finish().error_code(), Code::CANCELLED);
   }
-  ASSERT_TRUE(server_->wait_job_lines(2, 10s)) << server_->log();
+  ASSERT_TRUE(server_->wait_job_lines(2, kSlow * 10s)) << server_->log();
   for (const auto& l : server_->job_lines()) EXPECT_EQ(json_field(l, "status"), "CANCELLED") << l;
-  EXPECT_TRUE(wait_until([&] { return idle(*server_); }));
+  EXPECT_TRUE(wait_until([&] { return idle(*server_); }, kSlow * 5s));
   expect_server_still_serving(*server_);
 }
 
@@ -865,7 +878,7 @@ TEST_F(FaultTest, ClientsThatStopReadingDoNotHoldTheWorkerOrGrowMemory) {
   // Warm up with one job of the same size, so the baseline includes the allocator's pools.
   {
     client::RemeshClient c(client_options(server_->address()));
-    EXPECT_EQ(c.submit(obj_job(mesh)).history.front().vertices, 40962);
+    EXPECT_EQ(c.submit(obj_job(mesh)).history.front().vertices, std::stoi(kBigVertices));
   }
   const long rss0 = server_->rss_kb();
   constexpr int kStalled = 4;
@@ -876,13 +889,14 @@ TEST_F(FaultTest, ClientsThatStopReadingDoNotHoldTheWorkerOrGrowMemory) {
     peers.push_back(peer("no-read", mesh, name));
     ASSERT_TRUE(wait_line(dir_ / (name + ".out"), "SENT")) << peer_err(name);
     // The job is decoded, run and encoded; its worker is free although nothing is read.
-    ASSERT_TRUE(wait_until([&] { return idle(*server_); }, 15s)) << "worker held by a non-reading client";
+    ASSERT_TRUE(wait_until([&] { return idle(*server_); }, kSlow * 15s))
+        << "worker held by a non-reading client";
     peak = std::max(peak, server_->rss_kb());
   }
   // The single worker is free: a job from another client runs now.
   const auto t0 = Clock::now();
   expect_server_still_serving(*server_);
-  EXPECT_LT(Clock::now() - t0, 10s);
+  EXPECT_LT(Clock::now() - t0, kSlow * 10s);
   peak = std::max(peak, server_->rss_kb());
   // Each stalled stream keeps its ~2.5 MB result (and gRPC's buffers): bounded per stream.
   if (!test_support::kSanitized) {
@@ -894,7 +908,7 @@ TEST_F(FaultTest, ClientsThatStopReadingDoNotHoldTheWorkerOrGrowMemory) {
   RecordProperty("rss_kb_peak", static_cast<int>(peak));
   for (auto& p : peers) p->signal(SIGKILL);
   // Once the clients are gone their streams end (no result was delivered).
-  ASSERT_TRUE(server_->wait_job_lines(1 + 2 + kStalled, 10s)) << server_->log();
+  ASSERT_TRUE(server_->wait_job_lines(1 + 2 + kStalled, kSlow * 10s)) << server_->log();
   int cancelled = 0;
   for (const auto& l : server_->job_lines())
     if (json_field(l, "tag").rfind("peer-no-read", 0) == 0) {
@@ -924,7 +938,7 @@ TEST_F(FaultTest, ServerKilledMidJobGivesUnavailable) {
       return e.code_name;
     }
   });
-  ASSERT_TRUE(wait_until([&] { return info_of(*server_).running_jobs == 1; }, 10s));
+  ASSERT_TRUE(wait_until([&] { return info_of(*server_).running_jobs == 1; }, kSlow * 10s));
   server_->kill();  // SIGKILL
   ASSERT_EQ(fut.wait_for(10s), std::future_status::ready);
   EXPECT_EQ(fut.get(), "UNAVAILABLE");
@@ -938,13 +952,13 @@ TEST_F(FaultTest, CliRetriesWithBackoffUntilTheRestartedServerRunsTheJob) {
                "--server", server_->address(), "--retries", "10", "--quiet", "--evolve",
                std::to_string(steps * 0.0005), "--dt", "0.0005"},
               {}, dir_ / "cli.err");
-  ASSERT_TRUE(wait_until([&] { return info_of(*server_).running_jobs == 1; }, 10s))
+  ASSERT_TRUE(wait_until([&] { return info_of(*server_).running_jobs == 1; }, kSlow * 10s))
       << test_support::slurp(dir_ / "cli.err");
   server_->kill();  // SIGKILL mid-job
   std::this_thread::sleep_for(500ms);  // the CLI sees UNAVAILABLE and backs off meanwhile
   EXPECT_TRUE(cli.running()) << "the CLI gave up: " << test_support::slurp(dir_ / "cli.err");
   server_->restart();  // same port
-  EXPECT_EQ(cli.exit_code(20s), 0) << test_support::slurp(dir_ / "cli.err");
+  EXPECT_EQ(cli.exit_code(kSlow * 20s), 0) << test_support::slurp(dir_ / "cli.err");
   EXPECT_EQ(io::decode_mesh(test_support::slurp(dir_ / "out.obj"), io::MeshFormat::obj).n_vertices(), 642u);
   // The restarted server ran the retried job.
   ASSERT_TRUE(server_->wait_job_lines(1)) << server_->log();
