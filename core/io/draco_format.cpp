@@ -134,8 +134,18 @@ TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, Decod
   // Claimed counts before libdraco allocates for them: the explicit limits, and a bound from
   // the input size (edgebreaker takes ~1-2 bits per face on regular meshes; 1000 faces per
   // byte, at least 1e6, is far beyond what a real file reaches).
+  // A header whose layout the check does not cover is refused: libdraco would size its
+  // tables from counts nobody checked (draco_fuzz: a 589-byte bitstream-1.2 file with the
+  // metadata flag made the corner table take more than 2 GB).
   uint64_t claimed_faces = 0, claimed_points = 0;
-  if (DracoHeader(bytes).parse(claimed_faces, claimed_points)) {
+  if (!DracoHeader(bytes).parse(claimed_faces, claimed_points)) {
+    const auto byte = [&](size_t i) { return i < bytes.size() ? static_cast<uint8_t>(bytes[i]) : 0; };
+    throw InvalidInput("Draco: header of bitstream " + std::to_string(byte(5)) + "." +
+                       std::to_string(byte(6)) +
+                       ((byte(9) | (byte(10) << 8)) & 0x8000 ? " with metadata" : "") +
+                       " is truncated or not supported (re-encode with draco 1.4 or later)");
+  }
+  {
     constexpr uint64_t kMaxClaim = uint64_t{1} << 40;
     // Only the face limit here: encoded points may exceed the unique positions that the
     // vertex limit counts (checked after decoding).
