@@ -41,7 +41,6 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 enum class Kind { valid_obj, valid_draco, bad_bytes, bad_spec, cancelled, over_limit };
-constexpr int kKinds = 6;
 const char* kind_name(Kind k) {
   switch (k) {
     case Kind::valid_obj: return "valid_obj";
