@@ -6,7 +6,8 @@
 #   SANITIZE_JOBS=2                        build and ctest parallelism
 #   ASAN_TESTS=REGEX                       ctest -R filter for the asan run (default: every test;
 #                                          "fast" = the unit tests, without the convergence
-#                                          studies, service, cli, container and deploy tests)
+#                                          and figure studies (Table 1, Fig. 1, Fig. 5),
+#                                          service, cli, container and deploy tests)
 #   ASAN_BUILD=DIR                         use this already configured ASan+UBSan build instead
 #                                          of the asan preset (CI: build-fuzz, which
 #                                          scripts/fuzz.sh configures with clang, ASan+UBSan
@@ -54,7 +55,7 @@ run_asan() {
   fi
   phase "asan build" "$t"
   local filter=${ASAN_TESTS:-}
-  [ "$filter" = fast ] && filter='' && set -- -E '(convergence|table1|fig1|service_test|cli_test|container|deploy)'
+  [ "$filter" = fast ] && filter='' && set -- -E '(convergence|table1|fig1|fig5|service_test|cli_test|container|deploy)'
   if [ -z "$filter" ] && [ -n "${ASAN_TARGETS:-}" ]; then
     # shellcheck disable=SC2086
     filter=$(tests_of_targets ${ASAN_TARGETS})
