@@ -35,7 +35,7 @@ struct JobArgs {
   int optimize = 0;
   bool untangle = false, adapt = false, quiet = false;
   double target_edge = 0, target_edge_rel = 0;
-  std::string refine, projection = "walf", reference;
+  std::string refine, projection = "walf", surface = "input", reference;
   int degree = 2;
   double evolve = 0, dt = 0;
   int adapt_every = 5;
@@ -54,6 +54,10 @@ void add_job_options(CLI::App* c, JobArgs& a) {
   c->add_option("--degree", a.degree, "fitting degree 1..6");
   c->add_option("--projection", a.projection, "walf|linear|walton|none")
       ->check(CLI::IsMember({"walf", "linear", "walton", "none"}));
+  c->add_option("--surface", a.surface,
+                "optimize: project onto the reconstruction of the stage's input (input, default) "
+                "or of every iteration (iteration)")
+      ->check(CLI::IsMember({"input", "iteration"}));
   c->add_option("--reference", a.reference,
                 "sphere:r=1 | torus:R=1,r=0.3 | ellipsoid:a=1,b=2,c=3 | harmonic:eps=0.5");
   c->add_option("--evolve", a.evolve, "mean-curvature flow end time T");
@@ -79,6 +83,7 @@ pipeline::JobOptions job_options(const JobArgs& a) {
   o.refine = pipeline::parse_refine(a.refine);
   o.degree = a.degree;
   o.projection = pipeline::parse_projection(a.projection);
+  o.surface = pipeline::parse_surface(a.surface);
   o.reference = a.reference;
   o.evolve_time = a.evolve;
   o.evolve_dt = a.dt;

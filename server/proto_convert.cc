@@ -40,6 +40,12 @@ pipeline::JobOptions to_core(const v1::JobOptions& p) {
     case v1::PROJECTION_NONE: o.projection = pipeline::Projection::none; break;
     default: throw InvalidInput("projection: unknown enum value " + std::to_string(p.projection()));
   }
+  switch (p.surface()) {
+    case v1::REFERENCE_SURFACE_UNSPECIFIED:
+    case v1::REFERENCE_SURFACE_INPUT: o.surface = pipeline::ReferenceSurface::input; break;
+    case v1::REFERENCE_SURFACE_ITERATION: o.surface = pipeline::ReferenceSurface::iteration; break;
+    default: throw InvalidInput("surface: unknown enum value " + std::to_string(p.surface()));
+  }
   o.reference = p.reference();
   o.evolve_time = p.evolve_time();
   o.evolve_dt = p.evolve_dt();
@@ -66,6 +72,9 @@ v1::JobOptions to_proto(const pipeline::JobOptions& o) {
     case pipeline::Projection::walton: p.set_projection(v1::PROJECTION_WALTON); break;
     case pipeline::Projection::none: p.set_projection(v1::PROJECTION_NONE); break;
   }
+  p.set_surface(o.surface == pipeline::ReferenceSurface::input
+                    ? v1::REFERENCE_SURFACE_INPUT
+                    : v1::REFERENCE_SURFACE_ITERATION);
   p.set_reference(o.reference);
   p.set_evolve_time(o.evolve_time);
   p.set_evolve_dt(o.evolve_dt);

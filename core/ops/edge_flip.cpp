@@ -171,20 +171,50 @@ bool flip_improves(const TriMesh& mesh, EdgeHandle e, FlipCriterion criterion) {
   return m.after < m.before - 1e-12;
 }
 
-bool try_flip(TriMesh& mesh, EdgeHandle e, FlipCriterion criterion, const FlipPolicy& policy) {
-  if (!is_flip_valid(mesh, e, policy) || !flip_improves(mesh, e, criterion)) return false;
+namespace {
+
+// try_flip with the criterion given as a predicate (flip_pass caches valences for it).
+template <class Improves>
+bool try_flip_if(TriMesh& mesh, EdgeHandle e, const Improves& improves, const FlipPolicy& policy) {
+  // The criterion first: on a mesh that is already good most edges stop there, before the
+  // validity checks' geometry and ring walks.
+  if (mesh.status(e).deleted() || mesh.is_boundary(e)) return false;
+  if (!improves(e) || !is_flip_valid(mesh, e, policy)) return false;
   // No net new fold in the sense of quality::folded_faces [ours]: rule 4 only compares the
   // new triangles with the two old ones, which lets flips at creases and seams fold them
-  // against their neighbourhood. Flips are their own inverse, so undo such a flip.
+  // against their neighbourhood. Flips are their own inverse, so undo such a flip. The count
+  // before the flip is only needed when the flipped neighbourhood has a fold.
   const Quad q = quad_of(mesh, e);
   thread_local FoldCounter folds;
-  const int before = folds.folded_around(mesh, {q.a, q.b, q.c, q.d});
+  const std::array<VertexHandle, 4> around{q.a, q.b, q.c, q.d};
   mesh.flip(e);
-  if (folds.folded_around(mesh, {q.a, q.b, q.c, q.d}) > before) {
-    mesh.flip(e);
-    return false;
-  }
+  const int after = folds.folded_around(mesh, around);
+  if (after == 0) return true;
+  mesh.flip(e);
+  if (after > folds.folded_around(mesh, around)) return false;
+  mesh.flip(e);
   return true;
+}
+
+bool valence_improves(const std::array<int, 4>& before) {
+  const std::array<int, 4> after = {before[0] - 1, before[1] - 1, before[2] + 1, before[3] + 1};
+  auto range = [](const std::array<int, 4>& v) {
+    return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+  };
+  auto sumsq = [](const std::array<int, 4>& v) {
+    int s = 0;
+    for (int x : v) s += (x - 6) * (x - 6) * (x - 6) * (x - 6);
+    return s;
+  };
+  const int rb = range(before), ra = range(after);
+  return ra < rb || (ra == rb && sumsq(after) < sumsq(before));
+}
+
+}  // namespace
+
+bool try_flip(TriMesh& mesh, EdgeHandle e, FlipCriterion criterion, const FlipPolicy& policy) {
+  return try_flip_if(
+      mesh, e, [&](EdgeHandle x) { return flip_improves(mesh, x, criterion); }, policy);
 }
 
 FlipPassResult flip_pass(TriMesh& mesh, const FlipPassOptions& options) {
@@ -195,6 +225,19 @@ FlipPassResult flip_pass(TriMesh& mesh, const FlipPassOptions& options) {
   queue.reserve(ne);
   for (auto e : mesh.edges()) queue.push_back(e);
   std::vector<EdgeHandle> next;
+  // Valence criterion: effective valences cached and updated per flip (OpenMesh's valence()
+  // walks the ring, which costs 448 steps per query at a lat-long pole).
+  std::vector<int> vt;
+  if (options.criterion == FlipCriterion::valence) {
+    vt.resize(mesh.n_vertices());
+    for (auto v : mesh.vertices()) vt[v.idx()] = effective_valence(mesh, v, 0);
+  }
+  auto improves = [&](EdgeHandle e) {
+    if (options.criterion != FlipCriterion::valence)
+      return flip_improves(mesh, e, options.criterion);
+    const Quad q = quad_of(mesh, e);
+    return valence_improves({vt[q.a.idx()], vt[q.b.idx()], vt[q.c.idx()], vt[q.d.idx()]});
+  };
   while (!queue.empty()) {
     if (r.passes >= options.max_passes) {
       r.capped = true;
@@ -204,8 +247,11 @@ FlipPassResult flip_pass(TriMesh& mesh, const FlipPassOptions& options) {
     next.clear();
     for (auto e : queue) queued[e.idx()] = 0;
     for (auto e : queue) {
-      if (!try_flip(mesh, e, options.criterion, options.policy)) continue;
+      Quad q;
+      if (!vt.empty() && !mesh.is_boundary(e)) q = quad_of(mesh, e);
+      if (!try_flip_if(mesh, e, improves, options.policy)) continue;
       ++r.flips;
+      if (!vt.empty()) --vt[q.a.idx()], --vt[q.b.idx()], ++vt[q.c.idx()], ++vt[q.d.idx()];
       // The four outer edges of the quadrilateral (the flipped edge is now c-d).
       const auto h = mesh.halfedge_handle(e, 0), o = mesh.halfedge_handle(e, 1);
       for (auto g : {mesh.next_halfedge_handle(h), mesh.prev_halfedge_handle(h),

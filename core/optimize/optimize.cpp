@@ -19,9 +19,11 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 /// does not see folds against the neighbourhood: pipeline_fuzz found a coarse 30-vertex
 /// ellipsoid (valence-14 poles) that one step folded. @return vertices put back.
 int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
-  TriMesh before = mesh;
-  for (auto v : before.vertices()) before.set_point(v, old[v.idx()]);
-  const auto folded_before = quality::folded_faces(before);
+  // Fold flags at the old positions, computed in place (no copy of the mesh).
+  std::vector<Vec3> moved(mesh.n_vertices());
+  for (auto v : mesh.vertices()) moved[v.idx()] = mesh.point(v), mesh.set_point(v, old[v.idx()]);
+  const auto folded_before = quality::folded_faces(mesh);
+  for (auto v : mesh.vertices()) mesh.set_point(v, moved[v.idx()]);
   int64_t resets = 0;
   auto reset = [&](VertexHandle v) {
     if (mesh.point(v) == old[v.idx()]) return false;
@@ -47,26 +49,47 @@ int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
 
 }  // namespace
 
-FixedReference::FixedReference(const fitting::SurfaceFitter& reference)
-    : ref_(&reference), hint_(reference.mesh().n_vertices()) {
+FixedReference::FixedReference(const fitting::SurfaceFitter& reference, const TriMesh& mesh)
+    : ref_(&reference), mesh_(&mesh), hint_(reference.mesh().n_vertices()) {
   for (size_t i = 0; i < hint_.size(); ++i) hint_[i] = VertexHandle(static_cast<int>(i));
+}
+
+fitting::Location FixedReference::locate(VertexHandle v, const Vec3& p) {
+  const bool hinted = static_cast<size_t>(v.idx()) < hint_.size();
+  auto loc = hinted ? ref_->locate(hint_[v.idx()], p) : ref_->locate_global(p);
+  // A vertex that drifted beyond the 2-ring of its hint: spatial search.
+  if (hinted && loc.fallback) loc = ref_->locate_global(p);
+  if (hinted && loc.face.is_valid()) {
+    // Remember the corner with the largest barycentric for the next search.
+    int k = 0;
+    loc.bary.maxCoeff(&k);
+    auto it = ref_->mesh().cfv_iter(loc.face);
+    for (int i = 0; i < k; ++i) ++it;
+    hint_[v.idx()] = *it;
+  }
+  return loc;
 }
 
 StepSurface FixedReference::surface(ProjectionKind kind) {
   StepSurface s;
+  // Tangent planes from the reference's fitted normals at the vertex's location, blended with
+  // the barycentrics: O(h^d) + O(h^2) accurate where the moved mesh's own area-weighted
+  // normals are not (clusters of slivers at lat-long poles).
+  s.normal = [this](VertexHandle v) -> Vec3 {
+    const auto loc = locate(v, mesh_->point(v));
+    if (!loc.face.is_valid()) return Vec3(0, 0, 1);
+    Vec3 n = Vec3::Zero();
+    auto it = ref_->mesh().cfv_iter(loc.face);
+    for (int i = 0; i < 3; ++i, ++it) n += loc.bary[i] * ref_->normal(*it);
+    const double l = n.norm();
+    return l > 0 ? Vec3(n / l) : Vec3(0, 0, 1);
+  };
   if (kind == ProjectionKind::none) return s;
   s.project = [this, kind](VertexHandle v, const Vec3& p) -> Vec3 {
-    const auto& m = ref_->mesh();
-    const VertexHandle near = static_cast<size_t>(v.idx()) < hint_.size() ? hint_[v.idx()] : v;
-    const auto loc = ref_->locate(near, p);
+    const auto loc = locate(v, p);
     if (!loc.face.is_valid()) return p;
-    // Remember the corner with the largest barycentric for the next search.
-    int k = 0;
-    loc.bary.maxCoeff(&k);
-    auto it = m.cfv_iter(loc.face);
-    for (int i = 0; i < k; ++i) ++it;
-    if (static_cast<size_t>(v.idx()) < hint_.size()) hint_[v.idx()] = *it;
     if (kind == ProjectionKind::walf) return ref_->evaluate(loc.face, loc.bary);
+    const auto& m = ref_->mesh();
     Vec3 q = Vec3::Zero();
     auto jt = m.cfv_iter(loc.face);
     for (int i = 0; i < 3; ++i, ++jt) q += loc.bary[i] * m.point(*jt);
@@ -92,9 +115,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     OwnedStepSurface owned;
     StepSurface surface;
     if (options.fixed_reference) {
-      // Normals from a per-iteration fit are not needed for the tangent plane: the
-      // projection corrects the O(h^2) normal error; area-weighted normals suffice.
-      fixed = std::make_unique<FixedReference>(*options.fixed_reference);
+      fixed = std::make_unique<FixedReference>(*options.fixed_reference, mesh);
       surface = fixed->surface(options.projection);
     } else if (options.surface_factory) {
       owned = options.surface_factory(mesh);

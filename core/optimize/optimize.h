@@ -51,13 +51,19 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
 /// reference vertex nearest to its last projection and searches from there.
 class FixedReference {
  public:
-  /// @pre the reference mesh has the same vertex handles as the meshes to project.
-  explicit FixedReference(const fitting::SurfaceFitter& reference);
-  /// StepSurface that projects onto the reference (normals: area-weighted of the moved mesh).
+  /// `mesh` is the mesh being moved (its points are read by the normals); its vertex v starts
+  /// its search at reference vertex v, vertices beyond the reference's count search spatially.
+  /// @pre both outlive this object.
+  FixedReference(const fitting::SurfaceFitter& reference, const TriMesh& mesh);
+  /// StepSurface that projects onto the reference; normals: the reference's fitted normals
+  /// at each vertex's location. Thread-safe across distinct vertices.
   StepSurface surface(ProjectionKind kind);
 
  private:
+  /// Parent triangle of p for vertex v: from v's hint, spatially when that fails.
+  fitting::Location locate(VertexHandle v, const Vec3& p);
   const fitting::SurfaceFitter* ref_;
+  const TriMesh* mesh_;
   std::vector<VertexHandle> hint_;
 };
 

@@ -26,6 +26,17 @@ std::string_view projection_name(Projection p) {
   return "?";
 }
 
+ReferenceSurface parse_surface(std::string_view s) {
+  if (s == "input") return ReferenceSurface::input;
+  if (s == "iteration") return ReferenceSurface::iteration;
+  throw InvalidInput("surface: unknown value '" + std::string(s) +
+                     "' (expected input or iteration)");
+}
+
+std::string_view surface_name(ReferenceSurface s) {
+  return s == ReferenceSurface::input ? "input" : "iteration";
+}
+
 RefineOrder parse_refine(std::string_view s) {
   if (s == "quadratic") return RefineOrder::quadratic;
   if (s == "cubic") return RefineOrder::cubic;

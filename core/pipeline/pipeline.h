@@ -16,10 +16,18 @@ namespace remesh::pipeline {
 
 enum class Projection { walf, linear, walton, none };
 enum class RefineOrder { none, quadratic, cubic };
+/// Which reconstruction the optimize stage projects onto (ALGORITHMS.md §2.4).
+/// input [ours, default]: the WALF (or faceted, for linear) reconstruction of the mesh as it
+///   enters the stage, built once; errors do not accumulate over the iterations. A mesh that
+///   enters with folded triangles falls back to `iteration`.
+/// iteration [paper]: the reconstruction of the mesh at the start of every outer iteration.
+enum class ReferenceSurface { input, iteration };
 
 Projection parse_projection(std::string_view s);   ///< @throws InvalidInput naming "projection"
 std::string_view projection_name(Projection p);
 RefineOrder parse_refine(std::string_view s);      ///< @throws InvalidInput naming "refine"
+ReferenceSurface parse_surface(std::string_view s);  ///< @throws InvalidInput naming "surface"
+std::string_view surface_name(ReferenceSurface s);
 
 struct JobOptions {
   int optimize_iterations = 0;   ///< outer iterations of variational optimization (with flips)
@@ -30,6 +38,7 @@ struct JobOptions {
   RefineOrder refine = RefineOrder::none;  ///< 6- or 10-node output
   int degree = 2;                ///< fitting degree 1..6
   Projection projection = Projection::walf;
+  ReferenceSurface surface = ReferenceSurface::input;  ///< optimize stage's projection target
   std::string reference;         ///< analytic reference spec ("" = none), see shapes
   double evolve_time = 0;        ///< mean-curvature flow end time (0 = no evolve stage)
   double evolve_dt = 0;          ///< time step (0 = automatic, 0.1 h_min^2)

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <memory>
 #include <string>
 #include <utility>
 
 #include "core/adapt/point_placer.h"
+#include "core/fitting/surface_fitter.h"
 #include "core/optimize/optimize.h"
 #include "core/quality/quality.h"
 #include "core/untangle/untangle.h"
@@ -79,6 +81,17 @@ optimize::OptimizeOptions stage_optimize_options(const JobOptions& options) {
   return oo;
 }
 
+const fitting::SurfaceFitter* input_reference(const TriMesh& mesh, const StageContext& ctx) {
+  const auto* in = ctx.measure.input_fitter;
+  if (ctx.options.surface != ReferenceSurface::input || !in ||
+      ctx.options.projection == Projection::walton || ctx.options.projection == Projection::none)
+    return nullptr;
+  if (in->mesh().n_vertices() != mesh.n_vertices() || in->mesh().n_faces() != mesh.n_faces() ||
+      in->options().degree != ctx.options.degree || quality::count_folded(in->mesh()) > 0)
+    return nullptr;
+  return in;
+}
+
 void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   const bool needed = quality::count_folded(mesh) > 0 ||
                       quality::min_angle(mesh) * 180.0 / M_PI < 5.0;
@@ -88,6 +101,8 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   uo.fit = job_fit_options(ctx.options);
   uo.projection = projection_kind(ctx.options.projection);
   uo.surface_factory = step_surface_factory(ctx.options);
+  // A fold-free input that only has small angles: smooth on the input's reconstruction.
+  if (quality::count_folded(mesh) == 0) uo.fixed_reference = input_reference(mesh, ctx);
   // The stage never returns a mesh worse than the best state it has seen (fewest folds, then
   // largest minimum angle), the input included, and gives up after kNoProgress iterations
   // without a new best: on coarse meshes with high-degree fits the iteration can diverge
@@ -133,7 +148,22 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   const int n = ctx.options.optimize_iterations;
   if (n <= 0) return;
   const double t0 = ctx.elapsed();
-  const auto oo = stage_optimize_options(ctx.options);
+  auto oo = stage_optimize_options(ctx.options);
+  // §2.4 fixed reference: the reconstruction of the mesh entering the stage, when it has no
+  // folds (a folded mesh's fits are not trusted beyond one iteration). Measured on the 100k
+  // lat-long sphere, 5 iterations at d = 3: max |x| - 1 = 3.4e-9 against 7.0e-7 with the
+  // per-iteration WALF, whose errors accumulate where the poles' slivers bunch vertices.
+  // The pipeline's input when the mesh still has its vertices, else the mesh entering the
+  // stage (an untangled input).
+  std::unique_ptr<fitting::SurfaceFitter> reference;
+  if (ctx.options.surface == ReferenceSurface::input && !oo.surface_factory &&
+      oo.projection != optimize::ProjectionKind::none && quality::count_folded(mesh) == 0) {
+    oo.fixed_reference = input_reference(mesh, ctx);
+    if (!oo.fixed_reference) {
+      reference = std::make_unique<fitting::SurfaceFitter>(mesh, oo.fit);
+      oo.fixed_reference = reference.get();
+    }
+  }
   std::deque<double> energies;
   int done = 0;
   int64_t fallbacks = 0;

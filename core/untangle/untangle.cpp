@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/optimize/optimize.h"
 #include "core/optimize/parallel.h"
 #include "core/optimize/variational_step.h"
 #include "core/quality/quality.h"
@@ -109,6 +110,10 @@ UntangleIterationResult untangle_iteration(TriMesh& mesh, const UntangleOptions&
   if (options.surface_factory) {
     const auto owned = options.surface_factory(mesh);
     r.smoothing = smoothing_step(mesh, owned.surface, options.threads, options.locked);
+  } else if (options.fixed_reference) {
+    optimize::FixedReference fixed(*options.fixed_reference, mesh);
+    r.smoothing = smoothing_step(mesh, fixed.surface(options.projection), options.threads,
+                                 options.locked);
   } else {
     auto fit = options.fit;
     fit.threads = options.threads;

@@ -43,6 +43,9 @@ struct UntangleOptions {
   const std::vector<char>* locked = nullptr;  ///< extra fixed vertices, optional
   /// Optional per-iteration reference other than WALF/linear (takes precedence).
   optimize::StepSurfaceFactory surface_factory;
+  /// Optional fixed reference (§2.4, as optimize::OptimizeOptions::fixed_reference): for a
+  /// fold-free mesh whose small angles alone call for smoothing; `projection` still applies.
+  const fitting::SurfaceFitter* fixed_reference = nullptr;
 };
 
 struct UntangleIterationResult {

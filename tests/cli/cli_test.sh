@@ -50,6 +50,9 @@ expect_ok run_quiet "$CLIENT" run in.obj out_q.obj --quiet
 expect_ok run_draco "$CLIENT" run in.obj out.drc --quiet --draco-bits 0
 expect_ok generate_harmonic "$CLIENT" generate latlong-harmonic harmonic.obj --n 40 --eps 0.5
 grep -c '^v ' harmonic.obj | grep -qx 1562 || fail "latlong-harmonic 40x40: not 1562 vertices"
+expect_ok run_surface_iteration "$CLIENT" run harmonic.obj out_it.obj --quiet --optimize 2 --surface iteration
+expect_ok run_surface_input "$CLIENT" run harmonic.obj out_in.obj --quiet --optimize 2 --surface input
+cmp -s out_it.obj out_in.obj && fail "--surface iteration and input gave the same mesh"
 
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n' >bad.obj
 expect_error run_missing 1 "nope.obj" "$CLIENT" run nope.obj x.obj --quiet

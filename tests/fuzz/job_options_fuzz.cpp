@@ -71,10 +71,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.max_iterations = hostile_int(in);
   const std::string projection = in.ConsumeRandomLengthString(16);
   const std::string refine = in.ConsumeRandomLengthString(16);
+  const std::string surface_name = in.ConsumeRandomLengthString(16);
   o.reference = in.ConsumeRandomLengthString(64);
 
   typed_only("parse_projection", [&] { o.projection = pipeline::parse_projection(projection); });
   typed_only("parse_refine", [&] { o.refine = pipeline::parse_refine(refine); });
+  typed_only("parse_surface", [&] { o.surface = pipeline::parse_surface(surface_name); });
   typed_only("parse_reference", [&] {
     if (o.reference.empty()) return;
     const auto surface = shapes::parse_reference(o.reference);

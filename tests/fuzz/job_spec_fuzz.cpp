@@ -42,7 +42,7 @@ bool same(const remesh::pipeline::JobOptions& a, const remesh::pipeline::JobOpti
   return a.optimize_iterations == b.optimize_iterations && a.untangle == b.untangle &&
          a.adapt == b.adapt && a.target_edge == b.target_edge &&
          a.target_edge_rel == b.target_edge_rel && a.refine == b.refine && a.degree == b.degree &&
-         a.projection == b.projection && a.reference == b.reference &&
+         a.projection == b.projection && a.surface == b.surface && a.reference == b.reference &&
          a.evolve_time == b.evolve_time && a.evolve_dt == b.evolve_dt &&
          a.adapt_every == b.adapt_every;
 }

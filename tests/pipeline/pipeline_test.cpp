@@ -133,5 +133,33 @@ TEST(Pipeline, ProjectionsNoneAndLinearRun) {
   }
 }
 
+// ReferenceSurface (ALGORITHMS.md §2.4): projecting onto the reconstruction of the stage's
+// input keeps the vertices at the input reconstruction's accuracy, where the per-iteration
+// reconstruction (the paper's) accumulates the errors of fits on the intermediate meshes. A
+// lat-long sphere with valence-128 poles: its first iterations bunch the poles' vertices.
+TEST(Pipeline, InputSurfaceDoesNotAccumulateProjectionErrors) {
+  const auto mesh = shapes::latlong_mesh(*shapes::parse_reference("sphere:r=1"), 64, 128);
+  auto run = [&](ReferenceSurface surface) {
+    JobOptions o;
+    o.optimize_iterations = 5;
+    o.degree = 3;
+    o.surface = surface;
+    o.reference = "sphere:r=1";
+    const auto r = run_pipeline(mesh, o);
+    const auto& in = r.history.front();
+    const auto& out = r.history.back();
+    std::printf("surface %s: ref_dist_max %.3e -> %.3e, min angle %.2f -> %.2f, %d folds\n",
+                std::string(surface_name(surface)).c_str(), in.ref->ref_dist_max,
+                out.ref->ref_dist_max, in.min_angle_deg, out.min_angle_deg,
+                static_cast<int>(out.folded));
+    EXPECT_EQ(out.folded, 0);
+    EXPECT_GT(out.min_angle_deg, in.min_angle_deg);
+    return out.ref->ref_dist_max;
+  };
+  const double fixed = run(ReferenceSurface::input);
+  const double per_iteration = run(ReferenceSurface::iteration);
+  EXPECT_LT(fixed, 0.05 * per_iteration);  // measured: 3.6e-7 against 1.3e-4
+}
+
 }  // namespace
 }  // namespace remesh::pipeline

@@ -16,6 +16,7 @@ TEST(ProtoConvert, JobOptionsRoundTrip) {
   o.refine = pipeline::RefineOrder::cubic;
   o.degree = 4;
   o.projection = pipeline::Projection::walton;
+  o.surface = pipeline::ReferenceSurface::iteration;
   o.reference = "torus:R=1,r=0.3";
   o.evolve_time = 0.1;
   o.evolve_dt = 1e-3;
@@ -28,6 +29,7 @@ TEST(ProtoConvert, JobOptionsRoundTrip) {
   EXPECT_EQ(back.refine, pipeline::RefineOrder::cubic);
   EXPECT_EQ(back.degree, 4);
   EXPECT_EQ(back.projection, pipeline::Projection::walton);
+  EXPECT_EQ(back.surface, pipeline::ReferenceSurface::iteration);
   EXPECT_EQ(back.reference, "torus:R=1,r=0.3");
   EXPECT_EQ(back.evolve_time, 0.1);
   EXPECT_EQ(back.evolve_dt, 1e-3);
@@ -40,6 +42,7 @@ TEST(ProtoConvert, UnsetFieldsTakeCoreDefaults) {
   EXPECT_EQ(o.degree, d.degree);
   EXPECT_EQ(o.adapt_every, d.adapt_every);
   EXPECT_EQ(o.projection, pipeline::Projection::walf);
+  EXPECT_EQ(o.surface, pipeline::ReferenceSurface::input);
   EXPECT_EQ(o.refine, pipeline::RefineOrder::none);
 }
 
