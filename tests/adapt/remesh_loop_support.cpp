@@ -147,7 +147,10 @@ int smooth_step(TriMesh& mesh, const adapt::PointPlacer& placer) {
 
 void remesh_loop(TriMesh& mesh, const LoopOptions& o) {
   for (int it = 0; it < o.iterations; ++it) {
-    adapt::adapt(mesh, {.h = o.h, .degree = o.degree, .placement = o.placement});
+    adapt::adapt(mesh, {.h = o.h,
+                        .degree = o.degree,
+                        .placement = o.placement,
+                        .short_abs = o.short_abs_rel * o.h});
     valence_flips(mesh);
     for (int s = 0; s < o.smooth_steps; ++s) {
       const auto placer = adapt::make_placer(mesh, o.placement, o.degree);

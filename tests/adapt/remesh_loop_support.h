@@ -16,6 +16,7 @@ struct LoopOptions {
   adapt::Placement placement = adapt::Placement::walf;
   int iterations = 5;                              ///< outer iterations
   int smooth_steps = 2;                            ///< smoothing steps per iteration
+  double short_abs_rel = 0;  ///< AdaptOptions::short_abs as a fraction of h (0 = off)
 };
 
 /// Flips interior edges by the Delaunay (angle) criterion with the §5.1 validity checks.

@@ -45,7 +45,11 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
     for (Row& row : rows) {
       TriMesh mesh = start;
       test_support::remesh_loop(
-          mesh, {.h = h, .degree = row.degree, .placement = row.placement, .iterations = 3});
+          mesh, {.h = h,
+                 .degree = row.degree,
+                 .placement = row.placement,
+                 .iterations = 3,
+                 .short_abs_rel = 0.5});  // the pipeline's absolute shortness
       const fitting::SurfaceFitter fit(mesh, {.degree = 4});
       double eh = 0, ek = 0;
       for (VertexHandle v : mesh.vertices()) {
@@ -90,7 +94,12 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
   EXPECT_GE(rows[0].err_k[2], rows[0].err_k[0]) << "Linear should not converge (K)";
   // Walton's order stays below 1.2 asymptotically: on the last step and on average over the
   // three meshes. KNOWN DEVIATION (reported, not asserted): the first, pre-asymptotic step of
-  // the H row can exceed 1.2 with this loop (measured 1.65; the paper has 1.05).
+  // the H and K rows exceed 1.2 with this loop (measured 1.38 / 1.37; the paper has 1.05 /
+  // 0.70). Our Walton patches take degree-2 fitted normals (ALGORITHMS.md §9.2 [ours]), whose
+  // O(h^2) error makes the patches' curvature error O(h) only asymptotically; with
+  // area-weighted normals instead the row does not converge at all (2.9, 4.2, 9.2, like
+  // Linear). The loop contracts edges under 0.5 h as the pipeline does (vertex counts 692,
+  // 2829, 11271; without it 1037, 3906, 16210, and a first Walton step of 1.65).
   EXPECT_LT(last_order_h(1), 1.2) << "Walton H, last step";
   EXPECT_LT(last_order_k(1), 1.2) << "Walton K, last step";
   EXPECT_LT(0.5 * order(rows[1].err_h[0], rows[1].err_h[2]), 1.2) << "Walton H, average";
