@@ -7,6 +7,9 @@
 //                                                      chunk, then "DOWNLOADING <n>"
 //   reliability_peer no-read        ADDR MESH FORMAT   whole job and half-close, never reads,
 //                                                      "SENT <n>"
+//   reliability_peer hold-child     PROGRAM ARG -      starts PROGRAM ARG as a test_support::Process,
+//                                                      then "CHILD <pid>" (the harness's children
+//                                                      must die with it)
 // FORMAT: obj or draco. Exit 1 (with a line on stderr) when the stream ends before the point.
 #include <unistd.h>
 
@@ -19,6 +22,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "remesh/v1/remesh.grpc.pb.h"
+#include "tests/support/server_process.h"
 
 namespace {
 
@@ -37,6 +41,10 @@ int fail(const std::string& what) {
 int main(int argc, char** argv) {
   if (argc != 5) return fail("usage: MODE ADDR MESH FORMAT");
   const std::string mode = argv[1], addr = argv[2], format = argv[4];
+  if (mode == "hold-child") {
+    remesh::test_support::Process child({argv[2], argv[3]}, "", "");
+    wait_forever("CHILD " + std::to_string(child.pid()));
+  }
   std::ifstream in(argv[3], std::ios::binary);
   std::ostringstream buf;
   buf << in.rdbuf();

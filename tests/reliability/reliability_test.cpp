@@ -801,6 +801,29 @@ class FaultTest : public ::testing::Test {
   std::unique_ptr<ServerProcess> server_;
 };
 
+// The harness's children die with the process that started them, also when it is SIGKILLed
+// (ctest's timeout): no orphaned remesh-server after an interrupted run.
+TEST_F(FaultTest, HarnessChildrenDieWithTheirParent) {
+  Process p({peer_bin(), "hold-child", "/bin/sleep", "600", "-"}, dir_ / "hold.out",
+            dir_ / "hold.err");
+  ASSERT_TRUE(wait_line(dir_ / "hold.out", "CHILD")) << test_support::slurp(dir_ / "hold.err");
+  const std::string line = test_support::slurp(dir_ / "hold.out");
+  const pid_t child = std::stoi(line.substr(line.find(' ') + 1));
+  ASSERT_GT(child, 0);
+  auto alive = [&] {  // a zombie (state Z) waiting for its new parent's wait counts as dead
+    std::ifstream stat("/proc/" + std::to_string(child) + "/stat");
+    std::string pid, comm, state;
+    return static_cast<bool>(stat >> pid >> comm >> state) && state != "Z";
+  };
+  EXPECT_TRUE(alive());
+  p.signal(SIGKILL);
+  EXPECT_EQ(p.exit_code(5s), -SIGKILL);
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (alive() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  EXPECT_FALSE(alive()) << "pid " << child << " outlived its parent";
+  if (alive()) ::kill(child, SIGKILL);
+}
+
 TEST_F(FaultTest, ClientKilledMidUploadCancelsTheStreamAndNothingRuns) {
   start();
   auto p = peer("upload-stall", big_obj(), "up");

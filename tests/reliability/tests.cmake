@@ -4,6 +4,7 @@
 if(REMESH_BUILD_SERVICE)
   add_executable(reliability_peer ${CMAKE_CURRENT_LIST_DIR}/reliability_peer.cpp)
   target_link_libraries(reliability_peer PRIVATE remesh::proto gRPC::grpc++ remesh::warnings)
+  target_include_directories(reliability_peer PRIVATE ${PROJECT_SOURCE_DIR})
 
   remesh_add_test(reliability_test ${CMAKE_CURRENT_LIST_DIR}/reliability_test.cpp)
   target_link_libraries(reliability_test PRIVATE remesh::client remesh::proto gRPC::grpc++)

@@ -3,15 +3,18 @@
 /// Test helpers that run the real binaries as child processes: remesh-server on 127.0.0.1 with
 /// port 0 (or a fixed port) and --port-file, its stderr (one JSON line per job) in a file, its
 /// resident memory from /proc; any other program (remesh-client, test peers) with its stdout
-/// and stderr in files and a bounded wait. Header-only; POSIX (posix_spawn, waitpid).
+/// and stderr in files and a bounded wait. Header-only; POSIX (fork/execv, waitpid) and Linux
+/// (PR_SET_PDEATHSIG: a child dies with the test, even when ctest kills the test on a timeout).
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -92,7 +95,9 @@ class TempDir {
 };
 
 /// A child process: argv[0] is the program's path; stdout and stderr go to files (empty path =
-/// /dev/null). Killed (SIGKILL) and reaped on destruction if still running.
+/// /dev/null). Killed (SIGKILL) and reaped on destruction if still running, and killed by the
+/// kernel when the thread that started it exits (start it from a thread that outlives it:
+/// the tests start children from the test's main thread).
 class Process {
  public:
   Process() = default;
@@ -107,20 +112,30 @@ class Process {
   void start(std::vector<std::string> argv, const std::filesystem::path& out,
              const std::filesystem::path& err) {
     kill_and_reap();
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     const std::string o = out.empty() ? "/dev/null" : out.string();
     const std::string e = err.empty() ? "/dev/null" : err.string();
-    posix_spawn_file_actions_addopen(&fa, 1, o.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, e.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     std::vector<char*> args;
     for (auto& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) throw std::runtime_error("posix_spawn " + argv[0] + " failed: " + std::to_string(rc));
+    // Checked before the fork: the child may only make async-signal-safe calls.
+    if (::access(args[0], X_OK) != 0)
+      throw std::runtime_error("cannot execute " + argv[0] + ": " + std::strerror(errno));
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("fork for " + argv[0] + " failed: " + std::strerror(errno));
+    if (pid == 0) {
+      // The child: die with the parent (also when the parent is SIGKILLed), files, exec.
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
+      const int in_fd = ::open("/dev/null", O_RDONLY);
+      const int out_fd = ::open(o.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err_fd = ::open(e.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (in_fd < 0 || out_fd < 0 || err_fd < 0) ::_exit(127);
+      ::dup2(in_fd, 0), ::dup2(out_fd, 1), ::dup2(err_fd, 2);
+      for (int fd : {in_fd, out_fd, err_fd})
+        if (fd > 2) ::close(fd);
+      ::execve(args[0], args.data(), environ);
+      ::_exit(127);
+    }
     pid_ = pid;
     status_.reset();
   }
