@@ -2,7 +2,8 @@
 // twice its mean edge length, (1) by adapt() alone (split/contract rounds) and (2) by the
 // pipeline's adapt stage (adapt + flips + optimization, 5 outer iterations: what
 // `remesh-client run --adapt --target-edge H` does, and what CGAL's isotropic_remeshing does
-// with --iters 5). Prints wall time, counts, angles and the max vertex distance to the exact
+// with --iters 5), projecting onto the input's reconstruction (surface input, the default)
+// and onto each iteration's (surface iteration). Prints wall time, counts, angles and the max vertex distance to the exact
 // sphere. Optionally writes the input OBJ for a side-by-side run with the CGAL runner:
 //   adapt_bench [degree] [--write-input FILE]
 #include <chrono>
@@ -61,21 +62,26 @@ int main(int argc, char** argv) {
                 static_cast<long long>(r.n_collapses), mesh.n_vertices(), max_dist(mesh));
     std::fflush(stdout);
 
-    pipeline::JobOptions o;
-    o.adapt = true;
-    o.target_edge = factor * h0;
-    o.optimize_iterations = 5;
-    o.degree = degree;
-    t0 = std::chrono::steady_clock::now();
-    const auto res = pipeline::run_pipeline(input, o);
-    const double secs = seconds_since(t0);
-    const auto q = quality::quality_report(res.mesh);
-    std::printf("pipeline adapt stage, 5 iterations, h = %.6f: %.2f s -> %zu vertices, angles "
-                "%.2f..%.2f deg, folds %lld, max |x|-1 = %.3e\n",
-                o.target_edge, secs, res.mesh.n_vertices(), q.min_angle_deg, q.max_angle_deg,
-                static_cast<long long>(q.folded), max_dist(res.mesh));
-    for (const auto& t : res.timings) std::printf("   stage %s: %.2f s\n", t.stage.c_str(), t.seconds);
-    std::fflush(stdout);
+    for (const auto surface : {pipeline::ReferenceSurface::input, pipeline::ReferenceSurface::iteration}) {
+      pipeline::JobOptions o;
+      o.adapt = true;
+      o.target_edge = factor * h0;
+      o.optimize_iterations = 5;
+      o.degree = degree;
+      o.surface = surface;
+      t0 = std::chrono::steady_clock::now();
+      const auto res = pipeline::run_pipeline(input, o);
+      const double secs = seconds_since(t0);
+      const auto q = quality::quality_report(res.mesh);
+      std::printf("pipeline adapt stage (surface %s), 5 iterations, h = %.6f: %.2f s -> %zu "
+                  "vertices, angles %.2f..%.2f deg, folds %lld, max |x|-1 = %.3e\n",
+                  std::string(pipeline::surface_name(surface)).c_str(), o.target_edge, secs,
+                  res.mesh.n_vertices(), q.min_angle_deg, q.max_angle_deg,
+                  static_cast<long long>(q.folded), max_dist(res.mesh));
+      for (const auto& t : res.timings)
+        std::printf("   stage %s: %.2f s\n", t.stage.c_str(), t.seconds);
+      std::fflush(stdout);
+    }
   }
   return 0;
 }

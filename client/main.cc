@@ -55,8 +55,8 @@ void add_job_options(CLI::App* c, JobArgs& a) {
   c->add_option("--projection", a.projection, "walf|linear|walton|none")
       ->check(CLI::IsMember({"walf", "linear", "walton", "none"}));
   c->add_option("--surface", a.surface,
-                "optimize: project onto the reconstruction of the stage's input (input, default) "
-                "or of every iteration (iteration)")
+                "put points on the reconstruction of the input (input, default) or of every "
+                "iteration (iteration)")
       ->check(CLI::IsMember({"input", "iteration"}));
   c->add_option("--reference", a.reference,
                 "sphere:r=1 | torus:R=1,r=0.3 | ellipsoid:a=1,b=2,c=3 | harmonic:eps=0.5");

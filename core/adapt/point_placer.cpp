@@ -61,6 +61,41 @@ class WaltonPlacer final : public FitterPlacer {
   WaltonSurface walton_;
 };
 
+// Points on a fixed reconstruction (ALGORITHMS.md §2.4) of another mesh: the straight point
+// on the caller's mesh, located spatially on the reference and evaluated there.
+class ReferencePlacer final : public PointPlacer {
+ public:
+  ReferencePlacer(const TriMesh& mesh, std::shared_ptr<const fitting::SurfaceFitter> reference,
+                  Placement method)
+      : mesh_(mesh), ref_(std::move(reference)), method_(method) {}
+  Vec3 edge_point(VertexHandle a, VertexHandle b, double t) const override {
+    return on_reference((1.0 - t) * mesh_.point(a) + t * mesh_.point(b));
+  }
+  Vec3 face_point(FaceHandle f, const Eigen::Vector3d& bary) const override {
+    Vec3 x = Vec3::Zero();
+    int i = 0;
+    for (VertexHandle v : mesh_.fv_range(f)) x += bary[i++] * mesh_.point(v);
+    return on_reference(x);
+  }
+  Vec3 project(VertexHandle, const Vec3& p) const override { return on_reference(p); }
+  const fitting::SurfaceFitter& fitter() const override { return *ref_; }
+  Placement placement() const override { return method_; }
+
+ private:
+  Vec3 on_reference(const Vec3& p) const {
+    const auto loc = ref_->locate_global(p);
+    if (!loc.face.is_valid()) return p;
+    if (method_ != Placement::linear) return ref_->evaluate(loc.face, loc.bary);
+    Vec3 q = Vec3::Zero();
+    int i = 0;
+    for (VertexHandle v : ref_->mesh().fv_range(loc.face)) q += loc.bary[i++] * ref_->mesh().point(v);
+    return q;
+  }
+  TriMesh mesh_;
+  std::shared_ptr<const fitting::SurfaceFitter> ref_;
+  Placement method_;
+};
+
 }  // namespace
 
 Placement parse_placement(std::string_view s) {
@@ -83,6 +118,15 @@ std::unique_ptr<PointPlacer> make_placer(const TriMesh& reference, Placement met
   if (method == Placement::walton) return std::make_unique<WaltonPlacer>(reference);
   const int d = method == Placement::linear ? 2 : degree;  // linear: the fit only locates
   return std::make_unique<FitterPlacer>(reference, d, method);
+}
+
+PointPlacerFactory reference_placer_factory(std::shared_ptr<const fitting::SurfaceFitter> reference,
+                                            Placement method) {
+  if (method == Placement::walton)
+    throw InvalidInput("placement walton: no fixed-reference placer (Walton patches are rebuilt)");
+  return [reference, method](const TriMesh& mesh) -> std::unique_ptr<PointPlacer> {
+    return std::make_unique<ReferencePlacer>(mesh, reference, method);
+  };
 }
 
 PointPlacerFactory placer_factory(Placement method, int degree) {

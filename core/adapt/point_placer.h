@@ -35,7 +35,8 @@ class PointPlacer {
   /// Projects p (near vertex `near` of the reference mesh) onto the reconstruction:
   /// locate (§2.3), then face_point.
   virtual Vec3 project(VertexHandle near, const Vec3& p) const = 0;
-  /// The fitter used for location and normals (its mesh is the reference mesh).
+  /// The fitter used for location and normals (its mesh is the reference mesh; for the
+  /// placers of reference_placer_factory, the fixed reference's mesh).
   virtual const fitting::SurfaceFitter& fitter() const = 0;
   virtual Placement placement() const = 0;
 };
@@ -51,5 +52,12 @@ std::unique_ptr<PointPlacer> make_placer(const TriMesh& reference, Placement met
 
 /// A factory for make_placer(·, method, degree).
 PointPlacerFactory placer_factory(Placement method, int degree);
+
+/// A factory of placers that put points on a fixed reconstruction (ALGORITHMS.md §2.4), e.g.
+/// the WALF of a job's input, instead of one built on each mesh: the straight point on the
+/// caller's mesh, located spatially on `reference` and evaluated on its WALF (walf) or its
+/// flat triangles (linear). Placement::walton: @throws InvalidInput.
+PointPlacerFactory reference_placer_factory(std::shared_ptr<const fitting::SurfaceFitter> reference,
+                                            Placement method);
 
 }  // namespace remesh::adapt

@@ -49,8 +49,9 @@ int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
 
 }  // namespace
 
-FixedReference::FixedReference(const fitting::SurfaceFitter& reference, const TriMesh& mesh)
-    : ref_(&reference), mesh_(&mesh), hint_(reference.mesh().n_vertices()) {
+FixedReference::FixedReference(const fitting::SurfaceFitter& reference, const TriMesh& mesh,
+                               bool hints)
+    : ref_(&reference), mesh_(&mesh), hint_(hints ? reference.mesh().n_vertices() : 0) {
   for (size_t i = 0; i < hint_.size(); ++i) hint_[i] = VertexHandle(static_cast<int>(i));
 }
 
@@ -115,7 +116,8 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     OwnedStepSurface owned;
     StepSurface surface;
     if (options.fixed_reference) {
-      fixed = std::make_unique<FixedReference>(*options.fixed_reference, mesh);
+      fixed = std::make_unique<FixedReference>(*options.fixed_reference, mesh,
+                                               options.fixed_reference_hints);
       surface = fixed->surface(options.projection);
     } else if (options.surface_factory) {
       owned = options.surface_factory(mesh);

@@ -29,8 +29,12 @@ struct OptimizeOptions {
   /// `projection`; ignored with fixed_reference).
   StepSurfaceFactory surface_factory;
   /// Optional fixed reference surface (§2.4) used instead of the per-iteration WALF; must be
-  /// built on a mesh with the same vertices (no vertex added or removed since).
+  /// built on a mesh with the same vertices (no vertex added or removed since), unless
+  /// fixed_reference_hints is false.
   const fitting::SurfaceFitter* fixed_reference = nullptr;
+  /// false: the mesh's vertices are not the reference's (an adapted mesh); every projection
+  /// searches the reference spatially.
+  bool fixed_reference_hints = true;
 };
 
 struct OptimizeIterationResult {
@@ -54,7 +58,8 @@ class FixedReference {
   /// `mesh` is the mesh being moved (its points are read by the normals); its vertex v starts
   /// its search at reference vertex v, vertices beyond the reference's count search spatially.
   /// @pre both outlive this object.
-  FixedReference(const fitting::SurfaceFitter& reference, const TriMesh& mesh);
+  /// hints = false: no vertex correspondence, every search is spatial.
+  FixedReference(const fitting::SurfaceFitter& reference, const TriMesh& mesh, bool hints = true);
   /// StepSurface that projects onto the reference; normals: the reference's fitted normals
   /// at each vertex's location. Thread-safe across distinct vertices.
   StepSurface surface(ProjectionKind kind);

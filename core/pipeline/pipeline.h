@@ -16,10 +16,11 @@ namespace remesh::pipeline {
 
 enum class Projection { walf, linear, walton, none };
 enum class RefineOrder { none, quadratic, cubic };
-/// Which reconstruction the optimize stage projects onto (ALGORITHMS.md §2.4).
-/// input [ours, default]: the WALF (or faceted, for linear) reconstruction of the mesh as it
-///   enters the stage, built once; errors do not accumulate over the iterations. A mesh that
-///   enters with folded triangles falls back to `iteration`.
+/// Which reconstruction the untangle (fold-free input), optimize and adapt stages put moved and
+/// new points on (ALGORITHMS.md §2.4).
+/// input [ours, default]: the WALF (or faceted, for linear) reconstruction of the job's input,
+///   built once, so errors do not accumulate over the iterations; after untangling a folded
+///   input, that of the untangled mesh. Walton's projection always uses `iteration`.
 /// iteration [paper]: the reconstruction of the mesh at the start of every outer iteration.
 enum class ReferenceSurface { input, iteration };
 
@@ -38,7 +39,7 @@ struct JobOptions {
   RefineOrder refine = RefineOrder::none;  ///< 6- or 10-node output
   int degree = 2;                ///< fitting degree 1..6
   Projection projection = Projection::walf;
-  ReferenceSurface surface = ReferenceSurface::input;  ///< optimize stage's projection target
+  ReferenceSurface surface = ReferenceSurface::input;  ///< what points are put on
   std::string reference;         ///< analytic reference spec ("" = none), see shapes
   double evolve_time = 0;        ///< mean-curvature flow end time (0 = no evolve stage)
   double evolve_dt = 0;          ///< time step (0 = automatic, 0.1 h_min^2)

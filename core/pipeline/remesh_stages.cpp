@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "core/adapt/adapt.h"
@@ -47,12 +48,21 @@ double target_edge_length(const JobOptions& options, double input_mean_edge) {
   return h;
 }
 
-void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps) {
+void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
+                        const fitting::SurfaceFitter* reference) {
   const auto placement = placement_of(options.projection);
   adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
   ao.short_abs = 0.5 * h;  // reach the requested h when coarsening, too
-  adapt::adapt(mesh, ao, adapt::placer_factory(placement, options.degree));
-  const auto oo = stage_optimize_options(options);
+  auto oo = stage_optimize_options(options);
+  adapt::PointPlacerFactory placers = adapt::placer_factory(placement, options.degree);
+  if (reference && placement != adapt::Placement::walton) {
+    // Not owned: the reference outlives the stage.
+    placers = adapt::reference_placer_factory(
+        std::shared_ptr<const fitting::SurfaceFitter>(reference, [](const auto*) {}), placement);
+    oo.fixed_reference = reference;
+    oo.fixed_reference_hints = false;  // splits and contractions renumber the vertices
+  }
+  adapt::adapt(mesh, ao, placers);
   for (int i = 0; i < optimize_steps; ++i)
     if (!optimize::optimize_iteration(mesh, oo).accepted) break;
 }
@@ -74,11 +84,18 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   // triangles that one optimization iteration does not repair, and the output should not
   // depend on which iteration happened to be last.
   const int polish = n >= 4 ? 2 : (n >= 2 ? 1 : 0);
-  const auto oo = stage_optimize_options(ctx.options);
+  // Points go onto the reconstruction of the stage's input (ReferenceSurface::input), as in
+  // the optimize stage: measured on the 100k lat-long sphere adapted to h/2 (5 iterations,
+  // d = 2), max |x| - 1 = 7.5e-9 (as adapt() alone) where per-pass reconstructions left
+  // 4.2e-6 before; to 2h: 6.9e-9 against 1.4e-7 with surface iteration.
+  std::unique_ptr<fitting::SurfaceFitter> own;
+  const fitting::SurfaceFitter* reference = stage_reference(mesh, ctx, /*same_vertices=*/false, own);
+  auto oo = stage_optimize_options(ctx.options);
+  if (reference) oo.fixed_reference = reference, oo.fixed_reference_hints = false;
   for (it = 1; it <= n; ++it) {
     ctx.begin_iteration("adapt");
     if (it <= n - polish)
-      adapt_and_optimize(mesh, ctx.options, h, 1);
+      adapt_and_optimize(mesh, ctx.options, h, 1, reference);
     else
       optimize::optimize_iteration(mesh, oo);
     ctx.report(mesh, "adapt", it);
@@ -90,7 +107,7 @@ evolve::RemeshHook evolve_remesh_hook(const JobOptions& options, int optimize_st
   return [options, optimize_steps](TriMesh& m, const evolve::RemeshRequest& req) {
     JobOptions jo = options;
     jo.degree = req.degree;
-    adapt_and_optimize(m, jo, req.h, optimize_steps);
+    adapt_and_optimize(m, jo, req.h, optimize_steps, nullptr);  // the surface moves
   };
 }
 

@@ -81,15 +81,20 @@ optimize::OptimizeOptions stage_optimize_options(const JobOptions& options) {
   return oo;
 }
 
-const fitting::SurfaceFitter* input_reference(const TriMesh& mesh, const StageContext& ctx) {
+const fitting::SurfaceFitter* stage_reference(const TriMesh& mesh, const StageContext& ctx,
+                                              bool same_vertices,
+                                              std::unique_ptr<fitting::SurfaceFitter>& own) {
+  const auto p = ctx.options.projection;
+  if (ctx.options.surface != ReferenceSurface::input || p == Projection::walton ||
+      p == Projection::none || quality::count_folded(mesh) > 0)
+    return nullptr;
   const auto* in = ctx.measure.input_fitter;
-  if (ctx.options.surface != ReferenceSurface::input || !in ||
-      ctx.options.projection == Projection::walton || ctx.options.projection == Projection::none)
-    return nullptr;
-  if (in->mesh().n_vertices() != mesh.n_vertices() || in->mesh().n_faces() != mesh.n_faces() ||
-      in->options().degree != ctx.options.degree || quality::count_folded(in->mesh()) > 0)
-    return nullptr;
-  return in;
+  if (in && in->options().degree == ctx.options.degree && quality::count_folded(in->mesh()) == 0 &&
+      (!same_vertices || (in->mesh().n_vertices() == mesh.n_vertices() &&
+                          in->mesh().n_faces() == mesh.n_faces())))
+    return in;
+  own = std::make_unique<fitting::SurfaceFitter>(mesh, job_fit_options(ctx.options));
+  return own.get();
 }
 
 void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
@@ -101,8 +106,11 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   uo.fit = job_fit_options(ctx.options);
   uo.projection = projection_kind(ctx.options.projection);
   uo.surface_factory = step_surface_factory(ctx.options);
-  // A fold-free input that only has small angles: smooth on the input's reconstruction.
-  if (quality::count_folded(mesh) == 0) uo.fixed_reference = input_reference(mesh, ctx);
+  // A fold-free input that only has small angles: smooth on the input's reconstruction (a
+  // folded one gets none: its fits are not trusted).
+  std::unique_ptr<fitting::SurfaceFitter> own;
+  if (ctx.measure.input_fitter && ctx.measure.input_fitter->mesh().n_vertices() == mesh.n_vertices())
+    uo.fixed_reference = stage_reference(mesh, ctx, /*same_vertices=*/true, own);
   // The stage never returns a mesh worse than the best state it has seen (fewest folds, then
   // largest minimum angle), the input included, and gives up after kNoProgress iterations
   // without a new best: on coarse meshes with high-degree fits the iteration can diverge
@@ -155,15 +163,8 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   // per-iteration WALF, whose errors accumulate where the poles' slivers bunch vertices.
   // The pipeline's input when the mesh still has its vertices, else the mesh entering the
   // stage (an untangled input).
-  std::unique_ptr<fitting::SurfaceFitter> reference;
-  if (ctx.options.surface == ReferenceSurface::input && !oo.surface_factory &&
-      oo.projection != optimize::ProjectionKind::none && quality::count_folded(mesh) == 0) {
-    oo.fixed_reference = input_reference(mesh, ctx);
-    if (!oo.fixed_reference) {
-      reference = std::make_unique<fitting::SurfaceFitter>(mesh, oo.fit);
-      oo.fixed_reference = reference.get();
-    }
-  }
+  std::unique_ptr<fitting::SurfaceFitter> own;
+  oo.fixed_reference = stage_reference(mesh, ctx, /*same_vertices=*/true, own);
   std::deque<double> energies;
   int done = 0;
   int64_t fallbacks = 0;

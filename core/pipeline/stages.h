@@ -7,6 +7,7 @@
 /// cancel token and enforces JobOptions::max_iterations.
 
 #include <chrono>
+#include <memory>
 #include <string>
 
 #include "core/evolve/mcf.h"
@@ -60,7 +61,18 @@ double target_edge_length(const JobOptions& options, double input_mean_edge);
 optimize::OptimizeOptions stage_optimize_options(const JobOptions& options);
 /// One adaptation (split/contract with the job's point placement) followed by up to
 /// `optimize_steps` outer optimization iterations (flips + variational step).
-void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps);
+/// `reference` (optional): the fixed reconstruction that new and moved points go onto
+/// (ReferenceSurface::input); nullptr: reconstructions of the mesh as it is.
+void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
+                        const fitting::SurfaceFitter* reference);
+
+/// The fixed reconstruction a stage projects onto (ReferenceSurface::input): the pipeline
+/// input's when it is fold-free (and, with same_vertices, has the mesh's vertex and face
+/// counts), else one built on `mesh` and kept in `own`. nullptr for ReferenceSurface::
+/// iteration, the walton and none projections, and a mesh with folded triangles.
+const fitting::SurfaceFitter* stage_reference(const TriMesh& mesh, const StageContext& ctx,
+                                              bool same_vertices,
+                                              std::unique_ptr<fitting::SurfaceFitter>& own);
 /// Adaptation interleaved with optimization (ALGORITHMS.md §0): optimize_iterations (or 5)
 /// outer iterations of adapt + flips + variational step, when options.adapt.
 void run_adapt_stage(TriMesh& mesh, StageContext& context, double input_mean_edge);

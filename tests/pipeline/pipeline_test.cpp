@@ -161,5 +161,33 @@ TEST(Pipeline, InputSurfaceDoesNotAccumulateProjectionErrors) {
   EXPECT_LT(fixed, 0.05 * per_iteration);  // measured: 3.6e-7 against 1.3e-4
 }
 
+// The same for the adapt stage (coarsening to twice the mean edge), whose points are located
+// spatially on the input's reconstruction since splits and contractions renumber vertices.
+TEST(Pipeline, InputSurfaceKeepsAdaptationAtTheInputReconstructionsAccuracy) {
+  const auto mesh = shapes::latlong_mesh(*shapes::parse_reference("sphere:r=1"), 64, 128);
+  auto run = [&](ReferenceSurface surface) {
+    JobOptions o;
+    o.adapt = true;
+    o.target_edge_rel = 2;
+    o.optimize_iterations = 5;
+    o.degree = 3;
+    o.surface = surface;
+    o.reference = "sphere:r=1";
+    const auto r = run_pipeline(mesh, o);
+    const auto& out = r.history.back();
+    std::printf("adapt, surface %s: %lld -> %lld vertices, ref_dist_max %.3e, min angle %.2f\n",
+                std::string(surface_name(surface)).c_str(),
+                static_cast<long long>(r.history.front().vertices),
+                static_cast<long long>(out.vertices), out.ref->ref_dist_max, out.min_angle_deg);
+    EXPECT_EQ(out.folded, 0);
+    EXPECT_GT(out.min_angle_deg, 25);
+    EXPECT_LT(out.vertices, r.history.front().vertices / 2);
+    return out.ref->ref_dist_max;
+  };
+  const double fixed = run(ReferenceSurface::input);
+  const double per_iteration = run(ReferenceSurface::iteration);
+  EXPECT_LT(fixed, 0.2 * per_iteration);  // measured: 9.2e-7 against 1.2e-5
+}
+
 }  // namespace
 }  // namespace remesh::pipeline
