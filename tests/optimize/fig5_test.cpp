@@ -20,7 +20,9 @@
 namespace remesh::optimize {
 namespace {
 
-constexpr int kIterations = 8;  // outer iterations per mesh
+// Outer iterations per mesh: with 8 the ellipsoid's d = 3 H order was 1.66 (< 1.7), with 12 it
+// is 1.76; the other checks pass with either.
+constexpr int kIterations = 12;
 
 struct Row {
   double h, min_angle, dist, normal, mean;
@@ -81,29 +83,24 @@ void check_orders(const Case& c, int d) {
   EXPECT_GE(order(rows, &Row::mean), d - 1 - 0.3) << c.spec << " d=" << d;
 }
 
-// Measured (8 iterations, fixed reference), normal / H orders: torus d=2 2.03 / 0.90,
-// d=3 2.99 / 2.09, d=4 4.18 / 3.10; ellipsoid d=4 3.94 / 2.86.
+// Measured (12 iterations, fixed reference), normal / H orders: torus d=2 1.97 / 0.85,
+// d=3 2.85 / 1.91, d=4 4.28 / 3.10; ellipsoid d=3 2.79 / 1.76, d=4 3.86 / 2.97.
 TEST(Fig5, TorusWalfOrdersDegree2) { check_orders(kCases[1], 2); }
 TEST(Fig5, TorusWalfOrdersDegree3) { check_orders(kCases[1], 3); }
 TEST(Fig5, TorusWalfOrdersDegree4) { check_orders(kCases[1], 4); }
+TEST(Fig5, EllipsoidWalfOrdersDegree3) { check_orders(kCases[0], 3); }
 TEST(Fig5, EllipsoidWalfOrdersDegree4) { check_orders(kCases[0], 4); }
 
-// KNOWN FAILURE, disabled: the ellipsoid's mean-curvature orders at d = 2 and 3 (normals
-// pass: 1.86 and 2.71). Measured H orders 0.64 (needs 0.7) and 1.42-1.60 (needs 1.7; 1.60
-// with 20 iterations). Diagnosis: the worst H vertex sits at the tips of the long axis
-// (curvature 3), in well-shaped triangles (1-ring min angle 40-50 deg); its H error is the
-// position error over h^2 (d=3 finest: dist 3.5e-7, h 0.0128 -> 2e-3, measured 2.35e-3),
-// and the position order there is still rising (per step 3.42, 3.60, 3.81 towards 4), as
-// are the H per-step orders (1.44, 1.67, 1.69): pre-asymptotic at the tips. A fifth level
-// (1.4M vertices) is beyond a test's budget. Earlier findings: the exact-sampled marching
-// meshes themselves miss similar thresholds (their max-norm errors come from one-sided
-// stencils at clusters of nearly coincident marching vertices; closing rings over such
-// clusters smoothed the raw convergence but did not raise the optimized orders), and a
-// local (instead of global) §7 smoothing phase did not help either.
-TEST(Fig5, DISABLED_EllipsoidWalfOrdersDegree2And3) {
-  check_orders(kCases[0], 2);
-  check_orders(kCases[0], 3);
-}
+// KNOWN FAILURE, disabled: the ellipsoid's mean-curvature order at d = 2 (normals pass: 1.83).
+// Measured H errors 0.150, 0.082, 0.057, 0.040 (order 0.64, needs 0.7), per step 0.88, 0.51,
+// 0.52. The H error is the position error over h^2 (finest: 5.9e-6 / 0.0128^2 = 0.036,
+// measured 0.040), and the position error itself converges at 3.3, 2.7, then only 1.9 on the
+// last step, against 3 expected for d = 2: the degree-2 WALF of the finest marching mesh (the
+// fixed reference) is locally poor, at clusters of nearly coincident marching vertices whose
+// 1.5-ring stencils are one-sided. Earlier findings: closing rings over such clusters
+// smoothed the raw convergence but did not raise the optimized orders; a local (instead of
+// global) §7 smoothing phase did not help either.
+TEST(Fig5, DISABLED_EllipsoidWalfOrdersDegree2) { check_orders(kCases[0], 2); }
 
 TEST(Fig5, LinearProjectionLosesCurvatureConvergence) {
   // The collapse shows on the coarser grids already (g_1 = 0.2: 4x fewer vertices).
