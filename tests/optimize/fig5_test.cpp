@@ -94,12 +94,14 @@ TEST(Fig5, EllipsoidWalfOrdersDegree4) { check_orders(kCases[0], 4); }
 // KNOWN FAILURE, disabled: the ellipsoid's mean-curvature order at d = 2 (normals pass: 1.83).
 // Measured H errors 0.150, 0.082, 0.057, 0.040 (order 0.64, needs 0.7), per step 0.88, 0.51,
 // 0.52. The H error is the position error over h^2 (finest: 5.9e-6 / 0.0128^2 = 0.036,
-// measured 0.040), and the position error itself converges at 3.3, 2.7, then only 1.9 on the
-// last step, against 3 expected for d = 2: the degree-2 WALF of the finest marching mesh (the
-// fixed reference) is locally poor, at clusters of nearly coincident marching vertices whose
-// 1.5-ring stencils are one-sided. Earlier findings: closing rings over such clusters
-// smoothed the raw convergence but did not raise the optimized orders; a local (instead of
-// global) §7 smoothing phase did not help either.
+// measured 0.040), and the position error is that of the fixed reference, the degree-2 WALF
+// of the marching mesh itself: sampled inside its triangles it is 1.5e-3, 1.6e-4, 2.6e-5,
+// 6.9e-6 (orders 3.2, 2.7, 1.9), at the long-axis tips, in triangles whose longest edge is
+// 0.30, 0.14, 0.063, 0.042: the error follows C r^3 with C = 0.1 at every level, but the
+// marching meshes' largest triangles there shrink by only 1.5 on the last step. Larger
+// stencils (2-rings) give the same 6.9e-6. Earlier findings: closing rings over clusters of
+// nearly coincident marching vertices smoothed the raw convergence but did not raise the
+// optimized orders; a local (instead of global) §7 smoothing phase did not help either.
 TEST(Fig5, DISABLED_EllipsoidWalfOrdersDegree2) { check_orders(kCases[0], 2); }
 
 TEST(Fig5, LinearProjectionLosesCurvatureConvergence) {
