@@ -109,8 +109,7 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   // A fold-free input that only has small angles: smooth on the input's reconstruction (a
   // folded one gets none: its fits are not trusted).
   std::unique_ptr<fitting::SurfaceFitter> own;
-  if (ctx.measure.input_fitter && ctx.measure.input_fitter->mesh().n_vertices() == mesh.n_vertices())
-    uo.fixed_reference = stage_reference(mesh, ctx, /*same_vertices=*/true, own);
+  uo.fixed_reference = stage_reference(mesh, ctx, /*same_vertices=*/true, own);
   // The stage never returns a mesh worse than the best state it has seen (fewest folds, then
   // largest minimum angle), the input included, and gives up after kNoProgress iterations
   // without a new best: on coarse meshes with high-degree fits the iteration can diverge

@@ -133,60 +133,48 @@ TEST(Pipeline, ProjectionsNoneAndLinearRun) {
   }
 }
 
-// ReferenceSurface (ALGORITHMS.md §2.4): projecting onto the reconstruction of the stage's
+// ReferenceSurface (ALGORITHMS.md §2.4): projecting onto the reconstruction of the job's
 // input keeps the vertices at the input reconstruction's accuracy, where the per-iteration
 // reconstruction (the paper's) accumulates the errors of fits on the intermediate meshes. A
 // lat-long sphere with valence-128 poles: its first iterations bunch the poles' vertices.
-TEST(Pipeline, InputSurfaceDoesNotAccumulateProjectionErrors) {
+// Runs `o` (5 iterations at d = 3 against the unit sphere) with `surface`; checks no folds and
+// a better minimum angle; returns the final metrics.
+IterationMetrics run_on_surface(JobOptions o, ReferenceSurface surface) {
   const auto mesh = shapes::latlong_mesh(*shapes::parse_reference("sphere:r=1"), 64, 128);
-  auto run = [&](ReferenceSurface surface) {
-    JobOptions o;
-    o.optimize_iterations = 5;
-    o.degree = 3;
-    o.surface = surface;
-    o.reference = "sphere:r=1";
-    const auto r = run_pipeline(mesh, o);
-    const auto& in = r.history.front();
-    const auto& out = r.history.back();
-    std::printf("surface %s: ref_dist_max %.3e -> %.3e, min angle %.2f -> %.2f, %d folds\n",
-                std::string(surface_name(surface)).c_str(), in.ref->ref_dist_max,
-                out.ref->ref_dist_max, in.min_angle_deg, out.min_angle_deg,
-                static_cast<int>(out.folded));
-    EXPECT_EQ(out.folded, 0);
-    EXPECT_GT(out.min_angle_deg, in.min_angle_deg);
-    return out.ref->ref_dist_max;
-  };
-  const double fixed = run(ReferenceSurface::input);
-  const double per_iteration = run(ReferenceSurface::iteration);
-  EXPECT_LT(fixed, 0.05 * per_iteration);  // measured: 3.6e-7 against 1.3e-4
+  o.optimize_iterations = 5;
+  o.degree = 3;
+  o.surface = surface;
+  o.reference = "sphere:r=1";
+  const auto r = run_pipeline(mesh, o);
+  const auto& in = r.history.front();
+  const auto& out = r.history.back();
+  std::printf("%s, surface %s: %lld -> %lld vertices, ref_dist_max %.3e, min angle %.2f -> %.2f\n",
+              o.adapt ? "adapt" : "optimize", std::string(surface_name(surface)).c_str(),
+              static_cast<long long>(in.vertices), static_cast<long long>(out.vertices),
+              out.ref->ref_dist_max, in.min_angle_deg, out.min_angle_deg);
+  EXPECT_EQ(out.folded, 0);
+  EXPECT_GT(out.min_angle_deg, std::max(in.min_angle_deg, o.adapt ? 25.0 : 0.0));
+  return out;
+}
+
+TEST(Pipeline, InputSurfaceDoesNotAccumulateProjectionErrors) {
+  const auto fixed = run_on_surface({}, ReferenceSurface::input);
+  const auto per_iteration = run_on_surface({}, ReferenceSurface::iteration);
+  // measured: 3.6e-7 against 1.3e-4
+  EXPECT_LT(fixed.ref->ref_dist_max, 0.05 * per_iteration.ref->ref_dist_max);
 }
 
 // The same for the adapt stage (coarsening to twice the mean edge), whose points are located
 // spatially on the input's reconstruction since splits and contractions renumber vertices.
 TEST(Pipeline, InputSurfaceKeepsAdaptationAtTheInputReconstructionsAccuracy) {
-  const auto mesh = shapes::latlong_mesh(*shapes::parse_reference("sphere:r=1"), 64, 128);
-  auto run = [&](ReferenceSurface surface) {
-    JobOptions o;
-    o.adapt = true;
-    o.target_edge_rel = 2;
-    o.optimize_iterations = 5;
-    o.degree = 3;
-    o.surface = surface;
-    o.reference = "sphere:r=1";
-    const auto r = run_pipeline(mesh, o);
-    const auto& out = r.history.back();
-    std::printf("adapt, surface %s: %lld -> %lld vertices, ref_dist_max %.3e, min angle %.2f\n",
-                std::string(surface_name(surface)).c_str(),
-                static_cast<long long>(r.history.front().vertices),
-                static_cast<long long>(out.vertices), out.ref->ref_dist_max, out.min_angle_deg);
-    EXPECT_EQ(out.folded, 0);
-    EXPECT_GT(out.min_angle_deg, 25);
-    EXPECT_LT(out.vertices, r.history.front().vertices / 2);
-    return out.ref->ref_dist_max;
-  };
-  const double fixed = run(ReferenceSurface::input);
-  const double per_iteration = run(ReferenceSurface::iteration);
-  EXPECT_LT(fixed, 0.2 * per_iteration);  // measured: 9.2e-7 against 1.2e-5
+  JobOptions o;
+  o.adapt = true;
+  o.target_edge_rel = 2;
+  const auto fixed = run_on_surface(o, ReferenceSurface::input);
+  const auto per_iteration = run_on_surface(o, ReferenceSurface::iteration);
+  EXPECT_LT(fixed.vertices, 4000);  // from 8066
+  // measured: 9.2e-7 against 1.2e-5
+  EXPECT_LT(fixed.ref->ref_dist_max, 0.2 * per_iteration.ref->ref_dist_max);
 }
 
 }  // namespace
