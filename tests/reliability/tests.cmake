@@ -6,7 +6,8 @@ if(REMESH_BUILD_SERVICE)
   target_link_libraries(reliability_peer PRIVATE remesh::proto gRPC::grpc++ remesh::warnings)
   target_include_directories(reliability_peer PRIVATE ${PROJECT_SOURCE_DIR})
 
-  remesh_add_test(reliability_test ${CMAKE_CURRENT_LIST_DIR}/reliability_test.cpp)
+  remesh_add_test(reliability_test ${CMAKE_CURRENT_LIST_DIR}/reliability_test.cpp
+                  ${CMAKE_CURRENT_LIST_DIR}/reliability_faults_test.cpp)
   target_link_libraries(reliability_test PRIVATE remesh::client remesh::proto gRPC::grpc++)
   target_compile_definitions(reliability_test PRIVATE
     REMESH_SERVER_BIN="$<TARGET_FILE:remesh-server>"
