@@ -29,8 +29,8 @@ struct AdaptOptions {
   double small_abs = 0;         ///< S: absolute small-triangle threshold (default R h)
   /// Absolute shortness [ours]: also contract edges shorter than this (0 = off, the paper's
   /// criteria only). The paper's four criteria remove poor triangles but do not coarsen a
-  /// good mesh towards a larger h; this one does (the pipeline sets 0.5 h: the halves of any
-  /// split, > 0.5 h, do not qualify).
+  /// good mesh towards a larger h; this one does (the pipeline sets 0.7 h: the halves of a
+  /// split edge, > 0.75 h, do not qualify).
   double short_abs = 0;
   double normal_cos = 0.8660254037844386;  ///< min n_new . n_old for contraction (cos 30)
   bool split = true;            ///< run the split pass

@@ -52,7 +52,11 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int 
                         const fitting::SurfaceFitter* reference) {
   const auto placement = placement_of(options.projection);
   adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
-  ao.short_abs = 0.5 * h;  // reach the requested h when coarsening, too
+  // Reach the requested h when coarsening, too: edges under 0.7 h are contracted (the halves
+  // of a split edge, over 0.75 h, are not). Measured with 0.5 h before: the 100k sphere asked
+  // for 2h ended at 44.6k vertices (CGAL 23.8k), now 20.2k; edges in [0.7 h, 1.4 h] on the
+  // torus / ellipsoid / spot 98.5 / 97.6 / 96.3 % -> 99.3 / 99.4 / 99.2 %.
+  ao.short_abs = 0.7 * h;
   auto oo = stage_optimize_options(options);
   adapt::PointPlacerFactory placers = adapt::placer_factory(placement, options.degree);
   if (reference && placement != adapt::Placement::walton) {

@@ -49,7 +49,7 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
                  .degree = row.degree,
                  .placement = row.placement,
                  .iterations = 3,
-                 .short_abs_rel = 0.5});  // the pipeline's absolute shortness
+                 .short_abs_rel = 0.5});  // absolute shortness (the pipeline: 0.7, see below)
       const fitting::SurfaceFitter fit(mesh, {.degree = 4});
       double eh = 0, ek = 0;
       for (VertexHandle v : mesh.vertices()) {
@@ -98,8 +98,11 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
   // 0.70). Our Walton patches take degree-2 fitted normals (ALGORITHMS.md §9.2 [ours]), whose
   // O(h^2) error makes the patches' curvature error O(h) only asymptotically; with
   // area-weighted normals instead the row does not converge at all (2.9, 4.2, 9.2, like
-  // Linear). The loop contracts edges under 0.5 h as the pipeline does (vertex counts 692,
-  // 2829, 11271; without it 1037, 3906, 16210, and a first Walton step of 1.65).
+  // Linear). The loop contracts edges under 0.5 h (vertex counts 692, 2829, 11271; without
+  // it 1037, 3906, 16210, and a first Walton step of 1.65). With the pipeline's 0.7 h the
+  // counts match the paper's (525, 2184, 8709) and WALF deg 4 gives H orders 3.35 / 3.54
+  // (paper 2.40 / 3.52), but on those better-shaped meshes Walton converges at 1.83 / 1.56:
+  // with accurate normals it is a better baseline than the paper's.
   EXPECT_LT(last_order_h(1), 1.2) << "Walton H, last step";
   EXPECT_LT(last_order_k(1), 1.2) << "Walton K, last step";
   EXPECT_LT(0.5 * order(rows[1].err_h[0], rows[1].err_h[2]), 1.2) << "Walton H, average";
