@@ -135,7 +135,7 @@ TEST_F(FaultTest, StreamCancelledMidUploadOrMidDownloadFreesTheWorker) {
   for (const bool mid_download : {false, true}) {
     SCOPED_TRACE(mid_download ? "mid-download" : "mid-upload");
     grpc::ClientContext ctx;
-    ctx.set_deadline(std::chrono::system_clock::now() + 30s);
+    ctx.set_deadline(std::chrono::system_clock::now() + kSlow * 30s);
     auto stream = stub->Remesh(&ctx);
     const auto msgs = job_messages(spec_of(kObj), mesh);
     const size_t n = mid_download ? msgs.size() : msgs.size() / 2;

@@ -67,14 +67,14 @@ struct RawOutcome {
 };
 
 /// Sends `msgs` on one Remesh stream (stops writing at the first failed write), half-closes,
-/// reads everything and returns the final status. Every call has a 30 s deadline.
+/// reads everything and returns the final status. Every call has a 30 s deadline (x kSlow).
 inline RawOutcome raw_stream(const std::string& addr, const std::vector<v1::RemeshRequest>& msgs,
                       const std::string& token = {},
                       std::shared_ptr<grpc::ChannelCredentials> creds = nullptr) {
   auto channel = grpc::CreateChannel(addr, creds ? creds : grpc::InsecureChannelCredentials());
   auto stub = v1::Remesher::NewStub(channel);
   grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + 30s);
+  ctx.set_deadline(std::chrono::system_clock::now() + kSlow * 30s);
   if (!token.empty()) ctx.AddMetadata("authorization", token);
   auto stream = stub->Remesh(&ctx);
   bool open = true;
@@ -127,7 +127,7 @@ inline v1::JobSpec spec_of(v1::MeshFormat in) {
 inline client::ClientOptions client_options(const std::string& addr) {
   client::ClientOptions o;
   o.server = addr;
-  o.timeout_s = 30;
+  o.timeout_s = kSlow * 30;  // sanitizer builds under load: a 1.3 MB job took up to 28 s (TSan)
   o.retries = 0;
   return o;
 }
