@@ -91,7 +91,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   // Points go onto the reconstruction of the stage's input (ReferenceSurface::input), as in
   // the optimize stage: measured on the 100k lat-long sphere adapted to h/2 (5 iterations,
   // d = 2), max |x| - 1 = 7.5e-9 (as adapt() alone) where per-pass reconstructions left
-  // 4.2e-6 before; to 2h: 6.9e-9 against 1.4e-7 with surface iteration.
+  // 4.2e-6 before; to 2h: 7.5e-9 against 3.6e-7 with surface iteration.
   std::unique_ptr<fitting::SurfaceFitter> own;
   const fitting::SurfaceFitter* reference = stage_reference(mesh, ctx, /*same_vertices=*/false, own);
   auto oo = stage_optimize_options(ctx.options);
