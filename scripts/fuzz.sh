@@ -5,6 +5,8 @@
 # Prints executions and crashes per target; exits non-zero if any target crashed (the
 # reproducers of this run are left in build-fuzz/fuzz-artifacts/<target>/).
 #   FUZZ_SECONDS=30          seconds per target
+#   FUZZ_SEED=1              libFuzzer's seed (fixed by default, so that a CI run on the same
+#                            commit mutates the same way; 0 = random, for exploration runs)
 #   FUZZ_TARGETS="a b"       subset (default: all built targets)
 #   FUZZ_JOBS=2              build parallelism
 #   FUZZ_MAX_LEN=65536       largest input libFuzzer generates (inputs above 1 MiB are ignored)
@@ -72,7 +74,7 @@ for t in $TARGETS; do
   keep=()
   [ "${FUZZ_KEEP_GOING:-0}" = 1 ] && keep=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   "$BUILD/bin/$t" "$corpus" "$SEEDS/$seed" "${keep[@]}" -max_total_time="$SECONDS_PER_TARGET" \
-    -max_len="$MAX_LEN" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10 \
+    -seed="${FUZZ_SEED:-1}" -max_len="$MAX_LEN" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10 \
     -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1
   rc=$?
   execs=$(grep -a 'stat::number_of_executed_units' "$log" | tail -1 | awk '{print $2}')

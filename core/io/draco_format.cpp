@@ -166,6 +166,12 @@ TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, Decod
   if (pos->num_components() < 3)
     throw InvalidInput("Draco: POSITION attribute has " + std::to_string(pos->num_components()) +
                        " components, need 3");
+  // Numeric positions only: libdraco converts a bool attribute by loading its bytes as bool,
+  // undefined behaviour for any byte other than 0 and 1 (found by draco_fuzz).
+  const draco::DataType dt = pos->data_type();
+  if (dt == draco::DT_BOOL || dt <= draco::DT_INVALID || dt >= draco::DT_TYPES_COUNT)
+    throw InvalidInput("Draco: POSITION attribute has data type " + std::to_string(dt) +
+                       (dt == draco::DT_BOOL ? " (bool)" : "") + ", need a numeric type");
   // Vertices are the unique position values: points split only by other attributes
   // (normals, texture seams) map to one vertex.
   const int64_t nv = static_cast<int64_t>(pos->size());
