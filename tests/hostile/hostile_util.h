@@ -17,6 +17,9 @@
 
 namespace remesh::hostile {
 
+/// The vertices of one OBJ triangle (lines 1-3), for OBJ inputs built by appending faces.
+inline const std::string kTri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
 /// The message of the E thrown by f(); a test failure (and "") when f() throws something else
 /// or nothing. Every string of `names` must appear in the message.
 template <class E, class F>

@@ -4,5 +4,6 @@
 remesh_add_test(hostile_test
   ${CMAKE_CURRENT_LIST_DIR}/alloc_tracker.cpp
   ${CMAKE_CURRENT_LIST_DIR}/decode_hostile_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/decode_bomb_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/job_hostile_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scale_hostile_test.cpp)

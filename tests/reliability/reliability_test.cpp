@@ -11,6 +11,7 @@
 // input (unknown enum values, protocol errors, lies about sizes) and with the client library
 // otherwise.
 #include "tests/reliability/reliability_support.h"
+#include "tests/support/draco_bomb.h"
 
 namespace remesh::reliability {
 namespace {
@@ -24,38 +25,7 @@ std::string random_bytes(size_t n, unsigned seed) {
   return s;
 }
 
-uint64_t read_varint(const std::string& s, size_t& pos) {
-  uint64_t v = 0;
-  for (int shift = 0; pos < s.size(); shift += 7) {
-    const auto b = static_cast<uint8_t>(s[pos++]);
-    v |= uint64_t{b & 0x7Fu} << shift;
-    if (!(b & 0x80)) break;
-  }
-  return v;
-}
-std::string varint(uint64_t v) {
-  std::string out;
-  do {
-    uint8_t b = v & 0x7F;
-    v >>= 7;
-    if (v) b |= 0x80;
-    out += static_cast<char>(b);
-  } while (v);
-  return out;
-}
-
-/// An edgebreaker Draco icosahedron whose header claims `faces` faces (and as many symbols):
-/// ~180 bytes that would make libdraco allocate its corner table for all of them.
-std::string draco_face_bomb(uint32_t faces) {
-  const std::string d = io::encode_mesh(shapes::icosphere(0), io::MeshFormat::draco);
-  size_t pos = 12;
-  (void)read_varint(d, pos);  // num_encoded_vertices
-  const size_t faces_at = pos;
-  (void)read_varint(d, pos);  // num_faces
-  const char n_attribute_data = d[pos++];
-  (void)read_varint(d, pos);  // num_encoded_symbols
-  return d.substr(0, faces_at) + varint(faces) + n_attribute_data + varint(faces) + d.substr(pos);
-}
+using test_support::draco_face_bomb;
 
 std::string truncated_obj() {
   // Cut inside the 100th line (a vertex line): "v 0.52" has one coordinate.

@@ -2,6 +2,7 @@
 if(REMESH_BUILD_SERVICE)
   remesh_add_test(service_test
     ${CMAKE_CURRENT_LIST_DIR}/service_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/service_scheduling_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/proto_convert_test.cpp)
   target_link_libraries(service_test PRIVATE remesh::server_lib remesh::client)
 endif()

@@ -1,0 +1,214 @@
+// Service tests of scheduling: queue admission, concurrency on the worker pool, retries,
+// cancellation, deadlines, job time limits and graceful shutdown, against a real server
+// in-process on 127.0.0.1:0 (fixture: service_support.h).
+#include <gtest/gtest.h>
+
+#include "service_support.h"
+
+namespace remesh::service_test {
+namespace {
+
+TEST_F(ServiceTest, QueueFullIsResourceExhaustedWithRetryAfter) {
+  std::atomic<int> started{0};
+  server::ServiceOptions so;
+  so.workers = 1;
+  so.max_queue = 1;
+  so.runner = slow_runner(&started);
+  so.retry_after_ms = 250;
+  start(so);
+  const std::string mesh = sphere_obj(1);
+  CancelToken cancel_a, cancel_b;
+  auto run_cancelled = [&](const CancelToken* t) {
+    client::RemeshClient c(client_options());
+    try {
+      c.submit(job(mesh), {}, t);
+    } catch (const RemeshError& e) {
+      return e.code_name;
+    }
+    return std::string("OK");
+  };
+  auto a = std::async(std::launch::async, run_cancelled, &cancel_a);
+  ASSERT_TRUE(wait_for([&] { return started == 1; }));
+  auto b = std::async(std::launch::async, run_cancelled, &cancel_b);
+  ASSERT_TRUE(wait_for([&] { return server_->service().queue_depth() == 1; }));
+
+  const auto t0 = Clock::now();
+  const auto e = submit_error(job(mesh));
+  EXPECT_LT(Clock::now() - t0, 2s);  // at once
+  EXPECT_EQ(e.code_name, "RESOURCE_EXHAUSTED");
+  EXPECT_EQ(e.retry_after_ms, 250);
+  EXPECT_NE(e.message.find("queue full"), std::string::npos) << e.message;
+
+  cancel_b.cancel();
+  cancel_a.cancel();
+  EXPECT_EQ(a.get(), "CANCELLED");
+  EXPECT_EQ(b.get(), "CANCELLED");
+}
+
+TEST_F(ServiceTest, EightConcurrentJobsOnTwoWorkersAndFourQueueSlots) {
+  auto gate = std::make_shared<Gate>();
+  server::ServiceOptions so;
+  so.workers = 2;
+  so.max_queue = 4;
+  so.runner = [gate](TriMesh mesh, const pipeline::JobOptions& o,
+                     const pipeline::ProgressCallback& progress, const CancelToken* cancel) {
+    gate->wait(cancel);
+    return pipeline::run_pipeline(std::move(mesh), o, progress, cancel);
+  };
+  start(so);
+  struct Opener {  // never leave jobs held when an assertion fails
+    std::shared_ptr<Gate> g;
+    ~Opener() { g->release(); }
+  } opener{gate};
+
+  const std::string mesh = sphere_obj(3);  // 642 vertices
+  constexpr int kJobs = 8;
+  std::atomic<int> finished{0};
+  std::vector<std::future<std::string>> jobs;
+  for (int i = 0; i < kJobs; ++i)
+    jobs.push_back(std::async(std::launch::async, [&] {
+      auto o = client_options();
+      o.retries = 0;
+      o.timeout_s = 120;
+      auto j = job(mesh);
+      j.options.optimize_iterations = 2;
+      std::string outcome;
+      try {
+        const auto r = client::RemeshClient(o).submit(j);
+        outcome = io::decode_mesh(r.result, io::MeshFormat::obj).n_vertices() == 642u
+                      ? "OK"
+                      : "BAD_RESULT";
+      } catch (const RemeshError& e) {
+        outcome = e.code_name + (e.retry_after_ms > 0 ? "+retry" : "");
+      }
+      ++finished;
+      return outcome;
+    }));
+  // Two jobs held by the workers, four queued, and the other two answered already: only then
+  // may jobs finish.
+  ASSERT_TRUE(wait_for(
+      [&] {
+        return gate->n_waiting() == 2 && server_->service().queue_depth() == 4 && finished == 2;
+      },
+      60000ms))
+      << "held " << gate->n_waiting() << ", queued " << server_->service().queue_depth()
+      << ", answered " << finished;
+  gate->release();
+  std::map<std::string, int> counts;
+  for (auto& f : jobs) ++counts[f.get()];
+  EXPECT_EQ(counts["RESOURCE_EXHAUSTED+retry"], 2);
+  EXPECT_EQ(counts["OK"], 6);
+  EXPECT_EQ(counts.size(), 2u) << "unexpected outcomes";
+  EXPECT_TRUE(wait_for([&] { return server_->service().running_jobs() == 0; }));
+}
+
+TEST_F(ServiceTest, ClientRetriesWhenTheQueueIsFull) {
+  std::atomic<int> started{0};
+  server::ServiceOptions so;
+  so.workers = 1;
+  so.max_queue = 0;
+  so.runner = slow_runner(&started);
+  so.retry_after_ms = 50;
+  start(so);
+  const std::string mesh = sphere_obj(1);
+  auto first = std::async(std::launch::async, [&] {
+    auto j = job(mesh);
+    j.options.optimize_iterations = 30;  // ~0.3 s
+    return client::RemeshClient(client_options()).submit(j).attempts;
+  });
+  ASSERT_TRUE(wait_for([&] { return started == 1; }));
+  auto o = client_options();
+  o.retries = 20;
+  o.backoff_ms = 50;
+  o.max_backoff_ms = 100;
+  auto j = job(mesh);
+  j.options.optimize_iterations = 1;
+  const auto r = client::RemeshClient(o).submit(j);
+  EXPECT_GT(r.attempts, 1);
+  EXPECT_EQ(first.get(), 1);
+}
+
+TEST_F(ServiceTest, CancelFreesTheWorker) {
+  std::atomic<int> started{0};
+  server::ServiceOptions so;
+  so.workers = 1;
+  so.runner = slow_runner(&started);
+  start(so);
+  const std::string mesh = sphere_obj(1);
+  CancelToken cancel;
+  client::RemeshClient c(client_options());
+  int seen = 0;
+  try {
+    c.submit(job(mesh),
+             [&](const pipeline::IterationMetrics&) {
+               if (++seen == 3) cancel.cancel();
+             },
+             &cancel);
+    FAIL() << "the job was not cancelled";
+  } catch (const RemeshError& e) {
+    EXPECT_EQ(e.code_name, "CANCELLED");
+  }
+  // The single worker is free again within an iteration or so: a new short job runs at once.
+  const auto t0 = Clock::now();
+  auto j = job(mesh);
+  j.options.optimize_iterations = 2;
+  const auto r = c.submit(j);
+  EXPECT_EQ(r.queue_position, 0);
+  EXPECT_LT(Clock::now() - t0, 2s);
+  EXPECT_TRUE(wait_for([&] { return server_->service().running_jobs() == 0; }));
+  ASSERT_TRUE(wait_for([&] { return logs().size() >= 2; }));
+  EXPECT_NE(logs()[0].find("CANCELLED"), std::string::npos) << logs()[0];
+}
+
+TEST_F(ServiceTest, ClientDeadlineCancelsTheJob) {
+  server::ServiceOptions so;
+  so.workers = 1;
+  so.runner = slow_runner();
+  start(so);
+  auto o = client_options();
+  o.timeout_s = 0.3;
+  const auto e = submit_error(job(sphere_obj(1)), o);
+  EXPECT_EQ(e.code_name, "DEADLINE_EXCEEDED");
+  EXPECT_TRUE(wait_for([&] { return server_->service().running_jobs() == 0; }, 2000ms));
+}
+
+TEST_F(ServiceTest, JobTimeLimitIsDeadlineExceeded) {
+  server::ServiceOptions so;
+  so.workers = 1;
+  so.runner = slow_runner();
+  so.job_time_limit_s = 0.3;
+  start(so);
+  const auto t0 = Clock::now();
+  const auto e = submit_error(job(sphere_obj(1)));
+  EXPECT_EQ(e.code_name, "DEADLINE_EXCEEDED");
+  EXPECT_NE(e.message.find("time limit"), std::string::npos) << e.message;
+  EXPECT_LT(Clock::now() - t0, 3s);
+
+  // The job's own (smaller) limit applies too.
+  server_->shutdown(100ms, 100ms);
+  so.job_time_limit_s = 0;
+  start(so);
+  auto j = job(sphere_obj(1));
+  j.time_limit_s = 0.2;
+  EXPECT_EQ(submit_error(j).code_name, "DEADLINE_EXCEEDED");
+}
+
+TEST_F(ServiceTest, GracefulShutdownLetsRunningJobsFinish) {
+  std::atomic<int> started{0};
+  server::ServiceOptions so;
+  so.workers = 1;
+  so.runner = slow_runner(&started);
+  start(so);
+  auto j = job(sphere_obj(1));
+  j.options.optimize_iterations = 30;  // ~0.3 s
+  auto running = std::async(std::launch::async,
+                            [&] { return client::RemeshClient(client_options()).submit(j); });
+  ASSERT_TRUE(wait_for([&] { return started == 1; }));
+  server_->shutdown(5000ms, 1000ms);
+  const auto r = running.get();
+  EXPECT_EQ(r.history.size(), 30u);
+  EXPECT_FALSE(r.result.empty());
+}
+
+}  // namespace
+}  // namespace remesh::service_test
