@@ -45,8 +45,11 @@ class FitterPlacer : public PointPlacer {
 
 class WaltonPlacer final : public FitterPlacer {
  public:
-  explicit WaltonPlacer(const TriMesh& mesh)
-      : FitterPlacer(mesh, 2, Placement::walton), walton_(fitter_) {}
+  WaltonPlacer(const TriMesh& mesh, WaltonNormals normals)
+      : FitterPlacer(mesh, 2, Placement::walton),
+        walton_(normals == WaltonNormals::fitted
+                    ? WaltonSurface(fitter_)
+                    : WaltonSurface(fitter_->mesh(), max_weighted_normals(fitter_->mesh()), fitter_)) {}
   Vec3 edge_point(VertexHandle a, VertexHandle b, double t) const override {
     return walton_.evaluate_edge(a, b, t);
   }
@@ -115,9 +118,13 @@ std::string_view placement_name(Placement p) {
 }
 
 std::unique_ptr<PointPlacer> make_placer(const TriMesh& reference, Placement method, int degree) {
-  if (method == Placement::walton) return std::make_unique<WaltonPlacer>(reference);
+  if (method == Placement::walton) return make_walton_placer(reference, WaltonNormals::mesh);
   const int d = method == Placement::linear ? 2 : degree;  // linear: the fit only locates
   return std::make_unique<FitterPlacer>(reference, d, method);
+}
+
+std::unique_ptr<PointPlacer> make_walton_placer(const TriMesh& reference, WaltonNormals normals) {
+  return std::make_unique<WaltonPlacer>(reference, normals);
 }
 
 PointPlacerFactory reference_placer_factory(std::shared_ptr<const fitting::SurfaceFitter> reference,

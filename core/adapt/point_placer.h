@@ -10,6 +10,7 @@
 #include <memory>
 #include <string_view>
 
+#include "core/adapt/walton.h"
 #include "core/fitting/surface_fitter.h"
 #include "core/mesh/tri_mesh.h"
 
@@ -45,10 +46,13 @@ class PointPlacer {
 using PointPlacerFactory = std::function<std::unique_ptr<PointPlacer>(const TriMesh&)>;
 
 /// WALF of degree `degree` (edge points: SurfaceFitter::evaluate_edge), linear (straight-edge
-/// points, flat-triangle projection; location uses a degree-`degree` fit) or Walton (normals
-/// of a degree-2 fit, ALGORITHMS.md §9.2; `degree` is ignored).
-/// @pre `reference` has no deleted elements (garbage-collected).
+/// points, flat-triangle projection; location uses a degree-`degree` fit) or Walton (the
+/// mesh's vertex normals, WaltonNormals::mesh; location uses a degree-2 fit; `degree` is
+/// ignored). @pre `reference` has no deleted elements (garbage-collected).
 std::unique_ptr<PointPlacer> make_placer(const TriMesh& reference, Placement method, int degree);
+
+/// Walton–Meek placement with the given vertex normals (walton.h, WaltonNormals).
+std::unique_ptr<PointPlacer> make_walton_placer(const TriMesh& reference, WaltonNormals normals);
 
 /// A factory for make_placer(·, method, degree).
 PointPlacerFactory placer_factory(Placement method, int degree);

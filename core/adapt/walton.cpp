@@ -59,6 +59,24 @@ std::array<Vec3, 4> walton_boundary_cubic(const Vec3& pa, const Vec3& pb, const 
           pb - delta * (6.0 * gamma + rho * na - 2.0 * sigma * nb) / 18.0, pb};
 }
 
+std::vector<Vec3> max_weighted_normals(const TriMesh& mesh) {
+  std::vector<Vec3> n(mesh.n_vertices(), Vec3::Zero());
+  for (FaceHandle f : mesh.faces()) {
+    std::array<VertexHandle, 3> v;
+    int i = 0;
+    for (VertexHandle vh : mesh.fv_range(f)) v[i++] = vh;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 e1 = mesh.point(v[(k + 1) % 3]) - mesh.point(v[k]);
+      const Vec3 e2 = mesh.point(v[(k + 2) % 3]) - mesh.point(v[k]);
+      const double w = e1.squaredNorm() * e2.squaredNorm();
+      if (w > 0) n[v[k].idx()] += e1.cross(e2) / w;
+    }
+  }
+  for (Vec3& x : n)
+    if (const double l = x.norm(); l > 0) x /= l;
+  return n;
+}
+
 WaltonSurface::WaltonSurface(std::shared_ptr<const fitting::SurfaceFitter> fitter)
     : mesh_(fitter, &fitter->mesh()), fitter_(std::move(fitter)) {
   normals_.resize(mesh_->n_vertices());

@@ -16,6 +16,23 @@
 
 namespace remesh::adapt {
 
+/// Where the patches' vertex normals come from.
+/// - mesh: Max's weights (N. Max, 1999), sum over the incident triangles of
+///   (e1 x e2) / (|e1|^2 |e2|^2) with e1, e2 the triangle's edges at the vertex, normalized:
+///   the most accurate of the classic face-averaged normals (exact on a sphere), but only
+///   first-order accurate on irregular meshes, so the patches are second-order accurate and
+///   their curvatures do not converge: the paper's baseline (G1 surfaces built from the
+///   mesh, as in Frey's remesher; "Walton's method is at most second order accurate").
+/// - fitted: the normals of a degree-2 fit (§1.1). The patches are then third-order accurate,
+///   like a degree-2 WALF: a hybrid, not the paper's baseline.
+/// Measured on torus marching meshes (g = 0.1, 0.05, 0.025), largest centroid distance to the
+/// torus: mesh 6.9e-4, 1.6e-4, 6.0e-5 (order 1.76); fitted 1.3e-4, 1.5e-5, 2.7e-6 (2.79).
+enum class WaltonNormals { mesh, fitted };
+
+/// Unit vertex normals with Max's weights (see WaltonNormals::mesh), indexed by vertex
+/// handle; an isolated vertex (or one whose triangles are all degenerate) gets (0, 0, 0).
+std::vector<Vec3> max_weighted_normals(const TriMesh& mesh);
+
 /// Cubic Bezier control points B0..B3 of the boundary curve from P_a to P_b (§9.2).
 /// B1-B0 is orthogonal to n_a and B3-B2 to n_b.
 /// @pre n_a, n_b unit vectors, P_a != P_b, n_a . n_b > -1.

@@ -146,14 +146,16 @@ int smooth_step(TriMesh& mesh, const adapt::PointPlacer& placer) {
 }
 
 void remesh_loop(TriMesh& mesh, const LoopOptions& o) {
+  const adapt::PointPlacerFactory factory =
+      o.factory ? o.factory : adapt::placer_factory(o.placement, o.degree);
   for (int it = 0; it < o.iterations; ++it) {
-    adapt::adapt(mesh, {.h = o.h,
-                        .degree = o.degree,
-                        .placement = o.placement,
-                        .short_abs = o.short_abs_rel * o.h});
+    adapt::adapt(mesh,
+                 {.h = o.h, .degree = o.degree, .placement = o.placement,
+                  .short_abs = o.short_abs_rel * o.h},
+                 factory);
     valence_flips(mesh);
     for (int s = 0; s < o.smooth_steps; ++s) {
-      const auto placer = adapt::make_placer(mesh, o.placement, o.degree);
+      const auto placer = factory(mesh);
       smooth_step(mesh, *placer);
       delaunay_flips(mesh);
     }

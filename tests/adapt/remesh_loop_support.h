@@ -17,6 +17,8 @@ struct LoopOptions {
   int iterations = 5;                              ///< outer iterations
   int smooth_steps = 2;                            ///< smoothing steps per iteration
   double short_abs_rel = 0;  ///< AdaptOptions::short_abs as a fraction of h (0 = off)
+  /// Builds every pass's placer; empty => adapt::placer_factory(placement, degree).
+  adapt::PointPlacerFactory factory;
 };
 
 /// Flips interior edges by the Delaunay (angle) criterion with the §5.1 validity checks.

@@ -21,6 +21,7 @@ struct Row {
   std::string name;
   Placement placement;
   int degree;
+  PointPlacerFactory factory;  // empty: placer_factory(placement, degree)
   std::vector<double> err_h, err_k;
   std::vector<size_t> verts;
   // The paper's Table 1 (H errors, K errors) for comparison.
@@ -32,12 +33,20 @@ double order(double a, double b) { return std::log2(a / b); }
 TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
   const shapes::Torus torus;
   const std::array<double, 3> hs = {0.16, 0.08, 0.04};
+  // Walton's row is the paper's baseline: patches on the mesh's vertex normals
+  // (WaltonNormals::mesh). The last row, not in the paper, gives the patches degree-2 fitted
+  // normals instead (a hybrid with WALF's fits); it is reported, and only checked against
+  // the fact that it converges.
+  const PointPlacerFactory walton_fitted = [](const TriMesh& m) {
+    return make_walton_placer(m, WaltonNormals::fitted);
+  };
   std::vector<Row> rows = {
-      {"Linear", Placement::linear, 2, {}, {}, {}, {0.6, 0.35, 0.83}, {2.29, 1.64, 3.09}},
-      {"Walton's", Placement::walton, 2, {}, {}, {}, {0.6, 0.29, 0.21}, {2.27, 1.40, 0.96}},
-      {"WALF deg 2", Placement::walf, 2, {}, {}, {}, {0.6, 0.27, 0.11}, {2.29, 1.36, 0.52}},
-      {"WALF deg 3", Placement::walf, 3, {}, {}, {}, {0.54, 0.20, 0.066}, {1.73, 0.86, 0.30}},
-      {"WALF deg 4", Placement::walf, 4, {}, {}, {}, {0.45, 0.085, 0.0074}, {1.24, 0.28, 0.03}},
+      {"Linear", Placement::linear, 2, {}, {}, {}, {}, {0.6, 0.35, 0.83}, {2.29, 1.64, 3.09}},
+      {"Walton's", Placement::walton, 2, {}, {}, {}, {}, {0.6, 0.29, 0.21}, {2.27, 1.40, 0.96}},
+      {"WALF deg 2", Placement::walf, 2, {}, {}, {}, {}, {0.6, 0.27, 0.11}, {2.29, 1.36, 0.52}},
+      {"WALF deg 3", Placement::walf, 3, {}, {}, {}, {}, {0.54, 0.20, 0.066}, {1.73, 0.86, 0.30}},
+      {"WALF deg 4", Placement::walf, 4, {}, {}, {}, {}, {0.45, 0.085, 0.0074}, {1.24, 0.28, 0.03}},
+      {"Walton+fit", Placement::walton, 2, walton_fitted, {}, {}, {}, {NAN, NAN, NAN}, {NAN, NAN, NAN}},
   };
   const auto t0 = std::chrono::steady_clock::now();
   for (double h : hs) {
@@ -49,7 +58,9 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
                  .degree = row.degree,
                  .placement = row.placement,
                  .iterations = 3,
-                 .short_abs_rel = 0.5});  // absolute shortness (the pipeline: 0.7, see below)
+                 .short_abs_rel = 0.7,
+                 .factory = row.factory});  // absolute shortness as in the pipeline's adapt
+                                            // stage (vertex counts 525, 2184, 8709)
       const fitting::SurfaceFitter fit(mesh, {.degree = 4});
       double eh = 0, ek = 0;
       for (VertexHandle v : mesh.vertices()) {
@@ -83,8 +94,8 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
                   order(r.paper_k[k - 1], r.paper_k[k]));
     std::printf("\n");
   }
-  std::printf("vertices: %zu %zu %zu [paper 544 1896 7528]\n", rows.back().verts[0],
-              rows.back().verts[1], rows.back().verts[2]);
+  std::printf("vertices: %zu %zu %zu [paper 544 1896 7528]\n", rows[4].verts[0],
+              rows[4].verts[1], rows[4].verts[2]);
 
   auto last_order_h = [&](int i) { return order(rows[i].err_h[1], rows[i].err_h[2]); };
   auto last_order_k = [&](int i) { return order(rows[i].err_k[1], rows[i].err_k[2]); };
@@ -92,27 +103,17 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
   // mesh (the paper's row: 0.6 -> 0.83 for H, 2.29 -> 3.09 for K).
   EXPECT_GE(rows[0].err_h[2], rows[0].err_h[0]) << "Linear should not converge (H)";
   EXPECT_GE(rows[0].err_k[2], rows[0].err_k[0]) << "Linear should not converge (K)";
-  // Walton's order stays below 1.2 asymptotically: on the last step and on average over the
-  // three meshes. KNOWN DEVIATION (reported, not asserted): the first, pre-asymptotic step of
-  // the H and K rows exceed 1.2 with this loop (measured 1.38 / 1.37; the paper has 1.05 /
-  // 0.70). Our Walton patches take degree-2 fitted normals (ALGORITHMS.md §9.2 [ours]), whose
-  // O(h^2) error makes the patches' curvature error O(h) only asymptotically; with
-  // area-weighted normals instead the row does not converge at all (2.9, 4.2, 9.2, like
-  // Linear). The loop contracts edges under 0.5 h (vertex counts 692, 2829, 11271; without
-  // it 1037, 3906, 16210, and a first Walton step of 1.65). With the pipeline's 0.7 h the
-  // counts match the paper's (525, 2184, 8709) and WALF deg 4 gives H orders 3.35 / 3.54
-  // (paper 2.40 / 3.52), but on those better-shaped meshes Walton converges at 1.83 / 1.56:
-  // with accurate normals it is a better baseline than the paper's.
-  EXPECT_LT(last_order_h(1), 1.2) << "Walton H, last step";
-  EXPECT_LT(last_order_k(1), 1.2) << "Walton K, last step";
-  EXPECT_LT(0.5 * order(rows[1].err_h[0], rows[1].err_h[2]), 1.2) << "Walton H, average";
-  EXPECT_LT(0.5 * order(rows[1].err_k[0], rows[1].err_k[2]), 1.2) << "Walton K, average";
+  // Walton's order stays below 1.2 on every step (the paper: 1.05 and 0.47 for H, 0.70 and
+  // 0.54 for K). With mesh normals the patches are second-order accurate, so the curvatures
+  // do not converge at all; Walton still ends closer than Linear (the paper's ordering).
   for (int k = 1; k < 3; ++k) {
-    const double oh = order(rows[1].err_h[k - 1], rows[1].err_h[k]);
-    const double ok = order(rows[1].err_k[k - 1], rows[1].err_k[k]);
-    if (oh >= 1.2 || ok >= 1.2)
-      std::printf("NOTE: Walton step %d order H %.2f K %.2f is >= 1.2 (pre-asymptotic)\n", k, oh, ok);
+    EXPECT_LT(order(rows[1].err_h[k - 1], rows[1].err_h[k]), 1.2) << "Walton H, step " << k;
+    EXPECT_LT(order(rows[1].err_k[k - 1], rows[1].err_k[k]), 1.2) << "Walton K, step " << k;
   }
+  EXPECT_LT(rows[1].err_h[2], rows[0].err_h[2]) << "Walton ends closer than Linear (H)";
+  // With fitted normals the patches are third-order accurate and the curvatures converge,
+  // at about the rate of a degree-2 WALF or faster (measured H orders 1.83 / 1.56).
+  EXPECT_LT(rows[5].err_h[2], 0.5 * rows[5].err_h[0]) << "Walton with fitted normals converges";
   // WALF orders increase with degree (last step) and degree 4 reaches >= 2.5.
   EXPECT_LT(last_order_h(2), last_order_h(3));
   EXPECT_LT(last_order_h(3), last_order_h(4));

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "core/fitting/surface_fitter.h"
 #include "core/shapes/generators.h"
@@ -111,6 +114,51 @@ TEST_F(WaltonSphere, ProjectionIsCloseToTheSphere) {
     }
   }
   EXPECT_LT(worst, 0.2 * worst_flat);
+}
+
+}  // namespace
+}  // namespace remesh::adapt
+
+namespace remesh::adapt {
+namespace {
+
+// Accuracy of the patches themselves on torus marching meshes (g = 0.1, 0.05, 0.025): the
+// largest distance to the torus of the patch centroids, (1/2) log2(err_1/err_3). With mesh
+// normals (Max's weights, first-order on these irregular meshes) the patches are second-order
+// accurate; with degree-2 fitted normals third-order, like a degree-2 WALF.
+double centroid_order(WaltonNormals normals) {
+  const shapes::Torus torus;
+  std::vector<double> err;
+  for (int k = 0; k < 3; ++k) {
+    const TriMesh m = shapes::marching_mesh(torus, 0.1 / (1 << k));
+    const auto fit = std::make_shared<const fitting::SurfaceFitter>(m, fitting::FitOptions{.degree = 2});
+    const WaltonSurface w = normals == WaltonNormals::fitted
+                                ? WaltonSurface(fit)
+                                : WaltonSurface(m, max_weighted_normals(m), fit);
+    double e = 0;
+    for (FaceHandle f : m.faces()) {
+      const Vec3 p = w.evaluate(f, Eigen::Vector3d(1.0 / 3, 1.0 / 3, 1.0 / 3));
+      e = std::max(e, (torus.closest_point(p) - p).norm());
+    }
+    err.push_back(e);
+  }
+  const double order = 0.5 * std::log2(err[0] / err[2]);
+  std::printf("Walton %s normals: centroid errors %.3e %.3e %.3e, order %.2f\n",
+              normals == WaltonNormals::fitted ? "fitted" : "mesh", err[0], err[1], err[2], order);
+  return order;
+}
+
+TEST(WaltonTorus, MeshNormalsGiveSecondOrderFittedNormalsThirdOrder) {
+  const double mesh = centroid_order(WaltonNormals::mesh);
+  const double fitted = centroid_order(WaltonNormals::fitted);
+  EXPECT_LT(mesh, 2.4);
+  EXPECT_GT(fitted, 2.6);
+}
+
+TEST(WaltonNormals, MaxWeightsAreExactOnASphere) {
+  const TriMesh m = shapes::icosphere(2);
+  const auto n = max_weighted_normals(m);
+  for (VertexHandle v : m.vertices()) EXPECT_LT((n[v.idx()] - m.point(v)).norm(), 1e-12);
 }
 
 }  // namespace
