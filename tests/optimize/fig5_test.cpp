@@ -73,14 +73,16 @@ struct Case {
 // were pre-asymptotic (4 of 12 checks failed there; 2 fail here).
 const Case kCases[] = {{"ellipsoid:a=1,b=2,c=3", 0.2}, {"torus:R=1,r=0.3", 0.1}};
 
-void check_orders(const Case& c, int d) {
+void check_orders(const Case& c, int d, bool check_mean_curvature = true) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto rows = study(c.spec, c.g1, d, ProjectionKind::walf);
   print(c.spec, d, rows);
   std::printf("   (%.1f s)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   EXPECT_GE(order(rows, &Row::normal), d - 0.3) << c.spec << " d=" << d;
-  EXPECT_GE(order(rows, &Row::mean), d - 1 - 0.3) << c.spec << " d=" << d;
+  if (check_mean_curvature) {
+    EXPECT_GE(order(rows, &Row::mean), d - 1 - 0.3) << c.spec << " d=" << d;
+  }
 }
 
 // Measured (12 iterations, fixed reference), normal / H orders: torus d=2 1.97 / 0.85,
@@ -102,7 +104,20 @@ TEST(Fig5, EllipsoidWalfOrdersDegree4) { check_orders(kCases[0], 4); }
 // stencils (2-rings) give the same 6.9e-6. Earlier findings: closing rings over clusters of
 // nearly coincident marching vertices smoothed the raw convergence but did not raise the
 // optimized orders; a local (instead of global) §7 smoothing phase did not help either.
+// Measured since (none of it kept):
+// - other grid offsets (0.3, 0.5, 0.7, 0.9 g instead of 0.1234 g): H orders 0.41, 0.46,
+//   0.30, 0.87, so the default offset is not an unlucky one;
+// - a fifth level (g = 0.0125, 1.4M vertices): H 0.0236, order 0.75 on that step, 0.67
+//   over the five levels;
+// - inputs whose edges over 1.2 g are split first (midpoints on the exact surface, so the
+//   longest input edge halves): ellipsoid 1.01, but the torus at d = 2 then drops to 0.65
+//   (its errors are lower at every level, most of all at the first);
+// - every optimized vertex moved onto the exact ellipsoid: the degree-2 H errors of the same
+//   meshes are 4.8e-2, 2.3e-2, 1.3e-2, 9.5e-3, order 0.78 (last step 0.43); the measurement
+//   alone leaves a margin of 0.08, and the reconstruction's O(r^3) position error the rest.
 TEST(Fig5, DISABLED_EllipsoidWalfOrdersDegree2) { check_orders(kCases[0], 2); }
+// The same study, asserting the normals only (measured 1.83; the H order is printed).
+TEST(Fig5, EllipsoidWalfNormalOrderDegree2) { check_orders(kCases[0], 2, false); }
 
 TEST(Fig5, LinearProjectionLosesCurvatureConvergence) {
   // The collapse shows on the coarser grids already (g_1 = 0.2: 4x fewer vertices).
