@@ -28,6 +28,10 @@ double angle_at(const Vec3& p, const Vec3& q, const Vec3& r) {  // angle at p in
   return std::atan2(u.cross(w).norm(), u.dot(w));
 }
 
+double max_angle(const Vec3& p, const Vec3& q, const Vec3& r) {
+  return std::max({angle_at(p, q, r), angle_at(q, r, p), angle_at(r, p, q)});
+}
+
 int effective_valence(const TriMesh& mesh, VertexHandle v, int delta) {
   const int ideal = mesh.is_boundary(v) ? 4 : 6;
   return static_cast<int>(mesh.valence(v)) + delta + (6 - ideal);
@@ -120,7 +124,19 @@ bool is_flip_valid(const TriMesh& mesh, EdgeHandle e, const FlipPolicy& policy) 
   };
   const double oc = orient(a, b, c), od = orient(a, b, d);
   const double oa = orient(c, d, a), ob = orient(c, d, b);
-  return oc * od < 0 && oa * ob < 0;
+  if (!(oc * od < 0 && oa * ob < 0)) return false;
+  // Rule 5 [ours]: a new triangle whose three vertices are all on the boundary (fixed, so no
+  // smoothing step can improve it) must not have a larger angle than both old triangles. On
+  // the teapot, valence flips between nearly collinear boundary vertices made 155-171 degree
+  // triangles that stayed.
+  const bool bc = mesh.is_boundary(q.c), bd = mesh.is_boundary(q.d);
+  if (bc && bd && (mesh.is_boundary(q.a) || mesh.is_boundary(q.b))) {
+    const double old_max = std::max(max_angle(a, b, c), max_angle(b, a, d));
+    if ((mesh.is_boundary(q.b) && max_angle(c, d, b) > old_max) ||
+        (mesh.is_boundary(q.a) && max_angle(d, c, a) > old_max))
+      return false;
+  }
+  return true;
 }
 
 FlipMeasure flip_measure(const TriMesh& mesh, EdgeHandle e, FlipCriterion criterion) {

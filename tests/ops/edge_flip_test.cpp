@@ -65,6 +65,34 @@ TEST(EdgeFlip, RejectsConcaveQuadAndBoundaryEdges) {
   EXPECT_FALSE(is_flip_valid(m2, e2, {.may_flip = [](EdgeHandle) { return false; }}));
 }
 
+// Rule 5: a new triangle of three boundary vertices must not have a larger angle than both
+// old triangles (it could never be smoothed). 5x5 grid without its face (8, 9, 14), so
+// vertex 8 (3, 1) is on the boundary and 7 (2, 1) is not; edge a-b = 2-7 (vertical, from the
+// bottom border) has opposite vertices 1 (1, 0) and 8, both on the boundary: the flip would
+// make the all-boundary triangle (8, 1, 2) with 135 degrees at 2, from two right triangles.
+TEST(EdgeFlip, RejectsWorseTrianglesOfBoundaryVertices) {
+  auto m = testing_meshes::jittered_grid(4, 0.0);
+  for (FaceHandle f : m.faces()) {
+    int hits = 0;
+    for (VertexHandle v : m.fv_range(f)) hits += v.idx() == 8 || v.idx() == 9 || v.idx() == 14;
+    if (hits == 3) m.delete_face(f, false);
+  }
+  m.garbage_collection();
+  ASSERT_EQ(m.n_faces(), 31u);
+  ASSERT_FALSE(m.is_boundary(VertexHandle(7)));
+  const auto e = edge_between(m, 2, 7);
+  ASSERT_TRUE(e.is_valid());
+  const auto q = quad_ids(m, e);
+  ASSERT_TRUE((q.c == 1 && q.d == 8) || (q.c == 8 && q.d == 1));
+  ASSERT_TRUE(m.is_boundary(VertexHandle(1)) && m.is_boundary(VertexHandle(2)) &&
+              m.is_boundary(VertexHandle(8)));
+  EXPECT_FALSE(is_flip_valid(m, e));
+  // The same flip with vertex 2 lowered to (2, -1): the new triangle (8, 1, 2) has at most
+  // 72 degrees, less than the old ones' 90, so it is allowed.
+  m.set_point(VertexHandle(2), Vec3(2, -1, 0));
+  EXPECT_TRUE(is_flip_valid(m, e));
+}
+
 // Each criterion strictly decreases its own measure, measured on the mesh after the flip.
 TEST(EdgeFlip, EachCriterionStrictlyDecreasesItsMeasure) {
   for (auto crit : {FlipCriterion::valence, FlipCriterion::energy, FlipCriterion::angle}) {

@@ -1,5 +1,6 @@
 // Robustness on real meshes (REMESH_SHARED_DATA): closed, open with holes, CAD with sharp
-// features. No crash, no new folds, the minimum angle improves; boundary vertices stay fixed.
+// features. No crash, no new folds, the minimum angle improves and the maximum angle does not
+// grow; boundary vertices stay fixed.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -38,6 +39,9 @@ void run_case(const std::string& name, int iterations) {
   EXPECT_EQ(q.vertices, q0.vertices);
   EXPECT_LE(q.folded, q0.folded) << name;
   EXPECT_GT(q.min_angle_deg, q0.min_angle_deg) << name;
+  // Nor does the largest angle grow (it did on the teapot, 153.8 -> 170.8 degrees, before
+  // flips were kept from making worse triangles of boundary vertices; now 135.4).
+  EXPECT_LT(q.max_angle_deg, q0.max_angle_deg) << name;
   size_t k = 0;
   for (auto v : mesh.vertices())
     if (mesh.is_boundary(v)) {
@@ -48,9 +52,8 @@ void run_case(const std::string& name, int iterations) {
 
 TEST(RealMeshes, Spot) { run_case("spot", 5); }
 TEST(RealMeshes, Fandisk) { run_case("fandisk", 5); }
-// Disabled: the teapot (open, seams of coincident boundary curves, min angle 3.35 deg, so
-// the first iterations use §7 smoothing, which has no fold guard) ends with 33 folded
-// triangles from 1 (min angle 3.35 -> 6.92 deg). Known open issue, see the report.
+// The teapot: open, with seams of coincident boundary curves; min angle 3.35 -> 8.09,
+// max 153.8 -> 135.4 degrees, 1 -> 0 folds.
 TEST(RealMeshes, Teapot) { run_case("teapot", 5); }
 TEST(RealMeshes, StanfordBunny) { run_case("stanford-bunny", 3); }
 
