@@ -46,10 +46,7 @@ class FitterPlacer : public PointPlacer {
 class WaltonPlacer final : public FitterPlacer {
  public:
   WaltonPlacer(const TriMesh& mesh, WaltonNormals normals)
-      : FitterPlacer(mesh, 2, Placement::walton),
-        walton_(normals == WaltonNormals::fitted
-                    ? WaltonSurface(fitter_)
-                    : WaltonSurface(fitter_->mesh(), max_weighted_normals(fitter_->mesh()), fitter_)) {}
+      : FitterPlacer(mesh, 2, Placement::walton), walton_(fitter_, normals) {}
   Vec3 edge_point(VertexHandle a, VertexHandle b, double t) const override {
     return walton_.evaluate_edge(a, b, t);
   }

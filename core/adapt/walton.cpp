@@ -77,8 +77,13 @@ std::vector<Vec3> max_weighted_normals(const TriMesh& mesh) {
   return n;
 }
 
-WaltonSurface::WaltonSurface(std::shared_ptr<const fitting::SurfaceFitter> fitter)
+WaltonSurface::WaltonSurface(std::shared_ptr<const fitting::SurfaceFitter> fitter,
+                             WaltonNormals normals)
     : mesh_(fitter, &fitter->mesh()), fitter_(std::move(fitter)) {
+  if (normals == WaltonNormals::mesh) {
+    normals_ = max_weighted_normals(*mesh_);
+    return;
+  }
   normals_.resize(mesh_->n_vertices());
   for (VertexHandle v : mesh_->vertices()) normals_[v.idx()] = fitter_->normal(v);
 }

@@ -51,9 +51,10 @@ struct PatchPoint {
 /// All queries are const and thread-safe.
 class WaltonSurface {
  public:
-  /// Vertex normals = fitted normals of `fitter` (use a degree-2 fit, §9.2); the fitter's
-  /// mesh is the reference mesh and its locate() is used by project().
-  explicit WaltonSurface(std::shared_ptr<const fitting::SurfaceFitter> fitter);
+  /// The patches of the fitter's mesh (shared, not copied), whose locate() project() uses.
+  /// Vertex normals: the fitter's fitted normals (use a degree-2 fit) or Max's weights.
+  explicit WaltonSurface(std::shared_ptr<const fitting::SurfaceFitter> fitter,
+                         WaltonNormals normals = WaltonNormals::fitted);
   /// Given unit vertex normals (indexed by vertex handle). project() then needs `locator`
   /// (any fitter of the same mesh, used only for its locate step); it throws
   /// std::logic_error when none was given.

@@ -132,9 +132,7 @@ double centroid_order(WaltonNormals normals) {
   for (int k = 0; k < 3; ++k) {
     const TriMesh m = shapes::marching_mesh(torus, 0.1 / (1 << k));
     const auto fit = std::make_shared<const fitting::SurfaceFitter>(m, fitting::FitOptions{.degree = 2});
-    const WaltonSurface w = normals == WaltonNormals::fitted
-                                ? WaltonSurface(fit)
-                                : WaltonSurface(m, max_weighted_normals(m), fit);
+    const WaltonSurface w(fit, normals);
     double e = 0;
     for (FaceHandle f : m.faces()) {
       const Vec3 p = w.evaluate(f, Eigen::Vector3d(1.0 / 3, 1.0 / 3, 1.0 / 3));
