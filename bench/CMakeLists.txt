@@ -3,7 +3,7 @@ function(remesh_add_bench name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE remesh::core remesh::warnings benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE
-    REMESH_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data/real")
+    REMESH_REAL_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 endfunction()
 
 # Each area lists its benchmarks in bench/<area>.cmake.

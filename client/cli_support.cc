@@ -140,4 +140,9 @@ void print_error(const std::exception& e) {
   std::cerr << "remesh-client: error: " << msg << std::endl;
 }
 
+void print_warnings(const std::vector<std::string>& warnings, bool quiet) {
+  if (quiet) return;
+  for (const auto& w : warnings) std::cerr << "remesh-client: warning: " << w << std::endl;
+}
+
 }  // namespace remesh::cli

@@ -59,6 +59,9 @@ class Progress {
   bool quiet_, tty_, open_line_ = false;
 };
 
+/// The job's warnings on stderr, one "remesh-client: warning: <what>" line each (not quiet).
+void print_warnings(const std::vector<std::string>& warnings, bool quiet);
+
 /// One line, no newlines inside: "remesh-client: error: <what>".
 void print_error(const std::exception& e);
 

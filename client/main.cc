@@ -35,7 +35,7 @@ struct JobArgs {
   int optimize = 0;
   bool untangle = false, adapt = false, quiet = false;
   double target_edge = 0, target_edge_rel = 0;
-  std::string refine, projection = "walf", surface = "input", reference;
+  std::string refine, projection = "walf", surface = "input", reference, repair = "on";
   int degree = 2;
   double evolve = 0, dt = 0;
   int adapt_every = 5;
@@ -58,6 +58,10 @@ void add_job_options(CLI::App* c, JobArgs& a) {
                 "put points on the reconstruction of the input (input, default) or of every "
                 "iteration (iteration)")
       ->check(CLI::IsMember({"input", "iteration"}));
+  c->add_option("--repair", a.repair,
+                "repair the input first (on, default: welding, duplicate and zero-area faces, "
+                "orientation, non-manifold edges and vertices) or refuse what needs it (off)")
+      ->check(CLI::IsMember({"on", "off"}));
   c->add_option("--reference", a.reference,
                 "sphere:r=1 | torus:R=1,r=0.3 | ellipsoid:a=1,b=2,c=3 | harmonic:eps=0.5");
   c->add_option("--evolve", a.evolve, "mean-curvature flow end time T");
@@ -84,6 +88,7 @@ pipeline::JobOptions job_options(const JobArgs& a) {
   o.degree = a.degree;
   o.projection = pipeline::parse_projection(a.projection);
   o.surface = pipeline::parse_surface(a.surface);
+  o.repair = a.repair == "on";
   o.reference = a.reference;
   o.evolve_time = a.evolve;
   o.evolve_dt = a.dt;
@@ -97,13 +102,16 @@ int cmd_run(const std::string& in, const std::string& out, const JobArgs& a) {
   pipeline::validate_options(options);
   cli::MetricsWriter metrics(a.metrics_file);
   cli::Progress progress(a.quiet);
-  remesh::TriMesh mesh = remesh::io::read_mesh_file(in);
+  remesh::io::DecodeReport decoded;
+  remesh::TriMesh mesh = remesh::io::read_mesh_file(in, {.repair = options.repair}, &decoded);
   try {
-    auto result = pipeline::run_pipeline(std::move(mesh), options, [&](const auto& m) {
-      progress(m);
-      metrics.iteration(m);
-    });
+    auto result = pipeline::run_pipeline(std::move(mesh), options, decoded.repair,
+                                         [&](const auto& m) {
+                                           progress(m);
+                                           metrics.iteration(m);
+                                         });
     progress.done();
+    cli::print_warnings(result.warnings, a.quiet);
     result.mesh.garbage_collection();
     cli::write_file(out, cli::encode_result(result, target, a.draco_bits));
     metrics.summary(result.summary, "ok", result.timings);
@@ -168,6 +176,7 @@ int cmd_submit(const std::string& in, const std::string& out, const JobArgs& a,
       metrics.iteration(m);
     });
     progress.done();
+    cli::print_warnings(r.warnings, a.quiet);
     cli::write_file(out, r.result);
     metrics.summary(r.summary, "ok", r.timings);
     return 0;

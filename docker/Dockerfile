@@ -23,11 +23,11 @@ ARG JOBS=2
 # Unit tests: with RUN_TESTS=1 the build compiles the test executables in TEST_TARGETS (a
 # fast subset of tests/; building every test would double the compile time) and ctest runs
 # their tests plus cli_test (a smoke test of the two binaries, server SIGTERM included).
-# CTEST_ARGS drops the tests that read ../shared/data (outside the build context).
+# CTEST_ARGS: extra ctest arguments (the real meshes the tests read are in tests/data).
 # RUN_TESTS=0 builds only the two binaries.
 ARG RUN_TESTS=1
 ARG TEST_TARGETS="mesh_test quality_test shapes_test io_test ops_test"
-ARG CTEST_ARGS="-E RealMeshes --timeout 300"
+ARG CTEST_ARGS="--timeout 300"
 ENV DEBIAN_FRONTEND=noninteractive
 # The -dev package list lives in one place, scripts/deps.sh; its layer is cached until the
 # script changes.

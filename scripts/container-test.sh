@@ -16,7 +16,7 @@
 #     build/bin/remesh-client, checks the image's HEALTHCHECK, non-root user, PID 1;
 #  6. submits a job through the published port (a generated icosphere OBJ), checks the
 #     result and the metrics files;
-#  7. starts a second job (../shared/data/real/spot.obj when present), sends SIGTERM with
+#  7. starts a second job (tests/data/spot.obj), sends SIGTERM with
 #     `podman stop` while it runs, checks that the job still completes (drain) and that the
 #     server exited 0; the container is always removed (trap).
 #
@@ -323,7 +323,7 @@ log "job icosphere ok in $((SECONDS - t))s: $RESULT"
 # ------------------------------------------ 7. SIGTERM with a job in flight, exit 0
 # A second job runs while `podman stop` sends SIGTERM: the server stops taking jobs, drains
 # (REMESH_DRAIN_TIMEOUT), so the job still completes, and then exits 0.
-SPOT=$ROOT/../shared/data/real/spot.obj
+SPOT=$ROOT/tests/data/spot.obj
 if [[ -r $SPOT ]]; then DRAIN_IN=$SPOT; DRAIN_OPTS=(--optimize 30)   # ~3 s
 else DRAIN_IN=$WORK/icosphere.obj; DRAIN_OPTS=(--optimize 60); log "no $SPOT: drain job uses the icosphere"; fi
 t=$SECONDS

@@ -52,7 +52,7 @@ fi
 
 SEEDS="$BUILD/fuzz-seeds"
 rm -rf "$SEEDS"
-"$BUILD/bin/fuzz_seed" "$SEEDS" "../shared/data/real" >/dev/null || exit 2
+"$BUILD/bin/fuzz_seed" "$SEEDS" "tests/data" >/dev/null || exit 2
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

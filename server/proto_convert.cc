@@ -46,6 +46,12 @@ pipeline::JobOptions to_core(const v1::JobOptions& p) {
     case v1::REFERENCE_SURFACE_ITERATION: o.surface = pipeline::ReferenceSurface::iteration; break;
     default: throw InvalidInput("surface: unknown enum value " + std::to_string(p.surface()));
   }
+  switch (p.repair()) {
+    case v1::REPAIR_MODE_UNSPECIFIED:
+    case v1::REPAIR_MODE_ON: o.repair = true; break;
+    case v1::REPAIR_MODE_OFF: o.repair = false; break;
+    default: throw InvalidInput("repair: unknown enum value " + std::to_string(p.repair()));
+  }
   o.reference = p.reference();
   o.evolve_time = p.evolve_time();
   o.evolve_dt = p.evolve_dt();
@@ -75,6 +81,7 @@ v1::JobOptions to_proto(const pipeline::JobOptions& o) {
   p.set_surface(o.surface == pipeline::ReferenceSurface::input
                     ? v1::REFERENCE_SURFACE_INPUT
                     : v1::REFERENCE_SURFACE_ITERATION);
+  p.set_repair(o.repair ? v1::REPAIR_MODE_ON : v1::REPAIR_MODE_OFF);
   p.set_reference(o.reference);
   p.set_evolve_time(o.evolve_time);
   p.set_evolve_dt(o.evolve_dt);
@@ -98,6 +105,7 @@ v1::IterationMetrics to_proto(const pipeline::IterationMetrics& m) {
   p.set_dist_to_input_max(m.dist_to_input_max);
   p.set_dist_to_input_rms(m.dist_to_input_rms);
   p.set_elapsed_s(m.elapsed_s);
+  p.set_repaired(m.repaired);
   if (m.ref) {
     auto* r = p.mutable_ref();
     r->set_ref_dist_max(m.ref->ref_dist_max);
@@ -133,6 +141,7 @@ pipeline::IterationMetrics to_core(const v1::IterationMetrics& p) {
   m.dist_to_input_max = p.dist_to_input_max();
   m.dist_to_input_rms = p.dist_to_input_rms();
   m.elapsed_s = p.elapsed_s();
+  m.repaired = p.repaired();
   if (p.has_ref()) {
     const auto& r = p.ref();
     m.ref = pipeline::ReferenceMetrics{.ref_dist_max = r.ref_dist_max(),

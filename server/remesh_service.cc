@@ -264,7 +264,9 @@ class RemesherService::Job final
 
       io::DecodeOptions dopt;
       dopt.max_vertices = lim.max_vertices;
-      TriMesh mesh = io::decode_mesh(input_, in_fmt_, dopt);
+      dopt.repair = options_.repair;
+      io::DecodeReport decoded;
+      TriMesh mesh = io::decode_mesh(input_, in_fmt_, dopt, &decoded);
       std::string().swap(input_);
       vertices_in_ = static_cast<int64_t>(mesh.n_vertices());
       faces_in_ = static_cast<int64_t>(mesh.n_faces());
@@ -281,7 +283,8 @@ class RemesherService::Job final
       const JobRunner& runner = service_->options_.runner;
       pipeline::JobResult result = runner ? runner(std::move(mesh), options_, progress, &token_)
                                           : pipeline::run_pipeline(std::move(mesh), options_,
-                                                                   progress, &token_);
+                                                                   decoded.repair, progress,
+                                                                   &token_);
       result.mesh.garbage_collection();
       std::string bytes = encode_result(result);
 

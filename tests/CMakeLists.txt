@@ -3,7 +3,7 @@ function(remesh_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE remesh::core remesh::warnings GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
-    REMESH_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data/real"
+    REMESH_REAL_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     REMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

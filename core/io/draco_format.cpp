@@ -194,7 +194,7 @@ TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, Decod
       triangles[static_cast<size_t>(f)][k] = static_cast<int>(pos->mapped_index(face[k]).value());
   }
   const auto where = [](size_t t) { return "Draco face " + std::to_string(t); };
-  return build_mesh(points, triangles, where, 0, report);
+  return build_mesh(points, triangles, where, 0, report, nullptr, options.repair);
 }
 
 std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options) {

@@ -141,9 +141,11 @@ bool build_fast(TriMesh& mesh, size_t nv, const Triangles& tris) {
 
 }  // namespace
 
-TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
-                   const WhereFn& where, int index_base, DecodeReport* report,
-                   const Polygons* polygons) {
+namespace {
+
+TriMesh build_strict(const std::vector<Vec3>& points, const Triangles& triangles,
+                     const WhereFn& where, int index_base, DecodeReport* report,
+                     const Polygons* polygons) {
   silence_openmesh();
   const int64_t nv = static_cast<int64_t>(points.size());
   const auto face_text = [&](const std::array<int, 3>& t) {
@@ -211,6 +213,59 @@ TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
     report->isolated_vertices = isolated;
   }
   return mesh;
+}
+
+/// The repair path: repair_soup on a copy, then the bulk build (or add_face, detaching what
+/// still does not fit).
+TriMesh build_repaired(const std::vector<Vec3>& points, const Triangles& triangles,
+                       DecodeReport* report) {
+  std::vector<Vec3> pts = points;
+  Triangles tris = triangles;
+  RepairReport rep = repair_soup(pts, tris);
+  TriMesh mesh;
+  mesh.reserve(pts.size(), pts.size() + tris.size(), tris.size());
+  for (const auto& p : pts) mesh.add_vertex(p);
+  if (!build_fast(mesh, pts.size(), tris)) mesh = mesh_from_repaired_soup(pts, tris, rep);
+  if (report) {
+    std::vector<char> used(points.size(), 0);
+    for (const auto& t : triangles) used[t[0]] = used[t[1]] = used[t[2]] = 1;
+    report->faces_read = static_cast<int64_t>(triangles.size());
+    report->vertices_read = static_cast<int64_t>(points.size());
+    report->isolated_vertices = std::count(used.begin(), used.end(), 0);
+    report->repair = rep;
+  }
+  return mesh;
+}
+
+}  // namespace
+
+TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
+                   const WhereFn& where, int index_base, DecodeReport* report,
+                   const Polygons* polygons, bool repair) {
+  if (!repair) return build_strict(points, triangles, where, index_base, report, polygons);
+  const int64_t nv = static_cast<int64_t>(points.size());
+  bool degenerate = false;
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    const auto& t = triangles[f];
+    for (int i : t)
+      if (i < 0 || i >= nv)
+        throw InvalidInput(where(f) + ": vertex index " + std::to_string(int64_t{i} + index_base) +
+                           " out of range (" + std::to_string(nv) + " vertices)");
+    degenerate = degenerate || t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+  }
+  if (!degenerate) {
+    // A mesh the strict builder takes keeps its polygon re-fanning; what a half-edge mesh can
+    // hold but the stages cannot (pinched vertices, inward closed surfaces, ...) is repaired
+    // on the mesh.
+    try {
+      TriMesh mesh = build_strict(points, triangles, where, index_base, report, polygons);
+      const RepairReport rep = repair_mesh(mesh);
+      if (report) report->repair = rep;
+      return mesh;
+    } catch (const TopologyError&) {
+    }
+  }
+  return build_repaired(points, triangles, report);
 }
 
 void require_no_deleted(const TriMesh& mesh) {

@@ -50,9 +50,11 @@ struct Polygons {
 /// The caller rejects an empty triangle list first (with its own message).
 /// @throws InvalidInput (index out of range, repeated index),
 ///         TopologyError (face not addable as a 2-manifold), both prefixed with where(t).
+/// @param repair DecodeOptions::repair: instead of refusing, repair (core/mesh/repair.h) and
+///        record it in report->repair; indices out of range are still refused.
 TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
                    const WhereFn& where, int index_base, DecodeReport* report,
-                   const Polygons* polygons = nullptr);
+                   const Polygons* polygons = nullptr, bool repair = false);
 
 /// @throws InvalidInput if the mesh has deleted elements (garbage_collection() first).
 void require_no_deleted(const TriMesh& mesh);

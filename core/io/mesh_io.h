@@ -31,6 +31,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/mesh/repair.h"
 #include "core/mesh/tri_mesh.h"
 
 namespace remesh::io {
@@ -50,6 +51,11 @@ struct DecodeOptions {
   /// refuse OBJ/PLY/OFF polygons with more corners (0 = no limit); LimitExceeded naming the
   /// face (OBJ: the line). Fan triangulation and building are superlinear in a polygon's size.
   int64_t max_face_vertices = 65536;
+  /// Repair the soup before building (core/mesh/repair.h: welding, duplicate and zero-area
+  /// faces, orientation, non-manifold edges and vertices, unreferenced vertices), so that
+  /// what a 2-manifold half-edge mesh cannot hold is fixed instead of refused; what was done
+  /// is in DecodeReport::repair. Off: such input is refused with TopologyError, naming it.
+  bool repair = false;
 };
 
 struct DecodeReport {
@@ -58,6 +64,7 @@ struct DecodeReport {
   int64_t vertices_read = 0;          ///< vertices of the mesh (after STL welding)
   int64_t isolated_vertices = 0;      ///< vertices no face references (kept in the mesh)
   int64_t vertices_welded = 0;        ///< STL: corners merged into an equal earlier position
+  RepairReport repair;                ///< with DecodeOptions::repair: what the repair did
 };
 
 struct EncodeOptions {

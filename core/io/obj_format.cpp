@@ -241,7 +241,7 @@ TriMesh decode_obj(std::string_view bytes, const DecodeOptions& options, DecodeR
            std::to_string(t);
   };
   TriMesh mesh = build_mesh(parser.points_, parser.triangles_, where, 1, report,
-                            &parser.polygon_table_);
+                            &parser.polygon_table_, options.repair);
   if (report) report->polygons_triangulated = parser.polygons_;
   return mesh;
 }

@@ -294,7 +294,7 @@ TriMesh decode_openmesh(std::string_view bytes, MeshFormat format, const DecodeO
     throw InvalidInput(name + ": no faces (" + std::to_string(points.size()) +
                        " vertices read; malformed input?)");
   const auto where = [&](size_t t) { return name + " face " + std::to_string(source_face[t]); };
-  TriMesh mesh = build_mesh(points, triangles, where, 0, report, &polygon_table);
+  TriMesh mesh = build_mesh(points, triangles, where, 0, report, &polygon_table, options.repair);
   if (report) report->polygons_triangulated = polygons;
   return mesh;
 }

@@ -65,6 +65,7 @@ void fields(JsonLine& j, const IterationMetrics& m) {
   j.num("dist_to_input_max", m.dist_to_input_max);
   j.num("dist_to_input_rms", m.dist_to_input_rms);
   j.num("elapsed_s", m.elapsed_s);
+  if (m.stage == "input") j.num("repaired", m.repaired);
   if (m.ref) {
     j.num("ref_dist_max", m.ref->ref_dist_max);
     j.num("ref_dist_rms", m.ref->ref_dist_rms);

@@ -35,6 +35,7 @@ struct IterationMetrics {
   double max_displacement = 0;
   double dist_to_input_max = 0, dist_to_input_rms = 0;  ///< to the WALF of the job's input
   double elapsed_s = 0;
+  int64_t repaired = 0;  ///< input record: repair actions taken (RepairReport::actions)
   std::optional<ReferenceMetrics> ref;
   std::optional<EvolveMetrics> evolve;
 };

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "core/fitting/surface_fitter.h"
+#include "core/mesh/repair.h"
 #include "core/mesh/validate.h"
 #include "core/quality/quality.h"
 #include "core/pipeline/stages.h"
@@ -36,6 +37,11 @@ void check_input(const TriMesh& mesh, std::vector<std::string>& warnings) {
 
 JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const ProgressCallback& progress,
                        const CancelToken* cancel) {
+  return run_pipeline(std::move(mesh), options, RepairReport{}, progress, cancel);
+}
+
+JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const RepairReport& decode_repairs,
+                       const ProgressCallback& progress, const CancelToken* cancel) {
   validate_options(options);
   JobResult result;
   StageContext ctx{.options = options, .measure = {}, .progress = progress, .cancel = cancel,
@@ -43,6 +49,13 @@ JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const ProgressCa
   if (cancel && cancel->is_cancelled()) throw Cancelled("job cancelled before start");
   if (mesh.has_vertex_status() && mesh.has_face_status() && mesh.has_edge_status())
     mesh.garbage_collection();
+  if (options.repair) {  // the repair stage: first, lossless, every action reported
+    if (mesh.n_faces() == 0) throw InvalidInput("mesh: no faces");
+    RepairReport repairs = decode_repairs;
+    repairs += repair_mesh(mesh);
+    for (auto& w : repairs.describe()) result.warnings.push_back(std::move(w));
+    ctx.repaired = repairs.actions();
+  }
   check_input(mesh, result.warnings);
   if (options.adapt && options.projection == Projection::none)
     throw InvalidInput("projection none: adaptation needs a point placement (walf, linear, walton)");

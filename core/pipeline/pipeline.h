@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/mesh/repair.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/pipeline/metrics.h"
 #include "core/util/cancel.h"
@@ -42,9 +43,12 @@ struct JobOptions {
   ReferenceSurface surface = ReferenceSurface::input;  ///< what points are put on
   std::string reference;         ///< analytic reference spec ("" = none), see shapes
   double evolve_time = 0;        ///< mean-curvature flow end time (0 = no evolve stage)
-  double evolve_dt = 0;          ///< time step (0 = automatic, 0.1 h_min^2)
+  double evolve_dt = 0;          ///< time step (0 = automatic: 0.1 h_mean^2, raised to fit max_iterations)
   int adapt_every = 5;           ///< evolve: adapt/optimize every K steps
   int max_iterations = 1000;     ///< cap on the total iterations of all stages (limit)
+  /// Repair stage first (core/mesh/repair.h), lossless, each action a warning and counted in
+  /// the input metrics' `repaired`; off: non-manifold or mis-oriented input is refused.
+  bool repair = true;
 };
 
 /// Checks every option; @throws InvalidInput naming the parameter and the allowed range.
@@ -74,6 +78,10 @@ using ProgressCallback = std::function<void(const IterationMetrics&)>;
 /// @throws InvalidInput (bad options, bad mesh), TopologyError (non-manifold), Cancelled,
 ///         LimitExceeded.
 JobResult run_pipeline(TriMesh mesh, const JobOptions& options,
+                       const ProgressCallback& progress = {}, const CancelToken* cancel = nullptr);
+/// The same, for a mesh its decoder already repaired (io::DecodeOptions::repair =
+/// options.repair): `decode_repairs` is reported with the repair stage's own actions.
+JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const RepairReport& decode_repairs,
                        const ProgressCallback& progress = {}, const CancelToken* cancel = nullptr);
 
 }  // namespace remesh::pipeline

@@ -143,10 +143,27 @@ void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
   // Time steps count against the job's iteration limit, checked up front when dt is given.
   const int64_t budget = std::max(0, o.max_iterations - ctx.iterations_used);
   eo.max_steps = budget;
-  if (eo.dt > 0 && o.evolve_time / eo.dt > static_cast<double>(budget))
+  if (!(eo.dt > 0)) {
+    // Automatic step: 0.1 h^2 with h the mean edge. The semi-implicit scheme is stable for
+    // such steps; h_min (the evolve module's default) makes a lat-long mesh's poles dictate
+    // thousands of steps. Raised, with a warning, when the steps would not fit the budget.
+    const double h = quality::mean_edge_length(mesh);
+    eo.dt = 0.1 * h * h;
+    if (budget > 0 && o.evolve_time / eo.dt > 0.9 * static_cast<double>(budget)) {
+      const double dt = o.evolve_time / (0.9 * static_cast<double>(budget));
+      ctx.result.warnings.push_back("evolve: automatic time step " + num(eo.dt) + " raised to " +
+                                    num(dt) + " so that t = " + num(o.evolve_time) +
+                                    " fits max_iterations (" + std::to_string(budget) +
+                                    " steps left)");
+      eo.dt = dt;
+    }
+  }
+  if (o.evolve_time / eo.dt > static_cast<double>(budget))
     throw LimitExceeded("max_iterations: evolve to t = " + num(o.evolve_time) + " with dt = " +
                         num(eo.dt) + " needs " + num(o.evolve_time / eo.dt) +
-                        " steps, over the limit of " + std::to_string(budget));
+                        " steps, over the limit of " + std::to_string(budget) +
+                        "; pass dt >= " + num(o.evolve_time / std::max<double>(budget, 1)) +
+                        " (--dt) or dt = 0 (automatic)");
   evolve::EvolveResult res;
   try {
     res = evolve::evolve(mesh, eo, on_step, ctx.cancel, hook);

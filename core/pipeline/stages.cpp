@@ -58,6 +58,7 @@ const IterationMetrics& StageContext::report(const TriMesh& mesh, const std::str
                                              const fitting::SurfaceFitter* current_fitter) {
   result.history.push_back(
       pipeline::measure(mesh, measure, stage, iteration, elapsed(), max_displacement, current_fitter));
+  if (stage == "input") result.history.back().repaired = repaired;
   if (progress) progress(result.history.back());
   if (cancel && cancel->is_cancelled()) throw Cancelled("job cancelled during " + stage);
   return result.history.back();

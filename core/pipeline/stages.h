@@ -25,6 +25,7 @@ struct StageContext {
   JobResult& result;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   int iterations_used = 0;  ///< iterations of all stages so far (max_iterations applies)
+  int64_t repaired = 0;     ///< repair actions, reported in the "input" record
 
   double elapsed() const;
   /// @throws Cancelled when the token is set; LimitExceeded past options.max_iterations.

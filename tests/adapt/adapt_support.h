@@ -35,7 +35,7 @@ inline int euler_characteristic(const TriMesh& mesh) {
 
 /// A shared real mesh, read with the library's OBJ reader.
 inline TriMesh read_real_mesh(const std::string& name) {
-  return io::read_mesh_file(std::string(REMESH_SHARED_DATA) + "/" + name);
+  return io::read_mesh_file(std::string(REMESH_REAL_DATA) + "/" + name);
 }
 
 }  // namespace remesh::test_support

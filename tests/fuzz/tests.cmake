@@ -53,7 +53,7 @@ if(REMESH_FUZZ)
 
   if(REMESH_FUZZ_CTEST)
     add_test(NAME fuzz.seed COMMAND fuzz_seed ${CMAKE_BINARY_DIR}/fuzz-seeds
-             ${PROJECT_SOURCE_DIR}/../shared/data/real)
+             ${PROJECT_SOURCE_DIR}/tests/data)
     set_tests_properties(fuzz.seed PROPERTIES FIXTURES_SETUP fuzz_seeds LABELS fuzz)
   endif()
 endif()

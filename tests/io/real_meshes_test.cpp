@@ -21,7 +21,7 @@ class RealMeshes : public ::testing::TestWithParam<RealMesh> {};
 
 TEST_P(RealMeshes, LoadsAndSurvivesRoundTrips) {
   const auto& c = GetParam();
-  const std::string path = std::string(REMESH_SHARED_DATA) + "/" + c.file;
+  const std::string path = std::string(REMESH_REAL_DATA) + "/" + c.file;
   DecodeReport r;
   const TriMesh m = read_mesh_file(path, {}, &r);
   EXPECT_EQ(static_cast<int64_t>(m.n_vertices()), c.vertices);
@@ -38,7 +38,7 @@ TEST_P(RealMeshes, LoadsAndSurvivesRoundTrips) {
   EXPECT_EQ(d.n_faces(), m.n_faces());
 }
 
-// Measured contents (see shared/data/real/README.md):
+// Measured contents (see tests/data/README.md):
 // * stanford-bunny: 1113 of its 35947 vertices are referenced by no face (kept, reported).
 // * suzanne: 500 faces = 32 triangles + 468 quads -> 968 triangles; separate components.
 //   Two quads (OBJ lines 1170 and 1171) share two edges around a valence-2 vertex (138), so the
@@ -89,7 +89,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(MeshBuilder, BulkConstructionMatchesAddFace) {
   for (const char* f : {"spot.obj", "fandisk.obj", "teapot.obj", "stanford-bunny.obj",
                         "suzanne.obj"}) {
-    const TriMesh m = read_mesh_file(std::string(REMESH_SHARED_DATA) + "/" + f);
+    const TriMesh m = read_mesh_file(std::string(REMESH_REAL_DATA) + "/" + f);
     EXPECT_TRUE(same_as_add_face(m)) << f;
   }
   // Open grid and two triangles touching at one vertex (two boundary fans: the add_face

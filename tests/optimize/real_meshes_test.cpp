@@ -1,4 +1,4 @@
-// Robustness on real meshes (REMESH_SHARED_DATA): closed, open with holes, CAD with sharp
+// Robustness on real meshes (REMESH_REAL_DATA): closed, open with holes, CAD with sharp
 // features. No crash, no new folds, the minimum angle improves and the maximum angle does not
 // grow; boundary vertices stay fixed.
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@ namespace remesh::optimize {
 namespace {
 
 void run_case(const std::string& name, int iterations) {
-  const std::string path = std::string(REMESH_SHARED_DATA) + "/" + name + ".obj";
+  const std::string path = std::string(REMESH_REAL_DATA) + "/" + name + ".obj";
   TriMesh mesh = io::read_mesh_file(path);
   const auto q0 = quality::quality_report(mesh);
   std::vector<Vec3> boundary;
