@@ -209,6 +209,17 @@ class RemesherService::Job final
                          std::to_string(spec_.total_bytes()));
     if (service_->draining_)
       throw RpcError(grpc::StatusCode::UNAVAILABLE, "server is shutting down; retry elsewhere");
+    // Decoded before the job takes a queue slot: a mesh over max_vertices, or one that cannot
+    // be read, is refused at once (RESOURCE_EXHAUSTED / INVALID_ARGUMENT) instead of waiting
+    // for a worker. (Under TSan with 32 clients an over-limit job queued until its deadline
+    // and ended DEADLINE_EXCEEDED in load_soak_short.)
+    io::DecodeOptions dopt;
+    dopt.max_vertices = service_->options_.max_vertices;
+    dopt.repair = options_.repair;
+    mesh_.emplace(io::decode_mesh(input_, in_fmt_, dopt, &decoded_));
+    std::string().swap(input_);
+    vertices_in_ = static_cast<int64_t>(mesh_->n_vertices());
+    faces_in_ = static_cast<int64_t>(mesh_->n_faces());
     admitted_ = Clock::now();
     refs_.fetch_add(1);  // the worker's reference
     std::optional<int> position;
@@ -262,14 +273,8 @@ class RemesherService::Job final
         deadline = c;
       if (deadline) token_.set_deadline(*deadline);
 
-      io::DecodeOptions dopt;
-      dopt.max_vertices = lim.max_vertices;
-      dopt.repair = options_.repair;
-      io::DecodeReport decoded;
-      TriMesh mesh = io::decode_mesh(input_, in_fmt_, dopt, &decoded);
-      std::string().swap(input_);
-      vertices_in_ = static_cast<int64_t>(mesh.n_vertices());
-      faces_in_ = static_cast<int64_t>(mesh.n_faces());
+      TriMesh mesh = std::move(*mesh_);
+      mesh_.reset();  // OpenMesh's move may copy: free the job's own copy now
 
       const pipeline::ProgressCallback progress = [this](const pipeline::IterationMetrics& m) {
         v1::RemeshEvent ev;
@@ -283,7 +288,7 @@ class RemesherService::Job final
       const JobRunner& runner = service_->options_.runner;
       pipeline::JobResult result = runner ? runner(std::move(mesh), options_, progress, &token_)
                                           : pipeline::run_pipeline(std::move(mesh), options_,
-                                                                   decoded.repair, progress,
+                                                                   decoded_.repair, progress,
                                                                    &token_);
       result.mesh.garbage_collection();
       std::string bytes = encode_result(result);
@@ -466,6 +471,8 @@ class RemesherService::Job final
   io::MeshFormat in_fmt_ = io::MeshFormat::obj, out_fmt_ = io::MeshFormat::obj;
   v1::MeshFormat out_proto_ = v1::MESH_FORMAT_OBJ;
   std::string input_;
+  std::optional<TriMesh> mesh_;  // decoded at the end of the upload, before admission
+  io::DecodeReport decoded_;
 
   // Statistics for the log line (written by the worker before succeed/fail, read under mu_).
   Clock::time_point admitted_{}, started_{}, finished_run_{};

@@ -257,6 +257,8 @@ AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options, const PointPlacerF
       changes += n;
       mesh.garbage_collection();
       placer.reset();
+      if (options.max_vertices > 0 && static_cast<int64_t>(mesh.n_vertices()) > options.max_vertices)
+        break;
     }
     if (options.contract) {
       const auto [n, rej] = contract_pass_impl(mesh, t, lazy, options.is_fixed);

@@ -39,6 +39,9 @@ struct AdaptOptions {
   /// position). Boundary vertices are always treated as fixed. Called with handles of the
   /// current mesh, which garbage collection renumbers: base it on a vertex property.
   std::function<bool(VertexHandle)> is_fixed;
+  /// Stop after the round in which the mesh exceeds this many vertices (0 = no cap): a
+  /// placement that diverges (coarse input, sharp "folds") makes every round split again.
+  int64_t max_vertices = 0;
 };
 
 /// Thresholds of §6.2 resolved from AdaptOptions (all absolute).

@@ -49,9 +49,10 @@ double target_edge_length(const JobOptions& options, double input_mean_edge) {
 }
 
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
-                        const fitting::SurfaceFitter* reference) {
+                        const fitting::SurfaceFitter* reference, int64_t max_vertices) {
   const auto placement = placement_of(options.projection);
   adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
+  ao.max_vertices = max_vertices;
   // Reach the requested h when coarsening, too: edges under 0.7 h are contracted (the halves
   // of a split edge, over 0.75 h, are not). Measured with 0.5 h before: the 100k sphere asked
   // for 2h ended at 44.6k vertices (CGAL 23.8k), now 20.2k; edges in [0.7 h, 1.4 h] on the
@@ -96,15 +97,67 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   const fitting::SurfaceFitter* reference = stage_reference(mesh, ctx, /*same_vertices=*/false, own);
   auto oo = stage_optimize_options(ctx.options);
   if (reference) oo.fixed_reference = reference, oo.fixed_reference_hints = false;
+  // Guards [ours]: a pass that adds folds, or that makes far more vertices than h asks for,
+  // is undone and adaptation stops (the remaining iterations only optimize); the stage
+  // returns its best adapted state (fewest folds, then the largest minimum angle). On a
+  // 32k-vertex creature with sharp creases a second pass went 6.3k -> 55.6k vertices with
+  // 12,075 folded triangles; on suzanne (coarse, 47 sharp "folds") 507 -> 287k vertices.
+  const double max_vertices = 4.0 * std::max(predicted, static_cast<double>(mesh.n_vertices()));
+  bool adapting = true;
+  BestState best;
+  // Quality floor: an adapted state counts only if it keeps the stage input's worst angle and
+  // folds and stays within an edge (of h or the input) of the input; when none does, the stage's input is
+  // optimized instead (suzanne: 7.2 -> 0.20 deg and vertices over 2 h away, before).
+  const IterationMetrics entry = ctx.result.history.back();
+  const double dist_cap = std::max(h, input_mean_edge);
+  // The floor is capped at 30 deg: coarsening an excellent mesh (an icosphere, 52 deg) must
+  // make some triangles worse than it had.
+  const double angle_floor = std::min(entry.min_angle_deg, 30.0);
+  auto eligible = [&](const IterationMetrics& m) {
+    return m.folded <= entry.folded && m.min_angle_deg >= angle_floor &&
+           m.dist_to_input_max <= dist_cap;
+  };
+  TriMesh entry_mesh = mesh;
   for (it = 1; it <= n; ++it) {
     ctx.begin_iteration("adapt");
-    if (it <= n - polish)
-      adapt_and_optimize(mesh, ctx.options, h, 1, reference);
-    else
+    if (adapting && it <= n - polish) {
+      const int64_t folds_before = ctx.result.history.back().folded;
+      TriMesh before = mesh;
+      adapt_and_optimize(mesh, ctx.options, h, 1, reference, static_cast<int64_t>(max_vertices));
+      const int64_t folds = quality::count_folded(mesh);
+      if (folds > folds_before || static_cast<double>(mesh.n_vertices()) > max_vertices) {
+        ctx.result.warnings.push_back(
+            "adapt: pass " + std::to_string(it) + " undone (" + std::to_string(folds_before) +
+            " -> " + std::to_string(folds) + " folded, " + std::to_string(before.n_vertices()) +
+            " -> " + std::to_string(mesh.n_vertices()) +
+            " vertices); the remaining iterations only optimize");
+        mesh = std::move(before);
+        adapting = false;
+        optimize::optimize_iteration(mesh, oo);
+      }
+    } else {
       optimize::optimize_iteration(mesh, oo);
-    ctx.report(mesh, "adapt", it);
+    }
+    const IterationMetrics& m = ctx.report(mesh, "adapt", it);
+    if (eligible(m)) best.offer(mesh, m, it);
   }
   ctx.time_stage("adapt", ctx.elapsed() - t0, n);
+  if (best.has()) {
+    keep_best(mesh, best, ctx, "adapt", n);
+    return;
+  }
+  ctx.result.warnings.push_back(
+      "adapt: no adapted state kept the input's quality (min angle " + num(angle_floor) +
+      " deg, " + std::to_string(entry.folded) + " folded, within " + num(dist_cap) +
+      " of the input); the stage's input is optimized instead");
+  mesh = std::move(entry_mesh);
+  IterationMetrics back = entry;  // the history's last record describes the mesh again
+  back.stage = "adapt";
+  back.iteration = n;
+  back.elapsed_s = ctx.elapsed();
+  ctx.result.history.push_back(back);
+  if (ctx.progress) ctx.progress(ctx.result.history.back());
+  run_optimize_stage(mesh, ctx);
 }
 
 evolve::RemeshHook evolve_remesh_hook(const JobOptions& options, int optimize_steps) {

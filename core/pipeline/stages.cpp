@@ -68,6 +68,33 @@ void StageContext::time_stage(const std::string& stage, double seconds, int iter
   result.timings.push_back({stage, seconds, iterations});
 }
 
+bool BestState::offer(const TriMesh& m, const IterationMetrics& metrics_of_m, int it) {
+  if (has() && score(metrics_of_m) < score(metrics)) return false;  // ties: the later state
+  mesh = m;
+  metrics = metrics_of_m;
+  iteration = it;
+  return true;
+}
+
+void keep_best(TriMesh& mesh, BestState& best, StageContext& ctx, const std::string& stage,
+               int last_iteration) {
+  if (!best.has() || best.iteration == last_iteration) return;
+  ctx.result.warnings.push_back(
+      stage + ": the mesh of iteration " + std::to_string(best.iteration) +
+      " (0 = the stage's input) is kept, the best state seen (" + std::to_string(best.metrics.folded) +
+      " folded, min angle " + std::to_string(best.metrics.min_angle_deg) + " deg; the last had " +
+      std::to_string(ctx.result.history.back().folded) + " folded, " +
+      std::to_string(ctx.result.history.back().min_angle_deg) + " deg)");
+  mesh = std::move(best.mesh);
+  IterationMetrics m = best.metrics;
+  m.stage = stage;
+  m.iteration = last_iteration;
+  m.elapsed_s = ctx.elapsed();
+  ctx.result.history.push_back(m);
+  if (ctx.progress) ctx.progress(ctx.result.history.back());
+  best = BestState{};
+}
+
 fitting::FitOptions job_fit_options(const JobOptions& options) {
   fitting::FitOptions f;
   f.degree = options.degree;
@@ -116,36 +143,36 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   // without a new best: on coarse meshes with high-degree fits the iteration can diverge
   // (found by pipeline_fuzz: 26 vertices, 4 folds -> 24 folds and 1e-14 degree slivers after
   // 50 iterations; a 42-vertex sphere at degree 6, 1 fold -> 39 folds).
+  // When it started on its own (not --untangle), a state only counts if it keeps the input's
+  // worst angle (or 5 deg) and stays within half a mean edge of the input: on real meshes the
+  // "folds" are often sharp features (suzanne: 47; a creature's creases: 244), and untangling
+  // them flattened the geometry (suzanne: min angle 7.2 -> 0.48 deg, 28.9 away from the input).
   constexpr int kNoProgress = 10;
-  TriMesh best = mesh;
-  std::pair<int64_t, double> best_score{-quality::count_folded(mesh),
-                                        quality::min_angle(mesh) * 180.0 / M_PI};
-  int best_it = 0;
+  const IterationMetrics entry = ctx.result.history.back();
+  const double angle_floor = std::min(entry.min_angle_deg, 5.0);
+  const double dist_cap = 0.5 * quality::mean_edge_length(mesh);
+  const bool automatic = !ctx.options.untangle;
+  auto eligible = [&](const IterationMetrics& m) {
+    return !automatic || (m.min_angle_deg >= angle_floor && m.dist_to_input_max <= dist_cap);
+  };
+  BestState best;
+  best.offer(mesh, entry, 0);
   int it = 0;
   bool done = false;
   for (it = 1; it <= uo.max_iterations; ++it) {
     ctx.begin_iteration("untangle");
     const auto r = untangle::untangle_iteration(mesh, uo);
-    ctx.report(mesh, "untangle", it, r.smoothing.max_displacement);
-    if (r.done) {
+    const IterationMetrics& m = ctx.report(mesh, "untangle", it, r.smoothing.max_displacement);
+    const bool ok = eligible(m);
+    if (r.done && ok) {
       done = true;
       break;
     }
-    if (const std::pair<int64_t, double> score{-r.folded, r.min_angle_deg}; score > best_score) {
-      best = mesh;
-      best_score = score;
-      best_it = it;
-    } else if (it - best_it >= kNoProgress) {
-      break;
-    }
+    if (!(ok && best.offer(mesh, m, it)) && it - best.iteration >= kNoProgress) break;
   }
   const int last = std::min(it, uo.max_iterations);
-  if (!done && best_it != last) {
-    mesh = std::move(best);
-    ctx.result.warnings.push_back("untangle: the mesh of iteration " + std::to_string(best_it) +
-                                  " (0 = the input) is kept, the best state seen");
-  }
-  if (!done)
+  if (!done) keep_best(mesh, best, ctx, "untangle", last);
+  if (!done && quality::count_folded(mesh) > 0)
     ctx.result.warnings.push_back("untangle: " + std::to_string(quality::count_folded(mesh)) +
                                   " folded triangles left after " + std::to_string(last) +
                                   " iterations");
@@ -168,11 +195,17 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   std::deque<double> energies;
   int done = 0;
   int64_t fallbacks = 0;
+  // Quality floor: the stage returns its best state (fewest folds, then the largest minimum
+  // angle), never worse than its input: below 27 deg the variational step is accepted without
+  // improving the minimum angle (§4.8), and on fandisk 5 such steps went 17.0 -> 12.3 deg.
+  BestState best;
+  best.offer(mesh, ctx.result.history.back(), 0);
   for (int it = 1; it <= n; ++it) {
     ctx.begin_iteration("optimize");
     const auto r = optimize::optimize_iteration(mesh, oo);
     fallbacks += r.fallbacks;
     const auto& m = ctx.report(mesh, "optimize", it, r.max_displacement);
+    best.offer(mesh, m, it);
     done = it;
     if (!r.accepted) break;  // §4.8: the step did not improve the minimum angle
     // §4.8 convergence: E decreased by less than 1e-4 E over 3 iterations.
@@ -180,6 +213,7 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
     if (energies.size() > 4) energies.pop_front();
     if (energies.size() == 4 && energies.front() - energies.back() < 1e-4 * energies.back()) break;
   }
+  keep_best(mesh, best, ctx, "optimize", done);
   if (fallbacks > 0)
     ctx.result.warnings.push_back("optimize: " + std::to_string(fallbacks) +
                                   " projections needed the locate fallback");

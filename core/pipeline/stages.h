@@ -9,6 +9,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "core/evolve/mcf.h"
 #include "core/optimize/optimize.h"
@@ -39,6 +40,27 @@ struct StageContext {
   void time_stage(const std::string& stage, double seconds, int iterations);
 };
 
+/// The best state a stage has seen: fewest folds, then the largest minimum angle. Stages
+/// offer the mesh they received (iteration 0) and each iteration's result, and keep_best()
+/// puts the best back, so no stage returns a mesh worse than the best it had.
+struct BestState {
+  TriMesh mesh;
+  IterationMetrics metrics;
+  int iteration = -1;
+  bool has() const { return iteration >= 0; }
+  /// (-folded, min angle): larger is better.
+  static std::pair<int64_t, double> score(const IterationMetrics& m) {
+    return {-m.folded, m.min_angle_deg};
+  }
+  /// Keeps a copy of `mesh` when it is at least as good as the best so far (ties go to the
+  /// later, more optimized state); @return whether it did.
+  bool offer(const TriMesh& mesh, const IterationMetrics& m, int iteration);
+};
+/// When the best state is not the last iteration's: puts it back, records its metrics again
+/// (history and progress, so the summary describes the output) and warns.
+void keep_best(TriMesh& mesh, BestState& best, StageContext& context, const std::string& stage,
+               int last_iteration);
+
 /// The optimizer's projection for the job's projection method.
 /// @throws InvalidInput for methods the optimizer cannot use.
 optimize::ProjectionKind projection_kind(Projection p);
@@ -64,8 +86,9 @@ optimize::OptimizeOptions stage_optimize_options(const JobOptions& options);
 /// `optimize_steps` outer optimization iterations (flips + variational step).
 /// `reference` (optional): the fixed reconstruction that new and moved points go onto
 /// (ReferenceSurface::input); nullptr: reconstructions of the mesh as it is.
+/// `max_vertices` (0 = none): adaptation stops after the round that exceeds it.
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
-                        const fitting::SurfaceFitter* reference);
+                        const fitting::SurfaceFitter* reference, int64_t max_vertices = 0);
 
 /// The fixed reconstruction a stage projects onto (ReferenceSurface::input): the pipeline
 /// input's when it is fold-free (and, with same_vertices, has the mesh's vertex and face

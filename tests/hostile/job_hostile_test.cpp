@@ -120,7 +120,12 @@ TEST(HostilePipeline, NonFinitePointIsRefusedNamingTheVertex) {
 }
 
 TEST(HostilePipeline, NonManifoldVertexIsRefusedNamingTheVertex) {
-  expect_throws<TopologyError>([&] { pipeline::run_pipeline(bowtie(), {}); }, {"vertex 0"});
+  // With repair off (--repair off); by default the repair stage splits it.
+  expect_throws<TopologyError>([&] { pipeline::run_pipeline(bowtie(), {.repair = false}); },
+                               {"vertex 0"});
+  const auto r = pipeline::run_pipeline(bowtie(), {});
+  EXPECT_EQ(r.mesh.n_vertices(), bowtie().n_vertices() + 1);
+  EXPECT_EQ(r.history.front().repaired, 1);
 }
 
 TEST(HostilePipeline, AbsurdlySmallTargetEdgeIsRefusedQuickly) {

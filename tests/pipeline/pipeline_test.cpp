@@ -87,6 +87,7 @@ TEST(Pipeline, RefusesNonManifoldInput) {
   TriMesh m = mesh_from_arrays(p, f);
   JobOptions o;
   o.optimize_iterations = 1;
+  o.repair = false;  // --repair off; by default the vertex is split (RepairsByDefault)
   try {
     run_pipeline(m, o);
     FAIL() << "non-manifold mesh accepted";
@@ -124,7 +125,9 @@ TEST(Pipeline, WaltonBaselineAndIterationLimit) {
 TEST(Pipeline, ProjectionsNoneAndLinearRun) {
   for (auto p : {Projection::none, Projection::linear}) {
     JobOptions o;
-    o.optimize_iterations = 2;
+    // 3 iterations: after 2 the unprojected mesh's min angle (16.9 deg) is still under the
+    // input's (19.6), and the stage keeps its best state, the input.
+    o.optimize_iterations = 3;
     o.projection = p;
     const auto r = run_pipeline(sphere_latlong(), o);
     EXPECT_EQ(r.summary.folded, 0);

@@ -87,6 +87,18 @@ HostileCase mesh_case(std::string name, v1::MeshFormat f, std::function<std::str
           std::move(codes), std::move(names)};
 }
 
+/// A topology case: refused with --repair off (REPAIR_MODE_OFF); the default repairs it.
+HostileCase repair_off_case(std::string name, std::function<std::string()> bytes,
+                            std::vector<std::string> names) {
+  return {std::move(name),
+          [bytes] {
+            v1::JobSpec s = spec_of(v1::MESH_FORMAT_OBJ);
+            s.mutable_options()->set_repair(v1::REPAIR_MODE_OFF);
+            return job_messages(s, bytes());
+          },
+          {Code::FAILED_PRECONDITION}, std::move(names)};
+}
+
 /// A job-spec case: a valid small OBJ mesh with a spec changed by `edit`.
 HostileCase spec_case(std::string name, std::function<void(v1::JobSpec&)> edit,
                       std::vector<std::string> names, std::vector<Code> codes = {Code::INVALID_ARGUMENT}) {
@@ -179,16 +191,16 @@ const std::vector<HostileCase>& hostile_cases() {
                             {"OBJ line 4"}));
     }
     // -- topology
-    c.push_back(mesh_case("NonManifoldEdge", kObj, [] {
+    c.push_back(repair_off_case("NonManifoldEdge", [] {
       return "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
-    }, kTopology, {"OBJ line 8"}));
-    c.push_back(mesh_case("NonManifoldVertex", kObj, [] {
+    }, {"OBJ line 8"}));
+    c.push_back(repair_off_case("NonManifoldVertex", [] {
       return "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\nf 1 2 3\nf 1 4 5\n";
-    }, kTopology, {"vertex 0"}));
-    c.push_back(mesh_case("InconsistentOrientation", kObj,
+    }, {"vertex 0"}));
+    c.push_back(repair_off_case("InconsistentOrientation",
                           [] { return "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nf 1 2 3\nf 1 2 4\n"; },
-                          kTopology, {"OBJ line 6"}));
-    c.push_back(mesh_case("DuplicateFace", kObj, [] { return kTri + "f 1 2 3\nf 1 2 3\n"; }, kTopology,
+                          {"OBJ line 6"}));
+    c.push_back(repair_off_case("DuplicateFace", [] { return kTri + "f 1 2 3\nf 1 2 3\n"; },
                           {"OBJ line 5"}));
     c.push_back(mesh_case("DegenerateFace", kObj, [] { return kTri + "f 1 2 2\n"; }, kInvalid,
                           {"OBJ line 4", "degenerate"}));
@@ -352,7 +364,7 @@ TEST(HostileServer, AllHostileInputsOnOneServerThenValidJobsSucceed) {
   RecordProperty("rss_kb_peak", static_cast<int>(peak));
 }
 
-TEST(HostileServer, DuplicateVerticesAreAcceptedAndKept) {
+TEST(HostileServer, DuplicateVerticesAreWeldedOrKeptWithRepairOff) {
   // Every vertex twice: two coincident copies of a sphere, each copy using its own vertices.
   TempDir dir("remesh-dup");
   ServerProcess server(server_bin(), {"--workers", "1"}, dir.path());
@@ -370,9 +382,21 @@ TEST(HostileServer, DuplicateVerticesAreAcceptedAndKept) {
       obj << "\n";
     }
   client::RemeshClient c(client_options(server.address()));
+  // Repair on (the default): the copies weld into one sphere; the second copy's faces are
+  // then exact duplicates and go. Every action is a warning.
   const auto r = c.submit(obj_job(obj.str()));
-  EXPECT_EQ(r.history.front().vertices, 84);
-  EXPECT_EQ(io::decode_mesh(r.result, io::MeshFormat::obj).n_faces(), 160u);
+  EXPECT_EQ(r.history.front().vertices, 42);
+  EXPECT_EQ(r.history.front().repaired, 42 + 80);
+  EXPECT_EQ(io::decode_mesh(r.result, io::MeshFormat::obj).n_faces(), 80u);
+  EXPECT_THAT(r.warnings, ::testing::Contains(::testing::HasSubstr("42 coincident vertices welded")));
+  EXPECT_THAT(r.warnings, ::testing::Contains(::testing::HasSubstr("80 duplicated faces removed")));
+  // Repair off: accepted and kept as given.
+  auto job = obj_job(obj.str());
+  job.options.repair = false;
+  const auto kept = c.submit(job);
+  EXPECT_EQ(kept.history.front().vertices, 84);
+  EXPECT_EQ(kept.history.front().repaired, 0);
+  EXPECT_EQ(io::decode_mesh(kept.result, io::MeshFormat::obj).n_faces(), 160u);
 }
 
 // Coordinates at 1e-9 and 1e9: the same job through the server gives the same angles, and the
