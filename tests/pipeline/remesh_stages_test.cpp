@@ -6,6 +6,7 @@
 #include "core/pipeline/pipeline.h"
 #include "core/quality/quality.h"
 #include "core/shapes/generators.h"
+#include "core/shapes/reference_surfaces.h"
 #include "core/shapes/implicit_surface.h"
 #include "core/util/errors.h"
 
@@ -114,6 +115,37 @@ TEST(EvolveStage, SphereShrinksAsTheExactSolution) {
               rmax, r_exact);
   EXPECT_LT(last_err, 0.02);
   EXPECT_NEAR(rmax, r_exact, 0.02);
+}
+
+TEST(EvolveStage, DefaultStepOnTheLatLongSphere) {
+  // `--evolve 0.1` on the 40x40 lat-long unit sphere with every default: the automatic step
+  // (0.1 h_mean^2) fits the default 1000-iteration limit. With 0.1 h_min^2 the poles' short
+  // edges asked for more than 1000 steps and the job was refused.
+  JobOptions o;
+  o.evolve_time = 0.1;
+  o.reference = "sphere:r=1";
+  const TriMesh mesh = shapes::latlong_mesh(*shapes::parse_reference("sphere:r=1"), 40, 40);
+  int steps = 0;
+  double last_err = -1, t = 0;
+  const auto r = run_pipeline(mesh, o, [&](const IterationMetrics& m) {
+    if (m.stage != "evolve") return;
+    ++steps;
+    t = m.evolve->time;
+    last_err = m.evolve->radius_err.value_or(-1);
+  });
+  std::printf("lat-long evolve to 0.1: %d steps, radius error %.3e\n", steps, last_err);
+  EXPECT_NEAR(t, 0.1, 1e-9);
+  EXPECT_LE(steps, o.max_iterations);
+  EXPECT_GT(steps, 20);
+  EXPECT_LT(last_err, 0.02);
+  // An explicit step that does not fit is refused with what to pass instead.
+  o.evolve_dt = 1e-5;
+  try {
+    run_pipeline(mesh, o);
+    ADD_FAILURE() << "10000 steps accepted";
+  } catch (const LimitExceeded& e) {
+    EXPECT_NE(std::string(e.what()).find("pass dt >= 0.0001"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RefineStage, QuadraticAndCubicElementsOnTheSurface) {
