@@ -96,6 +96,17 @@ int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlace
   return n;
 }
 
+/// Turning angle of the boundary at boundary vertex v (0 = straight), radians.
+double boundary_turn(const TriMesh& mesh, VertexHandle v) {
+  for (HalfedgeHandle h : mesh.voh_range(v)) {
+    if (!mesh.is_boundary(h)) continue;
+    const Vec3 out = mesh.point(mesh.to_vertex_handle(h)) - mesh.point(v);
+    const Vec3 in = mesh.point(v) - mesh.point(mesh.from_vertex_handle(mesh.prev_halfedge_handle(h)));
+    return std::atan2(in.cross(out).norm(), in.dot(out));
+  }
+  return 0;
+}
+
 std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresholds& t,
                                                const LazyPlacer& placer,
                                                const std::function<bool(VertexHandle)>& fixed) {
@@ -103,7 +114,7 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
   std::vector<std::pair<double, EdgeHandle>> cand;
   for (EdgeHandle e : mesh.edges()) l_mesh = std::max(l_mesh, mesh.calc_edge_length(e));
   for (EdgeHandle e : mesh.edges()) {
-    if (mesh.is_boundary(e)) continue;
+    if (mesh.is_boundary(e) && !t.boundary) continue;
     const EdgeStats s = edge_stats(mesh, e);
     if (wants_contract(s, t, l_mesh)) cand.emplace_back(s.len, e);
   }
@@ -118,16 +129,23 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
   int64_t n = 0, rejected = 0;
   auto is_fixed = [&](VertexHandle v) { return mesh.is_boundary(v) || (fixed && fixed(v)); };
   for (const auto& [len0, e] : cand) {
-    if (mesh.status(e).deleted() || mesh.is_boundary(e)) continue;
+    if (mesh.status(e).deleted() || (mesh.is_boundary(e) && !t.boundary)) continue;
     HalfedgeHandle h = mesh.halfedge_handle(e, 0);
     const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
     if (modified[a] || modified[b]) continue;
     if (!wants_contract(edge_stats(mesh, e), t, l_mesh)) continue;
-    const bool fa = is_fixed(a), fb = is_fixed(b);
-    if ((fa && fb) || live <= 4) continue;
     std::vector<HalfedgeHandle> tries;
     Vec3 p;
-    if (fa) {
+    if (mesh.is_boundary(e)) {
+      // Along the boundary: keep the endpoint where the boundary turns more.
+      const bool ua = fixed && fixed(a), ub = fixed && fixed(b);
+      if ((ua && ub) || live <= 4) continue;
+      const bool keep_a = ua || (!ub && boundary_turn(mesh, a) >= boundary_turn(mesh, b));
+      tries = {keep_a ? mesh.opposite_halfedge_handle(h) : h};
+      p = mesh.point(keep_a ? a : b);
+    } else if (const bool fa = is_fixed(a), fb = is_fixed(b); (fa && fb) || live <= 4) {
+      continue;
+    } else if (fa) {
       tries = {mesh.opposite_halfedge_handle(h)};  // b -> a, keep a's position
       p = mesh.point(a);
     } else if (fb) {
@@ -178,6 +196,7 @@ AdaptThresholds resolve_thresholds(const AdaptOptions& o) {
   t.S = o.small_abs > 0 ? o.small_abs : o.rel_small * o.h;
   t.normal_cos = o.normal_cos;
   t.short_abs = std::max(o.short_abs, 0.0);
+  t.boundary = o.contract_boundary;
   return t;
 }
 
@@ -200,14 +219,28 @@ bool link_condition(const TriMesh& mesh, HalfedgeHandle h) {
 
 bool collapse_valid(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p, const AdaptThresholds& t) {
   const EdgeHandle e = mesh.edge_handle(h);
+  const bool boundary = mesh.is_boundary(e);
   // OpenMesh declares is_collapse_ok non-const although it only reads the mesh.
-  if (mesh.is_boundary(e) || !const_cast<TriMesh&>(mesh).is_collapse_ok(h)) return false;
+  if ((boundary && !t.boundary) || !const_cast<TriMesh&>(mesh).is_collapse_ok(h)) return false;
   if (!link_condition(mesh, h)) return false;
   const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
-  const VertexHandle c = mesh.to_vertex_handle(mesh.next_halfedge_handle(h));
-  const VertexHandle d =
-      mesh.to_vertex_handle(mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(h)));
-  if (mesh.valence(c) <= 3 || mesh.valence(d) <= 3) return false;
+  if (boundary) {
+    // The face's third vertex keeps a face; the loop keeps more than 3 edges.
+    const HalfedgeHandle in = mesh.is_boundary(h) ? mesh.opposite_halfedge_handle(h) : h;
+    const VertexHandle c = mesh.to_vertex_handle(mesh.next_halfedge_handle(in));
+    if (mesh.valence(c) <= 2) return false;
+    const HalfedgeHandle bh = mesh.opposite_halfedge_handle(in);  // the boundary half-edge
+    int loop = 1;
+    for (HalfedgeHandle x = mesh.next_halfedge_handle(bh); x != bh && loop <= 4;
+         x = mesh.next_halfedge_handle(x))
+      ++loop;
+    if (loop <= 4) return false;
+  } else {
+    const VertexHandle c = mesh.to_vertex_handle(mesh.next_halfedge_handle(h));
+    const VertexHandle d =
+        mesh.to_vertex_handle(mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(h)));
+    if (mesh.valence(c) <= 3 || mesh.valence(d) <= 3) return false;
+  }
   const FaceHandle f0 = mesh.face_handle(h), f1 = mesh.opposite_face_handle(h);
   const double min_area = 1e-12 * t.l * t.l;
   for (VertexHandle v : {a, b}) {

@@ -42,12 +42,17 @@ struct AdaptOptions {
   /// Stop after the round in which the mesh exceeds this many vertices (0 = no cap): a
   /// placement that diverges (coarse input, sharp "folds") makes every round split again.
   int64_t max_vertices = 0;
+  /// Also contract boundary edges that the criteria select [ours]: the merged vertex keeps the
+  /// position of the endpoint where the boundary turns more (a corner stays a corner), so the
+  /// boundary stays on the input's polyline. Off: boundary edges are never contracted.
+  bool contract_boundary = false;
 };
 
 /// Thresholds of §6.2 resolved from AdaptOptions (all absolute).
 struct AdaptThresholds {
   double l, L, s, theta_l, theta_s, r, R, S, normal_cos;
   double short_abs = 0;  ///< absolute shortness (0 = off)
+  bool boundary = false; ///< AdaptOptions::contract_boundary
 };
 /// @throws InvalidInput if h is not finite and positive.
 AdaptThresholds resolve_thresholds(const AdaptOptions& options);
@@ -83,7 +88,8 @@ bool link_condition(const TriMesh& mesh, HalfedgeHandle h);
 
 /// All contraction checks of §6.4 for moving from_vertex(h) into to_vertex(h) and placing the
 /// merged vertex at p: OpenMesh is_collapse_ok, link condition, valence(c, d) > 3, > 4
-/// vertices left, interior edge, surviving triangles keep n_new . n_old >= normal_cos and
+/// vertices left, interior edge (or, with t.boundary, a boundary edge whose face's third vertex
+/// keeps valence > 2 and whose loop keeps more than 3 edges), surviving triangles keep n_new . n_old >= normal_cos and
 /// twice-area > 1e-12 l^2, no new edge longer than L.
 bool collapse_valid(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p, const AdaptThresholds& t);
 

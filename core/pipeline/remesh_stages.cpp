@@ -53,6 +53,7 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int 
   const auto placement = placement_of(options.projection);
   adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
   ao.max_vertices = max_vertices;
+  ao.contract_boundary = true;  // open boundaries are adapted too (their polyline is kept)
   // Reach the requested h when coarsening, too: edges under 0.7 h are contracted (the halves
   // of a split edge, over 0.75 h, are not). Measured with 0.5 h before: the 100k sphere asked
   // for 2h ended at 44.6k vertices (CGAL 23.8k), now 20.2k; edges in [0.7 h, 1.4 h] on the

@@ -119,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"fandisk", 27.60, false, false}, Case{"fandisk", 27.60, true, true},
                       Case{"suzanne", 19.76, false, false}, Case{"suzanne", 19.76, true, false},
                       Case{"teapot", 14.52, false, false}, Case{"teapot", 14.52, true, false},
-                      Case{"stanford-bunny", 21.60, false, false}, Case{"stanford-bunny", 21.60, true, false},
+                      Case{"stanford-bunny", 21.60, false, false}, Case{"stanford-bunny", 21.60, true, true},
                       Case{"beetle-alt", 11.15, false, true}, Case{"beetle-alt", 11.15, true, true}),
     [](const auto& info) {
       std::string s = info.param.name;

@@ -1,0 +1,629 @@
+"""The remesh.v1.Remesher client: :class:`Client`, :class:`Result` and :class:`RemeshError`.
+
+One job is one bidirectional ``Remesh`` stream (proto/remesh/v1/remesh.proto): a ``JobSpec``,
+then the mesh bytes in chunks of at most 1 MiB, then half-close; the server answers
+``Accepted``, one ``IterationMetrics`` per iteration, a ``ResultHeader``, the result bytes and a
+``JobSummary``. Behaviour follows the C++ client (client/remesh_client.cc): a deadline per
+attempt, ``authorization: Bearer <token>`` metadata, TLS with given root certificates, and
+retries with exponential backoff (and the server's ``retry-after-ms`` trailing metadata) on
+UNAVAILABLE and on RESOURCE_EXHAUSTED "queue full" rejections; size limits are not retried.
+"""
+import os
+import random
+import sys
+import time
+
+import grpc
+import numpy as np
+
+from . import meshio
+from .remesh.v1 import remesh_pb2 as pb
+from .remesh.v1 import remesh_pb2_grpc as pb_grpc
+
+__all__ = ["Client", "Result", "RemeshError", "message_to_dict", "CHUNK_BYTES"]
+
+#: Upload chunk size: the proto allows at most 1 MiB of mesh bytes per message.
+CHUNK_BYTES = 1 << 20
+
+_FORMATS = {
+    "obj": pb.MESH_FORMAT_OBJ, "drc": pb.MESH_FORMAT_DRACO, "draco": pb.MESH_FORMAT_DRACO,
+    "ply": pb.MESH_FORMAT_PLY, "off": pb.MESH_FORMAT_OFF, "stl": pb.MESH_FORMAT_STL,
+    "msh": pb.MESH_FORMAT_GMSH, "gmsh": pb.MESH_FORMAT_GMSH, "vtu": pb.MESH_FORMAT_VTU,
+}
+_FORMAT_NAMES = {pb.MESH_FORMAT_OBJ: "obj", pb.MESH_FORMAT_DRACO: "drc", pb.MESH_FORMAT_PLY: "ply",
+                 pb.MESH_FORMAT_OFF: "off", pb.MESH_FORMAT_STL: "stl", pb.MESH_FORMAT_GMSH: "msh",
+                 pb.MESH_FORMAT_VTU: "vtu"}
+_INPUT_FORMATS = ("obj", "drc", "draco", "ply", "off", "stl")
+_REFINE = {None: pb.REFINE_ORDER_NONE, "": pb.REFINE_ORDER_NONE, "none": pb.REFINE_ORDER_NONE,
+           "quadratic": pb.REFINE_ORDER_QUADRATIC, "cubic": pb.REFINE_ORDER_CUBIC}
+_PROJECTION = {"walf": pb.PROJECTION_WALF, "linear": pb.PROJECTION_LINEAR,
+               "walton": pb.PROJECTION_WALTON, "none": pb.PROJECTION_NONE}
+_SURFACE = {"input": pb.REFERENCE_SURFACE_INPUT, "iteration": pb.REFERENCE_SURFACE_ITERATION}
+_HEALTH_STATUS = {0: "UNKNOWN", 1: "SERVING", 2: "NOT_SERVING", 3: "SERVICE_UNKNOWN"}
+
+
+class RemeshError(Exception):
+    """A failed call or a refused job.
+
+    Attributes:
+        code: the ``grpc.StatusCode`` (INVALID_ARGUMENT for bad bytes or parameters, also
+            those this client refuses before sending; FAILED_PRECONDITION, RESOURCE_EXHAUSTED,
+            DEADLINE_EXCEEDED, CANCELLED, UNAUTHENTICATED, UNAVAILABLE, INTERNAL, ...).
+        message: the server's message, unchanged (it names the OBJ line, the parameter, ...).
+        retry_after_ms: the server's ``retry-after-ms`` trailing metadata (0 when absent).
+    """
+
+    def __init__(self, code, message, retry_after_ms=0):
+        super().__init__(code, message)
+        self.code = code
+        self.message = message
+        self.retry_after_ms = retry_after_ms
+
+    def __str__(self):
+        return f"{self.code.name}: {self.message}"
+
+    @classmethod
+    def from_rpc(cls, err):
+        """The RemeshError of a ``grpc.RpcError`` (code, details, trailing metadata)."""
+        code = err.code() if hasattr(err, "code") else grpc.StatusCode.UNKNOWN
+        details = (err.details() if hasattr(err, "details") else None) or str(err)
+        retry = 0
+        try:
+            for k, v in err.trailing_metadata() or ():
+                if k == "retry-after-ms":
+                    retry = int(v)
+        except (AttributeError, TypeError, ValueError):
+            retry = 0
+        return cls(code or grpc.StatusCode.UNKNOWN, details, retry)
+
+
+def _invalid(message):
+    return RemeshError(grpc.StatusCode.INVALID_ARGUMENT, message)
+
+
+def message_to_dict(msg):
+    """A protobuf message as a dict of plain Python values, keyed by the proto's field names.
+
+    Like ``json_format.MessageToDict(msg, preserving_proto_field_name=True,
+    including_default_value_fields=True)`` but with int64 fields as ``int`` (not JSON strings)
+    and enums as their names; sub-messages and ``optional`` fields appear only when set (e.g.
+    ``ref`` only with a reference surface, ``evolve`` only in the evolve stage).
+    """
+    out = {}
+    for field in msg.DESCRIPTOR.fields:
+        name = field.name
+        value = getattr(msg, name)
+        is_enum = field.type == field.TYPE_ENUM
+        is_msg = field.type == field.TYPE_MESSAGE
+        if field.label == field.LABEL_REPEATED:
+            if is_msg:
+                out[name] = [message_to_dict(v) for v in value]
+            elif is_enum:
+                out[name] = [field.enum_type.values_by_number[v].name for v in value]
+            else:
+                out[name] = list(value)
+            continue
+        if (is_msg or field.containing_oneof is not None) and not msg.HasField(name):
+            continue
+        if is_msg:
+            out[name] = message_to_dict(value)
+        elif is_enum:
+            ev = field.enum_type.values_by_number.get(value)
+            out[name] = ev.name if ev else value
+        else:
+            out[name] = value
+    return out
+
+
+class Result:
+    """What a job returned.
+
+    Attributes:
+        vertices: float64 ``(n, 3)`` array of the result mesh (decoded on first access; None
+            for output that this client cannot decode: Draco and STL).
+        faces: int64 ``(m, 3)`` triangles, 0-based (same conditions).
+        metrics: list of dicts, one per iteration as streamed, stage ``'input'`` first, keyed
+            by the proto's IterationMetrics field names (see :func:`message_to_dict`).
+        summary: dict of the JobSummary (``status``, ``metrics`` of the final mesh,
+            ``timings``, ``warnings``, ``total_seconds``, ``queue_seconds``).
+        warnings: list of str, the job's non-fatal warnings (repair actions, ...).
+        data: the raw result bytes, in ``format``.
+        format: the result encoding: 'ply', 'obj', 'off', 'stl', 'drc', 'msh' or 'vtu'.
+        num_vertices, num_faces: the counts from the server's ResultHeader.
+        nodes, elements: refined output ('msh' / 'vtu') only: float64 ``(k, 3)`` nodes and
+            int64 ``(m, 6)`` or ``(m, 10)`` elements (0-based, in the file's node order:
+            Gmsh's or VTK's; corners first). For refined output ``vertices``/``faces`` are the
+            corner nodes and the triangles of their corners.
+        job_id, queue_position, attempts: from the server's Accepted event; attempts counts
+            retries.
+
+    PLY from the server carries float32 coordinates (its writer's choice); ask for
+    ``output_format='obj'`` when the result needs full double precision.
+    """
+
+    def __init__(self, *, data, fmt, header, metrics, summary, job_id, queue_position, attempts):
+        self.data = data
+        self.format = fmt
+        self.num_vertices = int(header.vertices)
+        self.num_faces = int(header.faces)
+        self.metrics = metrics
+        self.summary = summary
+        self.warnings = list(summary.get("warnings", []))
+        self.job_id = job_id
+        self.queue_position = queue_position
+        self.attempts = attempts
+        self._mesh = None
+        self._refined = None
+
+    def _decode(self):
+        if self._mesh is None:
+            if self.format in ("msh", "vtu"):
+                nodes, elements = self.nodes, self.elements
+                corners = elements[:, :3]
+                n = self.num_vertices
+                if corners.size and corners.max() < n <= len(nodes):
+                    self._mesh = (nodes[:n], np.ascontiguousarray(corners))
+                else:
+                    used, faces = np.unique(corners, return_inverse=True)
+                    self._mesh = (nodes[used], faces.reshape(-1, 3).astype(np.int64))
+            elif self.format in ("ply", "obj", "off"):
+                try:
+                    self._mesh = meshio.decode_mesh(self.data, self.format)
+                except ValueError as e:
+                    raise RemeshError(grpc.StatusCode.DATA_LOSS,
+                                      f"result {self.format}: {e}") from None
+            else:
+                self._mesh = (None, None)
+        return self._mesh
+
+    def _decode_refined(self):
+        if self._refined is None:
+            if self.format not in ("msh", "vtu"):
+                self._refined = (None, None)
+            else:
+                dec = meshio.decode_msh if self.format == "msh" else meshio.decode_vtu
+                try:
+                    self._refined = dec(self.data)
+                except ValueError as e:
+                    raise RemeshError(grpc.StatusCode.DATA_LOSS,
+                                      f"result {self.format}: {e}") from None
+        return self._refined
+
+    @property
+    def vertices(self):
+        return self._decode()[0]
+
+    @property
+    def faces(self):
+        return self._decode()[1]
+
+    @property
+    def nodes(self):
+        return self._decode_refined()[0]
+
+    @property
+    def elements(self):
+        return self._decode_refined()[1]
+
+    def write(self, path):
+        """Writes the raw result bytes to ``path``."""
+        with open(path, "wb") as f:
+            f.write(self.data)
+
+    def __repr__(self):
+        return (f"Result(format={self.format!r}, vertices={self.num_vertices}, "
+                f"faces={self.num_faces}, iterations={len(self.metrics)}, "
+                f"status={self.summary.get('status')!r})")
+
+
+def _varint(n):
+    out = bytearray()
+    while True:
+        b = n & 0x7F
+        n >>= 7
+        out.append(b | (0x80 if n else 0))
+        if not n:
+            return bytes(out)
+
+
+def _health_request(service):
+    # grpc.health.v1.HealthCheckRequest{string service = 1}, encoded by hand so that the
+    # package registers no second copy of health.proto in protobuf's default pool (it may
+    # clash with grpcio-health-checking's).
+    s = service.encode("utf-8")
+    return b"\x0a" + _varint(len(s)) + s if s else b""
+
+
+def _health_response(data):
+    # grpc.health.v1.HealthCheckResponse{ServingStatus status = 1}: the varint of field 1.
+    i, status = 0, 0
+    while i < len(data):
+        key, shift = 0, 0
+        while True:
+            b = data[i]
+            i += 1
+            key |= (b & 0x7F) << shift
+            shift += 7
+            if not b & 0x80:
+                break
+        wire = key & 7
+        if wire == 0:
+            val, shift = 0, 0
+            while True:
+                b = data[i]
+                i += 1
+                val |= (b & 0x7F) << shift
+                shift += 7
+                if not b & 0x80:
+                    break
+            if key >> 3 == 1:
+                status = val
+        elif wire == 2:
+            ln, shift = 0, 0
+            while True:
+                b = data[i]
+                i += 1
+                ln |= (b & 0x7F) << shift
+                shift += 7
+                if not b & 0x80:
+                    break
+            i += ln
+        elif wire == 5:
+            i += 4
+        elif wire == 1:
+            i += 8
+        else:
+            break
+    return status
+
+
+def _read_pem(value):
+    if isinstance(value, bytes):
+        return value
+    if isinstance(value, str) and value.lstrip().startswith("-----BEGIN"):
+        return value.encode("ascii")
+    with open(os.fspath(value), "rb") as f:
+        return f.read()
+
+
+class _ProgressBar:
+    """tqdm bar when tqdm is importable, else one line per iteration on stderr."""
+
+    def __init__(self, total):
+        try:
+            from tqdm import tqdm  # optional
+        except ImportError:
+            self._bar = None
+        else:
+            self._bar = tqdm(total=total, unit="it", desc="remesh", dynamic_ncols=True)
+
+    def __call__(self, m):
+        text = (f"{m['stage']} {m['iteration']}  V {m['vertices']}  "
+                f"min {m['min_angle_deg']:.2f} deg  max {m['max_angle_deg']:.2f} deg")
+        if self._bar is None:
+            print("[remesh] " + text, file=sys.stderr, flush=True)
+        else:
+            self._bar.set_postfix_str(text, refresh=False)
+            self._bar.update(1)
+
+    def close(self):
+        if self._bar is not None:
+            self._bar.close()
+
+
+def _chunks(buffers, chunk_bytes):
+    """Yields the concatenation of ``buffers`` (bytes or uint8 arrays) as bytes of at most
+    ``chunk_bytes``; each chunk is copied out of its buffer only when it is sent."""
+    pending, size = [], 0
+    for buf in buffers:
+        mv = memoryview(buf).cast("B") if not isinstance(buf, bytes) else memoryview(buf)
+        off = 0
+        while off < len(mv):
+            take = min(chunk_bytes - size, len(mv) - off)
+            pending.append(mv[off:off + take])
+            size += take
+            off += take
+            if size == chunk_bytes:
+                yield b"".join(pending)
+                pending, size = [], 0
+    if size:
+        yield b"".join(pending)
+
+
+def _file_chunks(path, chunk_bytes):
+    with open(path, "rb") as f:
+        while True:
+            b = f.read(chunk_bytes)
+            if not b:
+                return
+            yield b
+
+
+class Client:
+    """A connection to a remesh-server (one gRPC channel; thread-safe, reusable).
+
+    Args:
+        address: ``HOST:PORT`` of the server (any gRPC target, e.g. ``dns:///name:50051``).
+        token: bearer token, sent as ``authorization: Bearer <token>`` on every call.
+        tls_root_cert: use TLS: PEM bytes or text of the root certificate(s), a path to a PEM
+            file, or True for the system's roots. None (default): plaintext.
+        timeout: deadline of each call (each attempt of a job), seconds; None = none. When it
+            passes the call is cancelled and the server stops the job (DEADLINE_EXCEEDED).
+        retries: extra attempts of a job on UNAVAILABLE or a full queue (default 3).
+        tls_target_name: TLS server-name override (test certificates only).
+
+    Use as a context manager (``with Client(addr) as c: ...``) or call :meth:`close`.
+    """
+
+    def __init__(self, address, *, token=None, tls_root_cert=None, timeout=None, retries=3,
+                 tls_target_name=None):
+        self.address = address
+        self.timeout = timeout
+        self.retries = int(retries)
+        self.backoff_s = 0.2
+        self.max_backoff_s = 5.0
+        self._metadata = (("authorization", "Bearer " + token),) if token else None
+        options = [("grpc.max_receive_message_length", 8 << 20),
+                   ("grpc.max_send_message_length", 8 << 20),
+                   ("grpc.keepalive_time_ms", 30000),
+                   ("grpc.keepalive_timeout_ms", 20000)]
+        if tls_root_cert is not None and tls_root_cert is not False:
+            pem = None if tls_root_cert is True else _read_pem(tls_root_cert)
+            creds = grpc.ssl_channel_credentials(root_certificates=pem)
+            if tls_target_name:
+                options.append(("grpc.ssl_target_name_override", tls_target_name))
+            self._channel = grpc.secure_channel(address, creds, options=options)
+        else:
+            self._channel = grpc.insecure_channel(address, options=options)
+        self._stub = pb_grpc.RemesherStub(self._channel)
+        self._health = self._channel.unary_unary(
+            "/grpc.health.v1.Health/Check", request_serializer=_health_request,
+            response_deserializer=_health_response)
+
+    # -- lifetime --
+
+    def close(self):
+        """Closes the channel (calls in flight are cancelled)."""
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    # -- unary calls --
+
+    def info(self):
+        """GetServerInfo as a dict: ``version``, ``input_formats``, ``output_formats``,
+        ``limits`` (``max_mesh_bytes``, ``max_vertices``, ``max_iterations``,
+        ``job_time_limit_s``, ``max_message_bytes``, ``max_streams``), ``workers``,
+        ``queue_capacity``, ``queue_depth``, ``running_jobs``, ``stages``, ``auth_required``,
+        ``tls``. Raises RemeshError."""
+        try:
+            r = self._stub.GetServerInfo(pb.GetServerInfoRequest(), timeout=self.timeout,
+                                         metadata=self._metadata)
+        except grpc.RpcError as e:
+            raise RemeshError.from_rpc(e) from None
+        return message_to_dict(r)
+
+    def health(self, service="remesh.v1.Remesher"):
+        """grpc.health.v1 Check of ``service`` ('' = the whole server): 'SERVING',
+        'NOT_SERVING', 'SERVICE_UNKNOWN' or 'UNKNOWN'. Raises RemeshError when the call fails
+        (e.g. UNAVAILABLE: nothing listens)."""
+        try:
+            status = self._health(service, timeout=self.timeout or 10, metadata=self._metadata)
+        except grpc.RpcError as e:
+            if e.code() == grpc.StatusCode.NOT_FOUND:
+                return "SERVICE_UNKNOWN"
+            raise RemeshError.from_rpc(e) from None
+        return _HEALTH_STATUS.get(status, str(status))
+
+    # -- jobs --
+
+    def remesh(self, vertices, faces=None, *, optimize=0, untangle=False, adapt=False,
+               target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
+               surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
+               draco_bits=0, time_limit=0, on_metrics=None, progress=False, output_format=None,
+               timeout=None, tag="remesh_client"):
+        """Remeshes a triangle mesh given as numpy arrays; returns a :class:`Result`.
+
+        Args:
+            vertices: ``(n, 3)`` float array, or one object with ``.vertices`` and ``.faces``
+                (e.g. a ``trimesh.Trimesh``) when ``faces`` is not given.
+            faces: ``(m, 3)`` int array of 0-based triangle corners.
+            optimize: outer iterations of variational optimization with edge flips (0 = none).
+            untangle: force the untangle stage (it also runs when folds are found).
+            adapt: run the adapt stage (split/collapse) towards ``target_edge`` or
+                ``target_edge_rel``.
+            target_edge: absolute target edge length for adapt.
+            target_edge_rel: target edge as a factor of the input's mean edge length.
+            refine: None, 'quadratic' (6-node) or 'cubic' (10-node) output triangles; needs
+                ``output_format`` 'msh' (the default then) or 'vtu'.
+            degree: fitting degree 1..6.
+            projection: 'walf' (default), 'linear', 'walton' or 'none'.
+            surface: 'input' (default) or 'iteration': which reconstruction points go on.
+            reference: analytic reference for accuracy metrics, e.g. 'sphere:r=1'.
+            evolve: mean-curvature-flow end time (0 = no evolve stage).
+            dt: mean-curvature-flow time step (0 = automatic).
+            adapt_every: evolve: adapt/optimize every K steps.
+            repair: repair the input first (True, default) or refuse what needs it (False;
+                also 'on' / 'off').
+            draco_bits: Draco output quantization bits (0 = lossless).
+            time_limit: job time limit on the server, seconds (0 = the server's).
+            on_metrics: called with each iteration's metrics dict as it arrives; an exception
+                it raises cancels the job and propagates.
+            progress: show a tqdm progress bar (when tqdm is installed; else lines on stderr).
+            output_format: 'ply' (default; 'msh' with refine), 'obj', 'off', 'stl', 'drc',
+                'msh' or 'vtu'.
+            timeout: this call's deadline, seconds (default: the client's).
+            tag: free text for the server's log line.
+
+        The mesh is uploaded as binary little-endian PLY (double coordinates) in 1 MiB
+        chunks. Raises RemeshError (bad arguments: INVALID_ARGUMENT before anything is sent).
+        KeyboardInterrupt during the call cancels the job on the server and propagates.
+        """
+        try:
+            buffers = meshio.encode_ply(vertices, faces)
+        except ValueError as e:
+            raise _invalid(str(e)) from None
+        spec = self._spec(
+            input_format="ply", output_format=output_format, total=sum(len(b) for b in buffers),
+            optimize=optimize, untangle=untangle, adapt=adapt, target_edge=target_edge,
+            target_edge_rel=target_edge_rel, refine=refine, degree=degree, projection=projection,
+            surface=surface, reference=reference, evolve=evolve, dt=dt, adapt_every=adapt_every,
+            repair=repair, draco_bits=draco_bits, time_limit=time_limit, tag=tag)
+        return self._run(spec, lambda: _chunks(buffers, CHUNK_BYTES), on_metrics=on_metrics,
+                         progress=progress, timeout=timeout, optimize=optimize)
+
+    def remesh_file(self, in_path, out_path, **options):
+        """Remeshes the mesh file ``in_path`` into ``out_path``; returns a :class:`Result`.
+
+        The file's bytes are streamed as they are (no decoding here); the input format comes
+        from the extension (.obj .drc .ply .off .stl), the output format from ``out_path``'s
+        (also .msh .vtu with ``refine``). ``out_path`` is written only when the job succeeded.
+        Takes the keyword options of :meth:`remesh` (not ``output_format``).
+        """
+        in_fmt = os.path.splitext(os.fspath(in_path))[1].lower().lstrip(".")
+        out_fmt = os.path.splitext(os.fspath(out_path))[1].lower().lstrip(".")
+        if in_fmt not in _INPUT_FORMATS:
+            raise _invalid(f"{in_path}: unknown mesh file extension (expected .obj .drc .ply "
+                           ".off .stl)")
+        if out_fmt not in _FORMATS:
+            raise _invalid(f"{out_path}: unknown output extension (expected .obj .drc .ply "
+                           ".off .stl .msh .vtu)")
+        if "output_format" in options:
+            raise TypeError("remesh_file: the output format comes from out_path's extension")
+        try:
+            total = os.path.getsize(in_path)
+        except OSError as e:
+            raise _invalid(f"{in_path}: cannot open for reading: {e.strerror}") from None
+        on_metrics = options.pop("on_metrics", None)
+        progress = options.pop("progress", False)
+        timeout = options.pop("timeout", None)
+        options.setdefault("tag", os.path.basename(os.fspath(in_path)))
+        spec = self._spec(input_format=in_fmt, output_format=out_fmt, total=total, **options)
+        result = self._run(spec, lambda: _file_chunks(in_path, CHUNK_BYTES),
+                           on_metrics=on_metrics, progress=progress, timeout=timeout,
+                           optimize=options.get("optimize", 0))
+        result.write(out_path)
+        return result
+
+    # -- internals --
+
+    @staticmethod
+    def _spec(*, input_format, output_format, total, optimize=0, untangle=False, adapt=False,
+              target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
+              surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
+              draco_bits=0, time_limit=0, tag=""):
+        """The JobSpec; bad names and types raise RemeshError(INVALID_ARGUMENT) here."""
+        def pick(table, value, what):
+            key = value.lower() if isinstance(value, str) else value
+            if key not in table:
+                names = "|".join(k for k in table if isinstance(k, str) and k)
+                raise _invalid(f"{what}: {value!r} is not one of {names}")
+            return table[key]
+
+        refine_v = pick(_REFINE, refine, "refine")
+        if output_format is None:
+            output_format = "msh" if refine_v != pb.REFINE_ORDER_NONE else "ply"
+        if isinstance(repair, str):
+            if repair.lower() not in ("on", "off"):
+                raise _invalid(f"repair: {repair!r} is not one of on|off")
+            repair = repair.lower() == "on"
+        if total <= 0:
+            raise _invalid("mesh: the upload is empty")
+        try:
+            degree = int(degree)
+            o = pb.JobOptions(
+                optimize_iterations=int(optimize), untangle=bool(untangle), adapt=bool(adapt),
+                target_edge=float(target_edge), target_edge_rel=float(target_edge_rel),
+                refine=refine_v, degree=degree,
+                projection=pick(_PROJECTION, projection, "projection"),
+                reference=str(reference or ""), evolve_time=float(evolve), evolve_dt=float(dt),
+                adapt_every=int(adapt_every), surface=pick(_SURFACE, surface, "surface"),
+                repair=pb.REPAIR_MODE_ON if repair else pb.REPAIR_MODE_OFF)
+            spec = pb.JobSpec(
+                options=o, input_format=pick(_FORMATS, input_format, "input_format"),
+                output_format=pick(_FORMATS, output_format, "output_format"),
+                draco_quantization_bits=int(draco_bits), time_limit_s=float(time_limit),
+                total_bytes=int(total), client_tag=str(tag or ""))
+        except (TypeError, ValueError) as e:
+            raise _invalid(f"job options: {e}") from None
+        # On the wire degree 0 means "the default (2)": refuse it here as the server and the
+        # C++ client refuse any other out-of-range degree, instead of silently running 2.
+        if degree == 0:
+            raise _invalid("degree: 0 is out of range (1..6)")
+        return spec
+
+    def _run(self, spec, make_chunks, *, on_metrics, progress, timeout, optimize):
+        bar = None
+        if progress:
+            o = spec.options
+            simple = not (o.adapt or o.evolve_time > 0 or o.untangle)
+            bar = _ProgressBar(1 + int(optimize) if simple else None)
+        backoff = self.backoff_s
+        try:
+            for attempt in range(1, self.retries + 2):
+                try:
+                    return self._attempt(spec, make_chunks, on_metrics, bar,
+                                         self.timeout if timeout is None else timeout, attempt)
+                except RemeshError as e:
+                    retryable = (e.code == grpc.StatusCode.UNAVAILABLE or
+                                 (e.code == grpc.StatusCode.RESOURCE_EXHAUSTED and
+                                  e.retry_after_ms > 0))
+                    if attempt > self.retries or not retryable:
+                        raise
+                    jitter = random.uniform(0, backoff / 2)
+                    time.sleep(max(e.retry_after_ms / 1000.0,
+                                   min(backoff, self.max_backoff_s) + jitter))
+                    backoff = min(backoff * 2, self.max_backoff_s)
+        finally:
+            if bar is not None:
+                bar.close()
+        raise AssertionError("unreachable")
+
+    def _attempt(self, spec, make_chunks, on_metrics, bar, timeout, attempt):
+        def requests():
+            yield pb.RemeshRequest(spec=spec)
+            for chunk in make_chunks():
+                yield pb.RemeshRequest(mesh_chunk=chunk)
+
+        call = self._stub.Remesh(requests(), timeout=timeout, metadata=self._metadata)
+        metrics, result, header, summary = [], [], None, None
+        job_id, position, received = "", 0, 0
+        try:
+            for ev in call:
+                kind = ev.WhichOneof("event")
+                if kind == "metrics":
+                    m = message_to_dict(ev.metrics)
+                    metrics.append(m)
+                    if bar is not None:
+                        bar(m)
+                    if on_metrics is not None:
+                        on_metrics(m)
+                elif kind == "result_chunk":
+                    result.append(ev.result_chunk)
+                    received += len(ev.result_chunk)
+                elif kind == "accepted":
+                    job_id, position = ev.accepted.job_id, ev.accepted.queue_position
+                elif kind == "result_header":
+                    header = ev.result_header
+                elif kind == "summary":
+                    summary = message_to_dict(ev.summary)
+        except grpc.RpcError as e:
+            raise RemeshError.from_rpc(e) from None
+        except BaseException:  # KeyboardInterrupt, an on_metrics error: stop the job
+            call.cancel()
+            raise
+        if header is None or summary is None or received != header.total_bytes:
+            raise RemeshError(grpc.StatusCode.DATA_LOSS,
+                              f"incomplete result: {received} of "
+                              f"{header.total_bytes if header else '?'} bytes, summary "
+                              f"{'received' if summary else 'missing'}")
+        data = b"".join(result)
+        del result
+        return Result(data=data, fmt=_FORMAT_NAMES.get(header.format, "ply"), header=header,
+                      metrics=metrics, summary=summary, job_id=job_id, queue_position=position,
+                      attempts=attempt)
