@@ -45,6 +45,39 @@ TEST_F(ServiceTest, QueueFullIsResourceExhaustedWithRetryAfter) {
   EXPECT_EQ(b.get(), "CANCELLED");
 }
 
+TEST_F(ServiceTest, OverLimitJobIsRefusedBeforeItTakesAQueueSlot) {
+  // The worker is busy and the one queue slot is free: a mesh over max_vertices must be
+  // refused at once (RESOURCE_EXHAUSTED naming max_vertices) without entering the queue.
+  // Before, it was decoded by a worker only: it waited in the queue, and under TSan with 32
+  // clients (load_soak_short) it ended DEADLINE_EXCEEDED instead.
+  std::atomic<int> started{0};
+  server::ServiceOptions so;
+  so.workers = 1;
+  so.max_queue = 1;
+  so.max_vertices = 100;
+  so.runner = slow_runner(&started);
+  start(so);
+  CancelToken cancel_a;
+  auto a = std::async(std::launch::async, [&] {
+    client::RemeshClient c(client_options());
+    try {
+      c.submit(job(sphere_obj(0)), {}, &cancel_a);  // 12 vertices: admitted, held
+    } catch (const RemeshError& e) {
+      return e.code_name;
+    }
+    return std::string("OK");
+  });
+  ASSERT_TRUE(wait_for([&] { return started == 1; }));
+  const auto t0 = Clock::now();
+  const auto e = submit_error(job(sphere_obj(2)));  // 162 vertices
+  EXPECT_LT(Clock::now() - t0, 2s);
+  EXPECT_EQ(e.code_name, "RESOURCE_EXHAUSTED");
+  EXPECT_NE(e.message.find("max_vertices"), std::string::npos) << e.message;
+  EXPECT_EQ(server_->service().queue_depth(), 0);  // it never took the slot
+  cancel_a.cancel();
+  EXPECT_EQ(a.get(), "CANCELLED");
+}
+
 TEST_F(ServiceTest, EightConcurrentJobsOnTwoWorkersAndFourQueueSlots) {
   auto gate = std::make_shared<Gate>();
   server::ServiceOptions so;
