@@ -5,7 +5,7 @@ PKGS=(g++ cmake make pkg-config
       libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
       libeigen3-dev libopenmesh-dev libdraco-dev draco
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev python3-yaml
-      python3-grpcio python3-grpc-tools)
+      python3-grpcio python3-grpc-tools python3-numpy python3-pip python3-setuptools python3-venv)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -9,6 +9,7 @@
 
 #include "core/adapt/point_placer.h"
 #include "core/fitting/surface_fitter.h"
+#include "core/optimize/boundary_slide.h"
 #include "core/optimize/optimize.h"
 #include "core/quality/quality.h"
 #include "core/untangle/untangle.h"
@@ -200,11 +201,18 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   // improving the minimum angle (§4.8), and on fandisk 5 such steps went 17.0 -> 12.3 deg.
   BestState best;
   best.offer(mesh, ctx.result.history.back(), 0);
+  // Open boundaries: their vertices slide along the cubic reconstruction of the stage input's
+  // boundary curves (corners stay), so boundary triangles improve too.
+  const optimize::BoundaryCurves boundary(mesh);
+  std::vector<optimize::BoundaryCurves::Param> boundary_params = boundary.params();
   for (int it = 1; it <= n; ++it) {
     ctx.begin_iteration("optimize");
     const auto r = optimize::optimize_iteration(mesh, oo);
     fallbacks += r.fallbacks;
-    const auto& m = ctx.report(mesh, "optimize", it, r.max_displacement);
+    double moved = r.max_displacement;
+    if (boundary.n_loops() > 0)
+      moved = std::max(moved, optimize::slide_boundary(mesh, boundary, boundary_params).max_displacement);
+    const auto& m = ctx.report(mesh, "optimize", it, moved);
     best.offer(mesh, m, it);
     done = it;
     if (!r.accepted) break;  // §4.8: the step did not improve the minimum angle

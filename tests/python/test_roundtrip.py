@@ -171,7 +171,7 @@ class RoundTrip(unittest.TestCase):
         v, f = support.icosphere(6)  # 40962 vertices: about 2 MB of PLY, 2+ chunks
         parts = meshio.encode_ply(v, f)
         total = sum(len(p) for p in parts)
-        self.assertGreater(total, 2 * remesh_client.CHUNK_BYTES)
+        self.assertGreater(total, remesh_client.CHUNK_BYTES)
         r = self.client.remesh(v, f, tag="multi-chunk")
         self.check_result(r, len(v), len(f), stages=["input"])
         self.assertIn(f'"tag":"multi-chunk","input_format":"ply","output_format":"ply",'

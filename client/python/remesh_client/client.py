@@ -127,7 +127,7 @@ class Result:
         summary: dict of the JobSummary (``status``, ``metrics`` of the final mesh,
             ``timings``, ``warnings``, ``total_seconds``, ``queue_seconds``).
         warnings: list of str, the job's non-fatal warnings (repair actions, ...).
-        data: the raw result bytes, in ``format``.
+        data: the raw result bytes (a ``bytearray``), in ``format``.
         format: the result encoding: 'ply', 'obj', 'off', 'stl', 'drc', 'msh' or 'vtu'.
         num_vertices, num_faces: the counts from the server's ResultHeader.
         nodes, elements: refined output ('msh' / 'vtu') only: float64 ``(k, 3)`` nodes and
@@ -591,7 +591,7 @@ class Client:
                 yield pb.RemeshRequest(mesh_chunk=chunk)
 
         call = self._stub.Remesh(requests(), timeout=timeout, metadata=self._metadata)
-        metrics, result, header, summary = [], [], None, None
+        metrics, result, header, summary = [], None, None, None
         job_id, position, received = "", 0, 0
         try:
             for ev in call:
@@ -604,17 +604,22 @@ class Client:
                     if on_metrics is not None:
                         on_metrics(m)
                 elif kind == "result_chunk":
-                    result.append(ev.result_chunk)
-                    received += len(ev.result_chunk)
+                    chunk = ev.result_chunk
+                    if result is None or received + len(chunk) > len(result):
+                        raise RemeshError(grpc.StatusCode.DATA_LOSS,
+                                          "result bytes beyond the ResultHeader's total_bytes")
+                    result[received:received + len(chunk)] = chunk
+                    received += len(chunk)
                 elif kind == "accepted":
                     job_id, position = ev.accepted.job_id, ev.accepted.queue_position
                 elif kind == "result_header":
                     header = ev.result_header
+                    result = bytearray(header.total_bytes)  # filled in place: no second copy
                 elif kind == "summary":
                     summary = message_to_dict(ev.summary)
         except grpc.RpcError as e:
             raise RemeshError.from_rpc(e) from None
-        except BaseException:  # KeyboardInterrupt, an on_metrics error: stop the job
+        except BaseException:  # KeyboardInterrupt, an on_metrics error, DATA_LOSS: stop the job
             call.cancel()
             raise
         if header is None or summary is None or received != header.total_bytes:
@@ -622,8 +627,6 @@ class Client:
                               f"incomplete result: {received} of "
                               f"{header.total_bytes if header else '?'} bytes, summary "
                               f"{'received' if summary else 'missing'}")
-        data = b"".join(result)
-        del result
-        return Result(data=data, fmt=_FORMAT_NAMES.get(header.format, "ply"), header=header,
+        return Result(data=result, fmt=_FORMAT_NAMES.get(header.format, "ply"), header=header,
                       metrics=metrics, summary=summary, job_id=job_id, queue_position=position,
                       attempts=attempt)
