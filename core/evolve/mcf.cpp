@@ -169,9 +169,9 @@ bool step_acceptable(const Eigen::MatrixX3d& Xold, const Eigen::MatrixX3d& Xnew,
 
 }  // namespace
 
-pipeline::EvolveMetrics evolve_metrics(const TriMesh& mesh, double t,
+EvolveMetrics evolve_metrics(const TriMesh& mesh, double t,
                                        std::optional<double> sphere_radius) {
-  pipeline::EvolveMetrics m;
+  EvolveMetrics m;
   m.time = t;
   double vol = 0, area = 0;
   for (auto f : mesh.faces()) {

@@ -19,7 +19,7 @@
 
 #include "core/fitting/surface_fitter.h"
 #include "core/mesh/tri_mesh.h"
-#include "core/pipeline/metrics.h"
+#include "core/evolve/evolve_metrics.h"
 #include "core/util/cancel.h"
 
 namespace remesh::evolve {
@@ -79,7 +79,7 @@ using RemeshHook = std::function<void(TriMesh&, const RemeshRequest&)>;
 
 /// Per-step report passed to the step callback (after the step and any remeshing).
 struct StepReport {
-  pipeline::EvolveMetrics metrics;  ///< time, volume, area, min_edge, radius_err
+  EvolveMetrics metrics;  ///< time, volume, area, min_edge, radius_err
   int64_t step = 0;                 ///< 1-based step number
   double dt = 0;                    ///< step size used
   int solver_iterations = 0;        ///< max over the 3 columns (0 for SparseLU)
@@ -101,12 +101,12 @@ struct EvolveResult {
   int max_solver_iterations = 0;
   double seconds_fit = 0, seconds_operator = 0, seconds_solve = 0, seconds_remesh = 0;
   double seconds_total = 0;
-  pipeline::EvolveMetrics final_metrics;
+  EvolveMetrics final_metrics;
 };
 
 /// Volume (divergence theorem), area, shortest edge and, with a sphere radius, the radius
 /// error at time t.
-pipeline::EvolveMetrics evolve_metrics(const TriMesh& mesh, double t,
+EvolveMetrics evolve_metrics(const TriMesh& mesh, double t,
                                        std::optional<double> sphere_radius = std::nullopt);
 
 /// Evolves `mesh` by mean-curvature flow from t = 0 to options.t_end.

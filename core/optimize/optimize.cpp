@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/quality/quality.h"
-#include "core/untangle/untangle.h"
+#include "core/optimize/smoothing.h"
 
 namespace remesh::optimize {
 namespace {
@@ -130,7 +130,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     }
     if (amin < options.smoothing_below_deg) {
       r.smoothed = true;
-      const auto s = untangle::smoothing_step(mesh, surface, options.threads, options.step.locked,
+      const auto s = smoothing_step(mesh, surface, options.threads, options.step.locked,
                                               /*guard_folds=*/true);
       r.max_displacement = s.max_displacement;
     } else {

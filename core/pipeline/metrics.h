@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/evolve/evolve_metrics.h"
+
 namespace remesh::pipeline {
 
 /// Accuracy against an analytic reference surface (normals/curvatures from our own fits).
@@ -18,11 +20,8 @@ struct ReferenceMetrics {
   double ref_gauss_curv_err_max = 0;   ///< max |K_fit - K_exact|
 };
 
-/// Extra fields of the mean-curvature-flow stage.
-struct EvolveMetrics {
-  double time = 0, volume = 0, area = 0, min_edge = 0;
-  std::optional<double> radius_err;  ///< with a sphere reference: max | |x| - r(t) |
-};
+/// Extra fields of the mean-curvature-flow stage (defined with the stage, core/evolve).
+using EvolveMetrics = evolve::EvolveMetrics;
 
 struct IterationMetrics {
   std::string stage;  ///< "input", "untangle", "optimize", "adapt", "refine", "evolve", "summary"

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/mesh/repair.h"
+#include "core/refine/high_order_mesh.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/pipeline/metrics.h"
 #include "core/util/cancel.h"
@@ -54,13 +55,8 @@ struct JobOptions {
 /// Checks every option; @throws InvalidInput naming the parameter and the allowed range.
 void validate_options(const JobOptions& options);
 
-/// 6-/10-node elements of a refined (curved) mesh: nodes per element in Gmsh/VTK order.
-struct HighOrderMesh {
-  int order = 1;
-  std::vector<Vec3> nodes;
-  std::vector<std::vector<int>> elements;
-  double min_jacobian = 0;  ///< minimum scaled Jacobian found at nodes and quadrature points
-};
+/// 6-/10-node elements of a refined (curved) mesh (defined with the refine stage).
+using HighOrderMesh = refine::HighOrderMesh;
 
 struct JobResult {
   TriMesh mesh;

@@ -81,7 +81,7 @@ int vtk_cell_type(int order) {
   throw InvalidInput("vtk: triangle order must be 1..3");
 }
 
-std::string msh_string(const pipeline::HighOrderMesh& m) {
+std::string msh_string(const HighOrderMesh& m) {
   const int type = gmsh_element_type(m.order);
   std::ostringstream o;
   o << std::setprecision(17);
@@ -105,7 +105,7 @@ std::string msh_string(const pipeline::HighOrderMesh& m) {
   return o.str();
 }
 
-std::string vtu_string(const pipeline::HighOrderMesh& m) {
+std::string vtu_string(const HighOrderMesh& m) {
   const int type = vtk_cell_type(m.order);
   std::ostringstream o;
   o << std::setprecision(17);
@@ -130,16 +130,16 @@ std::string vtu_string(const pipeline::HighOrderMesh& m) {
   return o.str();
 }
 
-void write_msh(const pipeline::HighOrderMesh& mesh, const std::string& path) {
+void write_msh(const HighOrderMesh& mesh, const std::string& path) {
   write_file(path, msh_string(mesh));
 }
-void write_vtu(const pipeline::HighOrderMesh& mesh, const std::string& path) {
+void write_vtu(const HighOrderMesh& mesh, const std::string& path) {
   write_file(path, vtu_string(mesh));
 }
 
-pipeline::HighOrderMesh read_msh(const std::string& path) {
+HighOrderMesh read_msh(const std::string& path) {
   std::istringstream in(read_file(path));
-  pipeline::HighOrderMesh m;
+  HighOrderMesh m;
   m.order = 0;
   std::map<long, int> index;  // node tag -> 0-based index
   std::string sec;
@@ -210,9 +210,9 @@ pipeline::HighOrderMesh read_msh(const std::string& path) {
   return m;
 }
 
-pipeline::HighOrderMesh read_vtu(const std::string& path) {
+HighOrderMesh read_vtu(const std::string& path) {
   const std::string s = read_file(path);
-  pipeline::HighOrderMesh m;
+  HighOrderMesh m;
   const auto pts = numbers<double>(xml_array(s, "Points"));
   const auto conn = numbers<long>(xml_array(s, "connectivity"));
   const auto offs = numbers<long>(xml_array(s, "offsets"));

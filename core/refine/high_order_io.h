@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "core/pipeline/pipeline.h"
+#include "core/refine/high_order_mesh.h"
 
 namespace remesh::refine {
 
@@ -17,20 +17,20 @@ int gmsh_element_type(int order);
 int vtk_cell_type(int order);
 
 /// MSH 4.1 ASCII text: one surface entity, one node block (tags 1..N), one element block.
-std::string msh_string(const pipeline::HighOrderMesh& mesh);
+std::string msh_string(const HighOrderMesh& mesh);
 /// VTU ASCII text (Float64 points, Int64 connectivity/offsets, UInt8 types).
-std::string vtu_string(const pipeline::HighOrderMesh& mesh);
+std::string vtu_string(const HighOrderMesh& mesh);
 
 /// @throws InvalidInput if the file cannot be written.
-void write_msh(const pipeline::HighOrderMesh& mesh, const std::string& path);
-void write_vtu(const pipeline::HighOrderMesh& mesh, const std::string& path);
+void write_msh(const HighOrderMesh& mesh, const std::string& path);
+void write_vtu(const HighOrderMesh& mesh, const std::string& path);
 
 /// Minimal MSH 4.1 ASCII reader for triangle meshes of one order (all triangle element
 /// blocks; other element types are skipped). Node tags are renumbered to 0-based indices.
 /// @throws InvalidInput on malformed input (the message names the section).
-pipeline::HighOrderMesh read_msh(const std::string& path);
+HighOrderMesh read_msh(const std::string& path);
 /// Minimal reader of ASCII .vtu files as written by write_vtu (one Piece, triangle cells).
 /// @throws InvalidInput on malformed input or mixed cell types.
-pipeline::HighOrderMesh read_vtu(const std::string& path);
+HighOrderMesh read_vtu(const std::string& path);
 
 }  // namespace remesh::refine

@@ -8,11 +8,9 @@
 
 #include "core/adapt/point_placer.h"
 #include "core/mesh/tri_mesh.h"
-#include "core/pipeline/pipeline.h"
+#include "core/refine/high_order_mesh.h"
 
 namespace remesh::refine {
-
-using pipeline::HighOrderMesh;
 
 /// Refines the placer's reference mesh (placer.fitter().mesh()) to `order` 2 or 3.
 /// Nodes: mesh vertices first (node i = vertex i), then per mesh edge its order-1 interior

@@ -11,27 +11,15 @@
 #include "core/fitting/surface_fitter.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/ops/edge_flip.h"
+#include "core/optimize/smoothing.h"
 #include "core/optimize/step_surface.h"
 
 namespace remesh::untangle {
 
-/// §7.2 displacement of v: sum_t w_t (c_t - x_v) / sum_t w_t over the incident triangles'
-/// centroids c_t, w_t = |c_t - x_v| (not yet made tangential).
-Vec3 laplacian_displacement(const TriMesh& mesh, VertexHandle v);
-
-struct SmoothingResult {
-  int64_t moved = 0;
-  double max_displacement = 0;
-};
-
-/// One Jacobi sweep of §7.2: every free vertex (not boundary/locked) moves by its tangential
-/// displacement (normal component removed with surface.normal), full step, then
-/// surface.project. No alpha rule (its barrier would block unfolding). With `guard_folds`
-/// (used when the optimizer smooths an unfolded mesh, §4.8) vertices of triangles whose normal
-/// would turn by more than 90 degrees are put back [ours].
-SmoothingResult smoothing_step(TriMesh& mesh, const optimize::StepSurface& surface,
-                               int threads = 0, const std::vector<char>* locked = nullptr,
-                               bool guard_folds = false);
+// The smoothing step lives in core/optimize (the optimizer uses it below 5 deg, §4.8).
+using optimize::laplacian_displacement;
+using optimize::SmoothingResult;
+using optimize::smoothing_step;
 
 struct UntangleOptions {
   fitting::FitOptions fit;  ///< WALF built on the mesh at the start of each iteration
