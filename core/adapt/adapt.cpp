@@ -1,6 +1,7 @@
 #include "core/adapt/adapt.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -65,6 +66,49 @@ bool wants_contract(const EdgeStats& s, const AdaptThresholds& t, double l_mesh)
 
 using LazyPlacer = std::function<const PointPlacer&()>;
 
+/// Turning angle of the boundary at boundary vertex v (0 = straight), radians.
+double boundary_turn(const TriMesh& mesh, VertexHandle v) {
+  for (HalfedgeHandle h : mesh.voh_range(v)) {
+    if (!mesh.is_boundary(h)) continue;
+    const Vec3 out = mesh.point(mesh.to_vertex_handle(h)) - mesh.point(v);
+    const Vec3 in = mesh.point(v) - mesh.point(mesh.from_vertex_handle(mesh.prev_halfedge_handle(h)));
+    return std::atan2(in.cross(out).norm(), in.dot(out));
+  }
+  return 0;
+}
+
+/// The midpoint of a boundary edge on the boundary curve [ours]: the cubic through the previous,
+/// the two end and the next boundary vertices (chord-length parameters), one-sided where the
+/// boundary turns by more than 30 degrees (a corner), straight between two corners. The
+/// boundary keeps the O(h^4) accuracy of its vertices, where a surface point at the chord's
+/// midpoint would be O(h^2) off the curve.
+Vec3 boundary_edge_point(const TriMesh& mesh, EdgeHandle e) {
+  HalfedgeHandle hb = mesh.halfedge_handle(e, 0);
+  if (!mesh.is_boundary(hb)) hb = mesh.halfedge_handle(e, 1);
+  const VertexHandle a = mesh.from_vertex_handle(hb), b = mesh.to_vertex_handle(hb);
+  const VertexHandle p = mesh.from_vertex_handle(mesh.prev_halfedge_handle(hb));
+  const VertexHandle n = mesh.to_vertex_handle(mesh.next_halfedge_handle(hb));
+  const double corner = 30 * kDeg;
+  const double lab = (mesh.point(b) - mesh.point(a)).norm();
+  std::array<std::pair<double, Vec3>, 4> st;
+  size_t m = 0;
+  if (p != b && boundary_turn(mesh, a) <= corner)
+    st[m++] = {-(mesh.point(a) - mesh.point(p)).norm(), mesh.point(p)};
+  st[m++] = {0.0, mesh.point(a)};
+  st[m++] = {lab, mesh.point(b)};
+  if (n != a && n != p && boundary_turn(mesh, b) <= corner)
+    st[m++] = {lab + (mesh.point(n) - mesh.point(b)).norm(), mesh.point(n)};
+  const double s = 0.5 * lab;
+  Vec3 x = Vec3::Zero();
+  for (size_t i = 0; i < m; ++i) {
+    double w = 1;
+    for (size_t j = 0; j < m; ++j)
+      if (j != i) w *= (s - st[j].first) / (st[i].first - st[j].first);
+    x += w * st[i].second;
+  }
+  return x;
+}
+
 int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlacer& placer) {
   std::vector<std::pair<double, EdgeHandle>> cand;
   for (EdgeHandle e : mesh.edges()) {
@@ -88,23 +132,13 @@ int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlace
     if (skip) continue;
     const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
     const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
-    const Vec3 p = pl.edge_point(a, b, 0.5);
+    const Vec3 p = t.boundary && mesh.is_boundary(e) ? boundary_edge_point(mesh, e)
+                                                     : pl.edge_point(a, b, 0.5);
     const VertexHandle m = mesh.split(e, p);
     for (FaceHandle f : mesh.vf_range(m)) modified[f] = true;
     ++n;
   }
   return n;
-}
-
-/// Turning angle of the boundary at boundary vertex v (0 = straight), radians.
-double boundary_turn(const TriMesh& mesh, VertexHandle v) {
-  for (HalfedgeHandle h : mesh.voh_range(v)) {
-    if (!mesh.is_boundary(h)) continue;
-    const Vec3 out = mesh.point(mesh.to_vertex_handle(h)) - mesh.point(v);
-    const Vec3 in = mesh.point(v) - mesh.point(mesh.from_vertex_handle(mesh.prev_halfedge_handle(h)));
-    return std::atan2(in.cross(out).norm(), in.dot(out));
-  }
-  return 0;
 }
 
 std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresholds& t,

@@ -44,7 +44,10 @@ struct AdaptOptions {
   int64_t max_vertices = 0;
   /// Also contract boundary edges that the criteria select [ours]: the merged vertex keeps the
   /// position of the endpoint where the boundary turns more (a corner stays a corner), so the
-  /// boundary stays on the input's polyline. Off: boundary edges are never contracted.
+  /// boundary stays on the input's polyline; and split boundary edges at their midpoint on the
+  /// boundary curve (cubic through four boundary vertices, one-sided at corners) instead of
+  /// the surface placer's point. Off: boundary edges are never contracted and are split with
+  /// the placer.
   bool contract_boundary = false;
 };
 

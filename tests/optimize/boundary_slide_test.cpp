@@ -2,7 +2,8 @@
 // with the CLI's defaults (`--optimize 5`): a spherical cap whose boundary circle carries
 // irregularly spaced vertices. Boundary vertices slide along the cubic reconstruction of the
 // input's boundary polyline: they stay on the circle to O(h^4) (asserted: observed order >= 3
-// over three resolutions), the boundary spacing evens out and the worst angle improves.
+// over three resolutions), the boundary spacing evens out and the worst angle improves. The
+// adapt stage refines the boundary with split points on the boundary curve.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -136,6 +137,38 @@ TEST(BoundarySlide, OptimizeStageSlidesBoundaryVerticesAtHighOrder) {
     EXPECT_LT(b.spacing_ratio, 0.8 * b0.spacing_ratio);  // the boundary vertices moved
     EXPECT_GE(r.summary.min_angle_deg, r.history.front().min_angle_deg);
     EXPECT_LT(b.circle_err, 0.05 * h * h);  // far below the chord error of a faceted boundary
+    if (prev > 0) {
+      EXPECT_GT(std::log2(prev / b.circle_err), 3.0);
+    }
+    prev = b.circle_err;
+  }
+}
+
+TEST(BoundarySlide, AdaptStageSplitsBoundaryEdgesOnTheCurve) {
+  // `--optimize 5 --adapt --target-edge H/2`: the boundary is refined too (its edges split at
+  // the midpoint of the boundary curve's cubic, short ones contracted), and the boundary
+  // vertices stay on the circle at high order; a point of the surface at the chord midpoint
+  // would be O(h^2) off it.
+  double prev = 0;
+  for (double h : {0.1, 0.05, 0.025}) {
+    const TriMesh in = cap(h);
+    size_t nb0 = 0, nb = 0;
+    for (auto e : in.edges()) nb0 += in.is_boundary(e);
+    pipeline::JobOptions o;
+    o.optimize_iterations = 5;
+    o.adapt = true;
+    o.target_edge = 0.5 * quality::mean_edge_length(in);
+    const auto r = pipeline::run_pipeline(in, o);
+    for (auto e : r.mesh.edges()) nb += r.mesh.is_boundary(e);
+    const Boundary b = measure_boundary(r.mesh);
+    std::printf("h %.3f: adapt to h/2: V %zu -> %zu, boundary edges %zu -> %zu, on the circle "
+                "%.3e, min angle %.2f%s\n",
+                h, in.n_vertices(), r.mesh.n_vertices(), nb0, nb, b.circle_err,
+                r.summary.min_angle_deg,
+                prev > 0 ? (", order " + std::to_string(std::log2(prev / b.circle_err))).c_str() : "");
+    EXPECT_TRUE(validate(r.mesh).ok());
+    EXPECT_GT(nb, 3 * nb0 / 2);  // the boundary was refined
+    EXPECT_LT(b.circle_err, 0.05 * h * h);
     if (prev > 0) {
       EXPECT_GT(std::log2(prev / b.circle_err), 3.0);
     }
