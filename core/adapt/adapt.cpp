@@ -8,6 +8,8 @@
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 
+#include "core/mesh/curve.h"
+
 #include "core/util/errors.h"
 
 namespace remesh::adapt {
@@ -66,17 +68,6 @@ bool wants_contract(const EdgeStats& s, const AdaptThresholds& t, double l_mesh)
 
 using LazyPlacer = std::function<const PointPlacer&()>;
 
-/// Turning angle of the boundary at boundary vertex v (0 = straight), radians.
-double boundary_turn(const TriMesh& mesh, VertexHandle v) {
-  for (HalfedgeHandle h : mesh.voh_range(v)) {
-    if (!mesh.is_boundary(h)) continue;
-    const Vec3 out = mesh.point(mesh.to_vertex_handle(h)) - mesh.point(v);
-    const Vec3 in = mesh.point(v) - mesh.point(mesh.from_vertex_handle(mesh.prev_halfedge_handle(h)));
-    return std::atan2(in.cross(out).norm(), in.dot(out));
-  }
-  return 0;
-}
-
 /// The midpoint of a boundary edge on the boundary curve [ours]: the cubic through the previous,
 /// the two end and the next boundary vertices (chord-length parameters), one-sided where the
 /// boundary turns by more than 30 degrees (a corner), straight between two corners. The
@@ -98,15 +89,7 @@ Vec3 boundary_edge_point(const TriMesh& mesh, EdgeHandle e) {
   st[m++] = {lab, mesh.point(b)};
   if (n != a && n != p && boundary_turn(mesh, b) <= corner)
     st[m++] = {lab + (mesh.point(n) - mesh.point(b)).norm(), mesh.point(n)};
-  const double s = 0.5 * lab;
-  Vec3 x = Vec3::Zero();
-  for (size_t i = 0; i < m; ++i) {
-    double w = 1;
-    for (size_t j = 0; j < m; ++j)
-      if (j != i) w *= (s - st[j].first) / (st[i].first - st[j].first);
-    x += w * st[i].second;
-  }
-  return x;
+  return lagrange_point(std::span(st.data(), m), 0.5 * lab);
 }
 
 int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlacer& placer) {

@@ -139,15 +139,28 @@ bool build_fast(TriMesh& mesh, size_t nv, const Triangles& tris) {
   return true;
 }
 
-}  // namespace
-
-namespace {
+/// Refuses indices out of range (naming the face); @return the first face with a repeated
+/// index, or triangles.size().
+size_t check_indices(size_t n_points, const Triangles& triangles, const WhereFn& where,
+                     int index_base) {
+  const auto nv = static_cast<int64_t>(n_points);
+  size_t repeated = triangles.size();
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    const auto& t = triangles[f];
+    for (int i : t)
+      if (i < 0 || i >= nv)
+        throw InvalidInput(where(f) + ": vertex index " + std::to_string(int64_t{i} + index_base) +
+                           " out of range (" + std::to_string(nv) + " vertices)");
+    if (repeated == triangles.size() && (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]))
+      repeated = f;
+  }
+  return repeated;
+}
 
 TriMesh build_strict(const std::vector<Vec3>& points, const Triangles& triangles,
                      const WhereFn& where, int index_base, DecodeReport* report,
                      const Polygons* polygons) {
   silence_openmesh();
-  const int64_t nv = static_cast<int64_t>(points.size());
   const auto face_text = [&](const std::array<int, 3>& t) {
     return " (vertices " + std::to_string(int64_t{t[0]} + index_base) + " " +
            std::to_string(int64_t{t[1]} + index_base) + " " +
@@ -158,15 +171,11 @@ TriMesh build_strict(const std::vector<Vec3>& points, const Triangles& triangles
   for (const auto& p : points) mesh.add_vertex(p);
   std::vector<char> used(points.size(), 0);
   bool refanned = false;
-  for (size_t f = 0; f < triangles.size(); ++f) {  // all indices valid before any add_face
-    const auto& t = triangles[f];
-    for (int i : t)
-      if (i < 0 || i >= nv)
-        throw InvalidInput(where(f) + ": vertex index " + std::to_string(int64_t{i} + index_base) +
-                           " out of range (" + std::to_string(nv) + " vertices)");
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
-      throw InvalidInput(where(f) + ": degenerate face, repeated vertex index" + face_text(t));
-  }
+  // All indices valid before any add_face.
+  if (const size_t f = check_indices(points.size(), triangles, where, index_base);
+      f < triangles.size())
+    throw InvalidInput(where(f) + ": degenerate face, repeated vertex index" +
+                       face_text(triangles[f]));
   const bool fast = build_fast(mesh, points.size(), triangles);
   if (fast) {
     std::fill(used.begin(), used.end(), 0);
@@ -207,7 +216,7 @@ TriMesh build_strict(const std::vector<Vec3>& points, const Triangles& triangles
   if (refanned) mesh.garbage_collection();
   if (report) {
     report->faces_read = static_cast<int64_t>(triangles.size());
-    report->vertices_read = nv;
+    report->vertices_read = static_cast<int64_t>(points.size());
     int64_t isolated = 0;
     for (char u : used) isolated += (u == 0);
     report->isolated_vertices = isolated;
@@ -243,17 +252,7 @@ TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
                    const WhereFn& where, int index_base, DecodeReport* report,
                    const Polygons* polygons, bool repair) {
   if (!repair) return build_strict(points, triangles, where, index_base, report, polygons);
-  const int64_t nv = static_cast<int64_t>(points.size());
-  bool degenerate = false;
-  for (size_t f = 0; f < triangles.size(); ++f) {
-    const auto& t = triangles[f];
-    for (int i : t)
-      if (i < 0 || i >= nv)
-        throw InvalidInput(where(f) + ": vertex index " + std::to_string(int64_t{i} + index_base) +
-                           " out of range (" + std::to_string(nv) + " vertices)");
-    degenerate = degenerate || t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-  }
-  if (!degenerate) {
+  if (check_indices(points.size(), triangles, where, index_base) == triangles.size()) {
     // A mesh the strict builder takes keeps its polygon re-fanning; what a half-edge mesh can
     // hold but the stages cannot (pinched vertices, inward closed surfaces, ...) is repaired
     // on the mesh.

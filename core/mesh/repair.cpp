@@ -225,8 +225,6 @@ std::vector<char> orient(const std::vector<Vec3>& points, const std::vector<Tri>
 
 }  // namespace
 
-bool RepairReport::changed() const { return actions() - unreferenced_vertices_removed > 0; }
-
 int64_t RepairReport::actions() const {
   return vertices_welded + degenerate_faces_removed + duplicate_faces_removed +
          faces_reoriented + non_manifold_edges_split + non_orientable_cuts +

@@ -36,8 +36,6 @@ struct RepairReport {
   int64_t faces_detached = 0;            ///< last resort: a face given its own three vertices
   int64_t unreferenced_vertices_removed = 0;
 
-  /// Any change to the topology or orientation (unreferenced vertices do not count).
-  bool changed() const;
   /// Total number of actions (the metrics' `repaired`).
   int64_t actions() const;
   /// One line per kind of action, e.g. "repair: 38 pinched vertices split into one vertex

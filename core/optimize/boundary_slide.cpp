@@ -4,13 +4,10 @@
 #include <array>
 #include <cmath>
 
+#include "core/mesh/curve.h"
+
 namespace remesh::optimize {
 namespace {
-
-double turning(const Vec3& prev, const Vec3& p, const Vec3& next) {
-  const Vec3 in = p - prev, out = next - p;
-  return std::atan2(in.cross(out).norm(), in.dot(out));
-}
 
 double smallest_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   auto at = [](const Vec3& apex, const Vec3& p, const Vec3& q) {
@@ -61,7 +58,7 @@ BoundaryCurves::BoundaryCurves(const TriMesh& reference, double corner_deg) {
       loop.length += (reference.point(vs[(i + 1) % n]) - reference.point(vs[i])).norm();
     }
     for (size_t i = 0; i < n; ++i)
-      loop.corner.push_back(n < 5 || turning(loop.points[(i + n - 1) % n], loop.points[i],
+      loop.corner.push_back(n < 5 || turning_angle(loop.points[(i + n - 1) % n], loop.points[i],
                                              loop.points[(i + 1) % n]) > corner);
     const int id = static_cast<int>(loops_.size());
     for (size_t i = 0; i < n; ++i)
@@ -81,23 +78,16 @@ Vec3 BoundaryCurves::evaluate(int id, double s) const {
   auto at = [&](long k) {
     const long j = ((k % n) + n) % n;
     const double shift = k < 0 ? -l.length : (k >= n ? l.length : 0.0);
-    return std::pair<double, const Vec3*>{l.s[static_cast<size_t>(j)] + shift,
-                                          &l.points[static_cast<size_t>(j)]};
+    return std::pair<double, Vec3>{l.s[static_cast<size_t>(j)] + shift,
+                                   l.points[static_cast<size_t>(j)]};
   };
-  std::array<std::pair<double, const Vec3*>, 4> st;
+  std::array<std::pair<double, Vec3>, 4> st;
   size_t m = 0;
   if (!l.corner[static_cast<size_t>(i)]) st[m++] = at(i - 1);
   st[m++] = at(i);
   st[m++] = at(i + 1);
   if (!l.corner[static_cast<size_t>((i + 1) % n)]) st[m++] = at(i + 2);
-  Vec3 p = Vec3::Zero();
-  for (size_t a = 0; a < m; ++a) {
-    double w = 1;
-    for (size_t b = 0; b < m; ++b)
-      if (b != a) w *= (s - st[b].first) / (st[a].first - st[b].first);
-    p += w * *st[a].second;
-  }
-  return p;
+  return lagrange_point(std::span(st.data(), m), s);
 }
 
 BoundarySlideResult slide_boundary(TriMesh& mesh, const BoundaryCurves& curves,

@@ -33,15 +33,10 @@ void check_input(const TriMesh& mesh, std::vector<std::string>& warnings) {
   }
   if (rep.n_issues > 0) warnings.push_back("input: " + rep.summary());
 }
-}  // namespace
 
-JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const ProgressCallback& progress,
-                       const CancelToken* cancel) {
-  return run_pipeline(std::move(mesh), options, RepairReport{}, progress, cancel);
-}
-
-JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const RepairReport& decode_repairs,
-                       const ProgressCallback& progress, const CancelToken* cancel) {
+/// `decoded`: the repairs its decoder made (the mesh needs no second pass), or nullptr.
+JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decoded,
+              const ProgressCallback& progress, const CancelToken* cancel) {
   validate_options(options);
   JobResult result;
   StageContext ctx{.options = options, .measure = {}, .progress = progress, .cancel = cancel,
@@ -51,8 +46,7 @@ JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const RepairRepo
     mesh.garbage_collection();
   if (options.repair) {  // the repair stage: first, lossless, every action reported
     if (mesh.n_faces() == 0) throw InvalidInput("mesh: no faces");
-    RepairReport repairs = decode_repairs;
-    repairs += repair_mesh(mesh);
+    const RepairReport repairs = decoded ? *decoded : repair_mesh(mesh);
     for (auto& w : repairs.describe()) result.warnings.push_back(std::move(w));
     ctx.repaired = repairs.actions();
   }
@@ -86,6 +80,18 @@ JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const RepairRepo
   result.summary.elapsed_s = ctx.elapsed();
   result.mesh = std::move(mesh);
   return result;
+}
+
+}  // namespace
+
+JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const ProgressCallback& progress,
+                       const CancelToken* cancel) {
+  return run(std::move(mesh), options, nullptr, progress, cancel);
+}
+
+JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const RepairReport& decode_repairs,
+                       const ProgressCallback& progress, const CancelToken* cancel) {
+  return run(std::move(mesh), options, &decode_repairs, progress, cancel);
 }
 
 }  // namespace remesh::pipeline

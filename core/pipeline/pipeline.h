@@ -75,8 +75,9 @@ using ProgressCallback = std::function<void(const IterationMetrics&)>;
 ///         LimitExceeded.
 JobResult run_pipeline(TriMesh mesh, const JobOptions& options,
                        const ProgressCallback& progress = {}, const CancelToken* cancel = nullptr);
-/// The same, for a mesh its decoder already repaired (io::DecodeOptions::repair =
-/// options.repair): `decode_repairs` is reported with the repair stage's own actions.
+/// The same, for a mesh from a decoder that repaired it when options.repair
+/// (io::DecodeOptions::repair = options.repair): the repair stage reports `decode_repairs`
+/// instead of making a second pass over the mesh.
 JobResult run_pipeline(TriMesh mesh, const JobOptions& options, const RepairReport& decode_repairs,
                        const ProgressCallback& progress = {}, const CancelToken* cancel = nullptr);
 

@@ -100,9 +100,9 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   if (reference) oo.fixed_reference = reference, oo.fixed_reference_hints = false;
   // Guards [ours]: a pass that adds folds, or that makes far more vertices than h asks for,
   // is undone and adaptation stops (the remaining iterations only optimize); the stage
-  // returns its best adapted state (fewest folds, then the largest minimum angle). On a
-  // 32k-vertex creature with sharp creases a second pass went 6.3k -> 55.6k vertices with
-  // 12,075 folded triangles; on suzanne (coarse, 47 sharp "folds") 507 -> 287k vertices.
+  // returns its best adapted state (fewest folds, then the largest minimum angle). Reported on
+  // a 32k-vertex creature with sharp creases: a second pass went 6.3k -> 55.6k vertices with
+  // 12,075 folded triangles; measured on suzanne (coarse, 47 sharp "folds"): 507 -> 287k.
   const double max_vertices = 4.0 * std::max(predicted, static_cast<double>(mesh.n_vertices()));
   bool adapting = true;
   BestState best;
@@ -152,12 +152,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
       " deg, " + std::to_string(entry.folded) + " folded, within " + num(dist_cap) +
       " of the input); the stage's input is optimized instead");
   mesh = std::move(entry_mesh);
-  IterationMetrics back = entry;  // the history's last record describes the mesh again
-  back.stage = "adapt";
-  back.iteration = n;
-  back.elapsed_s = ctx.elapsed();
-  ctx.result.history.push_back(back);
-  if (ctx.progress) ctx.progress(ctx.result.history.back());
+  ctx.record_again(entry, "adapt", n);
   run_optimize_stage(mesh, ctx);
 }
 

@@ -65,6 +65,14 @@ const IterationMetrics& StageContext::report(const TriMesh& mesh, const std::str
   return result.history.back();
 }
 
+void StageContext::record_again(IterationMetrics m, const std::string& stage, int iteration) {
+  m.stage = stage;
+  m.iteration = iteration;
+  m.elapsed_s = elapsed();
+  result.history.push_back(std::move(m));
+  if (progress) progress(result.history.back());
+}
+
 void StageContext::time_stage(const std::string& stage, double seconds, int iterations) {
   result.timings.push_back({stage, seconds, iterations});
 }
@@ -87,12 +95,7 @@ void keep_best(TriMesh& mesh, BestState& best, StageContext& ctx, const std::str
       std::to_string(ctx.result.history.back().folded) + " folded, " +
       std::to_string(ctx.result.history.back().min_angle_deg) + " deg)");
   mesh = std::move(best.mesh);
-  IterationMetrics m = best.metrics;
-  m.stage = stage;
-  m.iteration = last_iteration;
-  m.elapsed_s = ctx.elapsed();
-  ctx.result.history.push_back(m);
-  if (ctx.progress) ctx.progress(ctx.result.history.back());
+  ctx.record_again(best.metrics, stage, last_iteration);
   best = BestState{};
 }
 
@@ -146,8 +149,9 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   // 50 iterations; a 42-vertex sphere at degree 6, 1 fold -> 39 folds).
   // When it started on its own (not --untangle), a state only counts if it keeps the input's
   // worst angle (or 5 deg) and stays within half a mean edge of the input: on real meshes the
-  // "folds" are often sharp features (suzanne: 47; a creature's creases: 244), and untangling
-  // them flattened the geometry (suzanne: min angle 7.2 -> 0.48 deg, 28.9 away from the input).
+  // "folds" are often sharp features (suzanne: 47; reported on a creature's creases: 244),
+  // and untangling them flattened the geometry (suzanne: min angle 7.2 -> 0.48 deg, 28.9 away
+  // from the input).
   constexpr int kNoProgress = 10;
   const IterationMetrics entry = ctx.result.history.back();
   const double angle_floor = std::min(entry.min_angle_deg, 5.0);

@@ -36,6 +36,9 @@ struct StageContext {
   const IterationMetrics& report(const TriMesh& mesh, const std::string& stage, int iteration,
                                  double max_displacement = 0,
                                  const fitting::SurfaceFitter* current_fitter = nullptr);
+  /// Records `m` (the metrics of a state put back) again as `stage` `iteration`, so that the
+  /// history's last record describes the mesh; calls the progress callback.
+  void record_again(IterationMetrics m, const std::string& stage, int iteration);
   /// Appends a StageTiming.
   void time_stage(const std::string& stage, double seconds, int iterations);
 };

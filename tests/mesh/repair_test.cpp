@@ -100,7 +100,6 @@ TEST(Repair, CleanMeshIsUntouched) {
   const Faces f0 = f;
   const RepairReport r = repair_soup(p, f);
   EXPECT_EQ(r.actions(), 0);
-  EXPECT_FALSE(r.changed());
   EXPECT_TRUE(r.describe().empty());
   EXPECT_EQ(p, p0);
   EXPECT_EQ(f, f0);

@@ -234,39 +234,30 @@ def _health_request(service):
     return b"\x0a" + _varint(len(s)) + s if s else b""
 
 
+def _read_varint(data, i):
+    """The varint at data[i:]: (value, index after it)."""
+    val, shift = 0, 0
+    while True:
+        b = data[i]
+        i += 1
+        val |= (b & 0x7F) << shift
+        shift += 7
+        if not b & 0x80:
+            return val, i
+
+
 def _health_response(data):
     # grpc.health.v1.HealthCheckResponse{ServingStatus status = 1}: the varint of field 1.
     i, status = 0, 0
     while i < len(data):
-        key, shift = 0, 0
-        while True:
-            b = data[i]
-            i += 1
-            key |= (b & 0x7F) << shift
-            shift += 7
-            if not b & 0x80:
-                break
+        key, i = _read_varint(data, i)
         wire = key & 7
         if wire == 0:
-            val, shift = 0, 0
-            while True:
-                b = data[i]
-                i += 1
-                val |= (b & 0x7F) << shift
-                shift += 7
-                if not b & 0x80:
-                    break
+            val, i = _read_varint(data, i)
             if key >> 3 == 1:
                 status = val
         elif wire == 2:
-            ln, shift = 0, 0
-            while True:
-                b = data[i]
-                i += 1
-                ln |= (b & 0x7F) << shift
-                shift += 7
-                if not b & 0x80:
-                    break
+            ln, i = _read_varint(data, i)
             i += ln
         elif wire == 5:
             i += 4
