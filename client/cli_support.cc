@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -138,6 +139,25 @@ void print_error(const std::exception& e) {
   std::replace(msg.begin(), msg.end(), '\n', ' ');
   std::replace(msg.begin(), msg.end(), '\r', ' ');
   std::cerr << "remesh-client: error: " << msg << std::endl;
+}
+
+std::vector<std::pair<int, int>> read_feature_pairs(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInput("--features: cannot read '" + path + "'");
+  std::vector<std::pair<int, int>> out;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream ls(line);
+    long long a = 0, b = 0;
+    std::string rest;
+    if (!(ls >> a)) continue;  // blank or comment line
+    if (!(ls >> b) || (ls >> rest) || a < 0 || b < 0 || a > 0x7fffffff || b > 0x7fffffff)
+      throw InvalidInput("--features: " + path + " line " + std::to_string(n) +
+                         ": expected two vertex indices >= 0, got '" + line + "'");
+    out.emplace_back(static_cast<int>(a), static_cast<int>(b));
+  }
+  return out;
 }
 
 void print_warnings(const std::vector<std::string>& warnings, bool quiet) {

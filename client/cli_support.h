@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/io/mesh_io.h"
@@ -58,6 +59,10 @@ class Progress {
  private:
   bool quiet_, tty_, open_line_ = false;
 };
+
+/// Explicit feature edges from a text file: one pair of 0-based vertex indices per line
+/// ("12 13"; '#' starts a comment). @throws InvalidInput naming the file and line.
+std::vector<std::pair<int, int>> read_feature_pairs(const std::string& path);
 
 /// The job's warnings on stderr, one "remesh-client: warning: <what>" line each (not quiet).
 void print_warnings(const std::vector<std::string>& warnings, bool quiet);

@@ -41,6 +41,8 @@ struct JobArgs {
   int adapt_every = 5;
   std::string metrics_file;
   int draco_bits = 0;
+  double feature_angle = 60;
+  std::string features_file;
 };
 
 void add_job_options(CLI::App* c, JobArgs& a) {
@@ -62,6 +64,12 @@ void add_job_options(CLI::App* c, JobArgs& a) {
                 "repair the input first (on, default: welding, duplicate and zero-area faces, "
                 "orientation, non-manifold edges and vertices) or refuse what needs it (off)")
       ->check(CLI::IsMember({"on", "off"}));
+  c->add_option("--feature-angle", a.feature_angle,
+                "creases: edges whose faces turn by more than DEG (default 60; 0 = only explicit "
+                "and boundary features)");
+  c->add_option("--features", a.features_file,
+                "explicit feature edges: a text file of 0-based vertex index pairs, one pair per "
+                "line (OBJ inputs may also carry `l` polylines)");
   c->add_option("--reference", a.reference,
                 "sphere:r=1 | torus:R=1,r=0.3 | ellipsoid:a=1,b=2,c=3 | harmonic:eps=0.5");
   c->add_option("--evolve", a.evolve, "mean-curvature flow end time T");
@@ -93,17 +101,21 @@ pipeline::JobOptions job_options(const JobArgs& a) {
   o.evolve_time = a.evolve;
   o.evolve_dt = a.dt;
   o.adapt_every = a.adapt_every;
+  o.feature_angle_deg = a.feature_angle;
+  if (!a.features_file.empty()) o.feature_edges = cli::read_feature_pairs(a.features_file);
   return o;
 }
 
 int cmd_run(const std::string& in, const std::string& out, const JobArgs& a) {
-  const auto options = job_options(a);
+  auto options = job_options(a);
   const auto target = cli::output_target(out, options);  // checks OUT before the work
   pipeline::validate_options(options);
   cli::MetricsWriter metrics(a.metrics_file);
   cli::Progress progress(a.quiet);
   remesh::io::DecodeReport decoded;
   remesh::TriMesh mesh = remesh::io::read_mesh_file(in, {.repair = options.repair}, &decoded);
+  options.feature_edges.insert(options.feature_edges.end(), decoded.feature_edges.begin(),
+                               decoded.feature_edges.end());
   try {
     auto result = pipeline::run_pipeline(std::move(mesh), options, decoded.repair,
                                          [&](const auto& m) {

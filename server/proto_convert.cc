@@ -52,6 +52,12 @@ pipeline::JobOptions to_core(const v1::JobOptions& p) {
     case v1::REPAIR_MODE_OFF: o.repair = false; break;
     default: throw InvalidInput("repair: unknown enum value " + std::to_string(p.repair()));
   }
+  if (p.has_feature_angle_deg()) o.feature_angle_deg = p.feature_angle_deg();
+  if (p.feature_edges_size() % 2 != 0)
+    throw InvalidInput("feature_edges: " + std::to_string(p.feature_edges_size()) +
+                       " indices is not a list of pairs");
+  for (int i = 0; i + 1 < p.feature_edges_size(); i += 2)
+    o.feature_edges.emplace_back(p.feature_edges(i), p.feature_edges(i + 1));
   o.reference = p.reference();
   o.evolve_time = p.evolve_time();
   o.evolve_dt = p.evolve_dt();
@@ -82,6 +88,11 @@ v1::JobOptions to_proto(const pipeline::JobOptions& o) {
                     ? v1::REFERENCE_SURFACE_INPUT
                     : v1::REFERENCE_SURFACE_ITERATION);
   p.set_repair(o.repair ? v1::REPAIR_MODE_ON : v1::REPAIR_MODE_OFF);
+  p.set_feature_angle_deg(o.feature_angle_deg);
+  for (const auto& [a, b] : o.feature_edges) {
+    p.add_feature_edges(a);
+    p.add_feature_edges(b);
+  }
   p.set_reference(o.reference);
   p.set_evolve_time(o.evolve_time);
   p.set_evolve_dt(o.evolve_dt);
@@ -106,6 +117,7 @@ v1::IterationMetrics to_proto(const pipeline::IterationMetrics& m) {
   p.set_dist_to_input_rms(m.dist_to_input_rms);
   p.set_elapsed_s(m.elapsed_s);
   p.set_repaired(m.repaired);
+  p.set_feature_edges(m.feature_edges);
   if (m.ref) {
     auto* r = p.mutable_ref();
     r->set_ref_dist_max(m.ref->ref_dist_max);
@@ -113,6 +125,7 @@ v1::IterationMetrics to_proto(const pipeline::IterationMetrics& m) {
     r->set_ref_normal_err_max(m.ref->ref_normal_err_max);
     r->set_ref_mean_curv_err_max(m.ref->ref_mean_curv_err_max);
     r->set_ref_gauss_curv_err_max(m.ref->ref_gauss_curv_err_max);
+    if (m.ref->ref_feature_dist_max) r->set_ref_feature_dist_max(*m.ref->ref_feature_dist_max);
   }
   if (m.evolve) {
     auto* e = p.mutable_evolve();
@@ -142,6 +155,7 @@ pipeline::IterationMetrics to_core(const v1::IterationMetrics& p) {
   m.dist_to_input_rms = p.dist_to_input_rms();
   m.elapsed_s = p.elapsed_s();
   m.repaired = p.repaired();
+  m.feature_edges = p.feature_edges();
   if (p.has_ref()) {
     const auto& r = p.ref();
     m.ref = pipeline::ReferenceMetrics{.ref_dist_max = r.ref_dist_max(),
@@ -149,6 +163,7 @@ pipeline::IterationMetrics to_core(const v1::IterationMetrics& p) {
                                        .ref_normal_err_max = r.ref_normal_err_max(),
                                        .ref_mean_curv_err_max = r.ref_mean_curv_err_max(),
                                        .ref_gauss_curv_err_max = r.ref_gauss_curv_err_max()};
+    if (r.has_ref_feature_dist_max()) m.ref->ref_feature_dist_max = r.ref_feature_dist_max();
   }
   if (p.has_evolve()) {
     const auto& e = p.evolve();

@@ -218,6 +218,8 @@ class RemesherService::Job final
     dopt.repair = options_.repair;
     mesh_.emplace(io::decode_mesh(input_, in_fmt_, dopt, &decoded_));
     std::string().swap(input_);
+    options_.feature_edges.insert(options_.feature_edges.end(), decoded_.feature_edges.begin(),
+                                  decoded_.feature_edges.end());
     vertices_in_ = static_cast<int64_t>(mesh_->n_vertices());
     faces_in_ = static_cast<int64_t>(mesh_->n_faces());
     admitted_ = Clock::now();

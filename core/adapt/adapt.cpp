@@ -8,6 +8,8 @@
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 
+#include "core/features/feature_curves.h"
+#include "core/features/features.h"
 #include "core/mesh/curve.h"
 
 #include "core/util/errors.h"
@@ -68,28 +70,20 @@ bool wants_contract(const EdgeStats& s, const AdaptThresholds& t, double l_mesh)
 
 using LazyPlacer = std::function<const PointPlacer&()>;
 
-/// The midpoint of a boundary edge on the boundary curve [ours]: the cubic through the previous,
-/// the two end and the next boundary vertices (chord-length parameters), one-sided where the
-/// boundary turns by more than 30 degrees (a corner), straight between two corners. The
-/// boundary keeps the O(h^4) accuracy of its vertices, where a surface point at the chord's
-/// midpoint would be O(h^2) off the curve.
-Vec3 boundary_edge_point(const TriMesh& mesh, EdgeHandle e) {
-  HalfedgeHandle hb = mesh.halfedge_handle(e, 0);
-  if (!mesh.is_boundary(hb)) hb = mesh.halfedge_handle(e, 1);
-  const VertexHandle a = mesh.from_vertex_handle(hb), b = mesh.to_vertex_handle(hb);
-  const VertexHandle p = mesh.from_vertex_handle(mesh.prev_halfedge_handle(hb));
-  const VertexHandle n = mesh.to_vertex_handle(mesh.next_halfedge_handle(hb));
-  const double corner = 30 * kDeg;
-  const double lab = (mesh.point(b) - mesh.point(a)).norm();
-  std::array<std::pair<double, Vec3>, 4> st;
-  size_t m = 0;
-  if (p != b && boundary_turn(mesh, a) <= corner)
-    st[m++] = {-(mesh.point(a) - mesh.point(p)).norm(), mesh.point(p)};
-  st[m++] = {0.0, mesh.point(a)};
-  st[m++] = {lab, mesh.point(b)};
-  if (n != a && n != p && boundary_turn(mesh, b) <= corner)
-    st[m++] = {lab + (mesh.point(n) - mesh.point(b)).norm(), mesh.point(n)};
-  return lagrange_point(std::span(st.data(), m), 0.5 * lab);
+/// How sharply the feature curve turns at v (corner bit or not): an end or a junction (not
+/// two feature edges) turns most.
+double curve_turn(const TriMesh& mesh, VertexHandle v) {
+  VertexHandle ends[2];
+  int k = 0;
+  for (HalfedgeHandle h : mesh.voh_range(v))
+    if (features::is_feature(mesh, h) && k++ < 2) ends[k - 1] = mesh.to_vertex_handle(h);
+  if (k != 2) return 2 * M_PI;
+  return turning_angle(mesh.point(ends[0]), mesh.point(v), mesh.point(ends[1]));
+}
+
+/// Whether edge e belongs to a feature handled as one (boundary edges only with t.boundary).
+bool along_feature(const TriMesh& mesh, EdgeHandle e, const AdaptThresholds& t) {
+  return mesh.is_boundary(e) ? t.boundary : mesh.status(e).feature();
 }
 
 int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlacer& placer) {
@@ -115,9 +109,10 @@ int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlace
     if (skip) continue;
     const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
     const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
-    const Vec3 p = t.boundary && mesh.is_boundary(e) ? boundary_edge_point(mesh, e)
-                                                     : pl.edge_point(a, b, 0.5);
-    const VertexHandle m = mesh.split(e, p);
+    // Feature edges are split on their curve, the rest on the surface.
+    const Vec3 p = along_feature(mesh, e, t) ? features::feature_edge_point(mesh, e)
+                                             : pl.edge_point(a, b, 0.5);
+    const VertexHandle m = features::split_feature_edge(mesh, e, p);
     for (FaceHandle f : mesh.vf_range(m)) modified[f] = true;
     ++n;
   }
@@ -144,7 +139,8 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
   for (VertexHandle v : mesh.vertices()) modified[v] = false;
   int64_t live = static_cast<int64_t>(mesh.n_vertices());
   int64_t n = 0, rejected = 0;
-  auto is_fixed = [&](VertexHandle v) { return mesh.is_boundary(v) || (fixed && fixed(v)); };
+  // Feature vertices stay where they are for contractions across (not along) their curve.
+  auto is_fixed = [&](VertexHandle v) { return features::on_feature(mesh, v) || (fixed && fixed(v)); };
   for (const auto& [len0, e] : cand) {
     if (mesh.status(e).deleted() || (mesh.is_boundary(e) && !t.boundary)) continue;
     HalfedgeHandle h = mesh.halfedge_handle(e, 0);
@@ -153,11 +149,19 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
     if (!wants_contract(edge_stats(mesh, e), t, l_mesh)) continue;
     std::vector<HalfedgeHandle> tries;
     Vec3 p;
-    if (mesh.is_boundary(e)) {
-      // Along the boundary: keep the endpoint where the boundary turns more.
-      const bool ua = fixed && fixed(a), ub = fixed && fixed(b);
+    if (features::is_feature(mesh, e)) {
+      // Along a feature curve: keep the endpoint where the curve turns more; ends and
+      // junctions never go, nor do the corners of creases. Boundary corners may: scans' holes
+      // are jagged (measured on the bunny: keeping every boundary vertex that turns by more
+      // than 30 deg left its adapted min angle at 12.6 deg, against 24.3 without).
+      const bool boundary = mesh.is_boundary(e);
+      auto stays = [&](VertexHandle v) {
+        return (fixed && fixed(v)) || features::feature_degree(mesh, v) != 2 ||
+               (!boundary && features::is_corner(mesh, v));
+      };
+      const bool ua = stays(a), ub = stays(b);
       if ((ua && ub) || live <= 4) continue;
-      const bool keep_a = ua || (!ub && boundary_turn(mesh, a) >= boundary_turn(mesh, b));
+      const bool keep_a = ua || (!ub && curve_turn(mesh, a) >= curve_turn(mesh, b));
       tries = {keep_a ? mesh.opposite_halfedge_handle(h) : h};
       p = mesh.point(keep_a ? a : b);
     } else if (const bool fa = is_fixed(a), fb = is_fixed(b); (fa && fb) || live <= 4) {
@@ -176,7 +180,9 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
     for (HalfedgeHandle hc : tries) {
       if (!collapse_valid(mesh, hc, p, t)) continue;
       const VertexHandle keep = mesh.to_vertex_handle(hc);
+      const features::FeatureEdgeMemo memo(mesh, hc);
       mesh.collapse(hc);
+      memo.restore(mesh);
       mesh.set_point(keep, p);
       modified[keep] = true;
       --live;
@@ -257,6 +263,26 @@ bool collapse_valid(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p, const 
     const VertexHandle d =
         mesh.to_vertex_handle(mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(h)));
     if (mesh.valence(c) <= 3 || mesh.valence(d) <= 3) return false;
+    // An interior feature edge: a closed feature curve keeps more than 3 edges, and the
+    // triangles beside it must not have a second feature edge (it would merge two curves).
+    if (mesh.status(e).feature()) {
+      if (mesh.status(mesh.edge_handle(mesh.next_halfedge_handle(h))).feature() ||
+          mesh.status(mesh.edge_handle(mesh.prev_halfedge_handle(h))).feature())
+        return false;
+      const HalfedgeHandle o = mesh.opposite_halfedge_handle(h);
+      if (mesh.status(mesh.edge_handle(mesh.next_halfedge_handle(o))).feature() ||
+          mesh.status(mesh.edge_handle(mesh.prev_halfedge_handle(o))).feature())
+        return false;
+      VertexHandle prev = a, v = b;
+      for (int k = 0; k < 3; ++k) {
+        VertexHandle p0, p1;
+        if (!features::curve_neighbours(mesh, v, p0, p1)) break;
+        const VertexHandle nx = p0 == prev ? p1 : p0;
+        if (nx == a) return false;
+        prev = v;
+        v = nx;
+      }
+    }
   }
   const FaceHandle f0 = mesh.face_handle(h), f1 = mesh.opposite_face_handle(h);
   const double min_area = 1e-12 * t.l * t.l;

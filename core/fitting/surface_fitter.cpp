@@ -7,6 +7,7 @@
 #include <string>
 #include <thread>
 
+#include "core/features/features.h"
 #include "core/fitting/curvature.h"
 #include "core/fitting/local_fit.h"
 #include "core/fitting/parallel.h"
@@ -83,6 +84,8 @@ struct SurfaceFitter::Impl {
   mutable std::atomic<int64_t> fallbacks{0};
   mutable std::once_flag grid_once;
   mutable std::unique_ptr<VertexGrid> grid;
+  size_t source_vertices = 0;
+  std::vector<int> next_copy;  ///< cut mesh: the next copy of the same input vertex (a ring)
 
   void build();
   void fit_all(const std::vector<Vec3>& normals, std::vector<std::unique_ptr<BuildContext>>& ctx,
@@ -94,6 +97,8 @@ struct SurfaceFitter::Impl {
   HeightDerivatives gradient_fallback(int v) const;
   bool newton(int f, const Vec3& p, double xi[3], double& s) const;
   Location locate_impl(int near, const Vec3& p) const;
+  /// locate_impl from `near` and from the other copies of its input vertex (cut mesh).
+  Location locate_copies(int near, const Vec3& p) const;
   Vec3 blend(const Location& loc) const;
   int threads() const {
     int t = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
@@ -409,6 +414,19 @@ Location SurfaceFitter::Impl::locate_impl(int near, const Vec3& p) const {
     sum = 1;
   }
   best.bary = Eigen::Vector3d(bxi[0], bxi[1], bxi[2]) / sum;
+  best.height = best_s;
+  return best;
+}
+
+Location SurfaceFitter::Impl::locate_copies(int near, const Vec3& p) const {
+  Location best = locate_impl(near, p);
+  if (next_copy.empty()) return best;
+  for (int c = next_copy[static_cast<size_t>(near)]; c != near; c = next_copy[static_cast<size_t>(c)]) {
+    const Location l = locate_impl(c, p);
+    const bool in = l.outside <= kTau, bin = best.outside <= kTau;
+    if (in != bin ? in : (in ? std::abs(l.height) < std::abs(best.height) : l.outside < best.outside))
+      best = l;
+  }
   return best;
 }
 
@@ -425,7 +443,24 @@ Vec3 SurfaceFitter::Impl::blend(const Location& loc) const {
 
 SurfaceFitter::SurfaceFitter(const TriMesh& mesh, const FitOptions& options)
     : impl_(std::make_unique<Impl>()) {
-  impl_->mesh = mesh;
+  impl_->source_vertices = mesh.n_vertices();
+  if (options.one_sided && features::has_interior_features(mesh)) {
+    std::vector<int> source;
+    impl_->mesh = features::cut_along_features(mesh, &source);
+    // Rings of copies: each input vertex's copies point to the next one.
+    auto& next = impl_->next_copy;
+    next.resize(source.size());
+    std::vector<int> last(mesh.n_vertices());
+    for (size_t i = 0; i < last.size(); ++i) last[i] = static_cast<int>(i), next[i] = static_cast<int>(i);
+    for (size_t i = last.size(); i < source.size(); ++i) {
+      const auto s0 = static_cast<size_t>(source[i]);
+      next[i] = next[static_cast<size_t>(last[s0])];
+      next[static_cast<size_t>(last[s0])] = static_cast<int>(i);
+      last[s0] = static_cast<int>(i);
+    }
+  } else {
+    impl_->mesh = mesh;
+  }
   impl_->opt = options;
   impl_->build();
 }
@@ -434,6 +469,7 @@ SurfaceFitter::SurfaceFitter(SurfaceFitter&&) noexcept = default;
 SurfaceFitter& SurfaceFitter::operator=(SurfaceFitter&&) noexcept = default;
 
 const TriMesh& SurfaceFitter::mesh() const { return impl_->mesh; }
+size_t SurfaceFitter::source_vertices() const { return impl_->source_vertices; }
 const FitOptions& SurfaceFitter::options() const { return impl_->opt; }
 const VertexFit& SurfaceFitter::fit(VertexHandle v) const { return impl_->fits[v.idx()]; }
 FitStats SurfaceFitter::stats() const { return impl_->stats; }
@@ -478,7 +514,7 @@ Vec3 SurfaceFitter::evaluate_edge(VertexHandle a, VertexHandle b, double t) cons
 }
 
 Location SurfaceFitter::locate(VertexHandle near, const Vec3& p) const {
-  Location loc = impl_->locate_impl(near.idx(), p);
+  Location loc = impl_->locate_copies(near.idx(), p);
   if (loc.fallback) impl_->fallbacks.fetch_add(1, std::memory_order_relaxed);
   return loc;
 }
@@ -491,13 +527,13 @@ Location SurfaceFitter::locate_global(const Vec3& p) const {
   std::vector<int> cand;
   m.grid->nearest(p, 1, cand);
   if (cand.empty()) throw InvalidInput("SurfaceFitter::locate_global: empty mesh");
-  Location loc = m.locate_impl(cand[0], p);
+  Location loc = m.locate_copies(cand[0], p);
   if (loc.fallback) {
     const int first = cand[0];
     m.grid->nearest(p, 12, cand);
     for (int c : cand) {
       if (c == first) continue;
-      Location l2 = m.locate_impl(c, p);
+      Location l2 = m.locate_copies(c, p);
       if (l2.outside < loc.outside) loc = l2;
       if (!loc.fallback) break;
     }

@@ -22,6 +22,11 @@ struct FitOptions {
   bool safeguard = true;                ///< oscillation guard of §1.7
   bool noisy = false;                   ///< use the larger (d/2+1)-ring stencils
   int threads = 0;                      ///< 0 = hardware threads
+  /// One-sided fits [ours]: the mesh is cut open along its feature edges (features.h) before
+  /// fitting, so no stencil and no WALF blend reaches across a crease; a vertex on a crease
+  /// gets one fit per side (mesh() is then the cut mesh: its first n vertices are the input's,
+  /// the further copies follow). Off: the feature bits are ignored.
+  bool one_sided = false;
 };
 
 /// One vertex's local fit: frame, degree actually used and coefficients in the factorial
@@ -52,6 +57,7 @@ struct Location {
   Eigen::Vector3d bary;     ///< barycentrics (xi1, xi2, xi3) w.r.t. the face's vertex order
   double outside = 0;       ///< max(0, -min xi) before clamping
   bool fallback = false;    ///< no triangle contained the point; clamped to the best one
+  double height = 0;        ///< offset of p along the interpolated frame normals
 };
 
 struct FitStats {
@@ -72,7 +78,10 @@ class SurfaceFitter {
   SurfaceFitter(SurfaceFitter&&) noexcept;
   SurfaceFitter& operator=(SurfaceFitter&&) noexcept;
 
+  /// The mesh the fits live on (the cut mesh with one_sided and features).
   const TriMesh& mesh() const;
+  /// Vertex count of the mesh given to the constructor (mesh() may have more: cut copies).
+  size_t source_vertices() const;
   const FitOptions& options() const;
   const VertexFit& fit(VertexHandle v) const;
   FitStats stats() const;

@@ -30,6 +30,8 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "core/mesh/repair.h"
 #include "core/mesh/tri_mesh.h"
@@ -65,6 +67,9 @@ struct DecodeReport {
   int64_t isolated_vertices = 0;      ///< vertices no face references (kept in the mesh)
   int64_t vertices_welded = 0;        ///< STL: corners merged into an equal earlier position
   RepairReport repair;                ///< with DecodeOptions::repair: what the repair did
+  /// OBJ `l` polylines: consecutive vertex pairs (0-based indices of the file), the job's
+  /// explicit feature edges (pipeline::JobOptions::feature_edges).
+  std::vector<std::pair<int, int>> feature_edges;
 };
 
 struct EncodeOptions {

@@ -63,12 +63,13 @@ class LineCursor {
   int64_t line_ = 0;
 };
 
-/// 'v' or 'f' when the line is a vertex or face statement, else 0. b is moved past the keyword.
+/// 'v', 'f' or 'l' when the line is a vertex, face or polyline statement, else 0. b is moved
+/// past the keyword.
 inline char statement(const char*& b, const char* e) {
   b = skip_space(b, e);
   if (b == e) return 0;
   const char c = *b;
-  if ((c == 'v' || c == 'f') && (b + 1 == e || is_space(b[1]))) {
+  if ((c == 'v' || c == 'f' || c == 'l') && (b + 1 == e || is_space(b[1]))) {
     ++b;
     return c;
   }
@@ -112,6 +113,8 @@ class ObjParser {
         parse_vertex(b, e, lines.line());
       else if (s == 'f')
         parse_face(b, e, lines.line());
+      else if (s == 'l')
+        parse_polyline(b, e, lines.line());
     }
   }
 
@@ -121,6 +124,9 @@ class ObjParser {
   Polygons polygon_table_;
   int64_t max_index_ = -1;  // largest 0-based index used, and its line
   int64_t max_index_line_ = 0;
+  /// Polyline segments (0-based vertex indices) and the line of each.
+  std::vector<std::pair<int, int>> segments_;
+  std::vector<int64_t> segment_lines_;
 
  private:
   // Counts v/f statements first so the limits hold before anything large is allocated.
@@ -216,6 +222,29 @@ class ObjParser {
     for (size_t j = 1; j + 1 < k; ++j) triangles_.push_back({poly_[0], poly_[j], poly_[j + 1]});
   }
 
+  // `l v1 v2 ...` (v or v/vt tokens): consecutive pairs become explicit feature edges.
+  void parse_polyline(const char* p, const char* e, int64_t line) {
+    const int64_t n_now = static_cast<int64_t>(points_.size());
+    int prev = -1;
+    for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+      long long idx = 0;
+      const auto r = std::from_chars(p, e, idx);
+      if (r.ec != std::errc() || idx == 0) fail(line, "bad polyline vertex index " + snippet(p, e));
+      const char* q = r.ptr;
+      while (q < e && !is_space(*q) && ((*q >= '0' && *q <= '9') || *q == '/' || *q == '-')) ++q;
+      if (q < e && !is_space(*q)) fail(line, "bad polyline vertex index " + snippet(p, e));
+      const long long i = idx > 0 ? idx - 1 : n_now + idx;
+      if (i < 0 || i > std::numeric_limits<int>::max() - 1)
+        fail(line, "polyline vertex index " + std::to_string(idx) + " out of range");
+      if (prev >= 0 && prev != static_cast<int>(i)) {
+        segments_.emplace_back(prev, static_cast<int>(i));
+        segment_lines_.push_back(line);
+      }
+      prev = static_cast<int>(i);
+      p = q;
+    }
+  }
+
   std::string_view bytes_;
   const DecodeOptions& options_;
   int64_t n_v_ = 0;
@@ -240,9 +269,18 @@ TriMesh decode_obj(std::string_view bytes, const DecodeOptions& options, DecodeR
     return "OBJ line " + std::to_string(locate_triangle(bytes, t)) + ": triangle " +
            std::to_string(t);
   };
+  for (size_t k = 0; k < parser.segments_.size(); ++k) {
+    const auto [a, b] = parser.segments_[k];
+    if (std::max(a, b) >= nv)
+      fail(parser.segment_lines_[k], "polyline vertex index " + std::to_string(std::max(a, b) + 1) +
+                                         " out of range (" + std::to_string(nv) + " vertices)");
+  }
   TriMesh mesh = build_mesh(parser.points_, parser.triangles_, where, 1, report,
                             &parser.polygon_table_, options.repair);
-  if (report) report->polygons_triangulated = parser.polygons_;
+  if (report) {
+    report->polygons_triangulated = parser.polygons_;
+    report->feature_edges = std::move(parser.segments_);
+  }
   return mesh;
 }
 
@@ -271,6 +309,13 @@ std::string encode_obj(const TriMesh& mesh) {
     *p++ = '\n';
   }
   out.resize(static_cast<size_t>(p - out.data()));
+  // Interior feature edges (core/features) as two-point polylines, read back as features.
+  for (auto e : mesh.edges()) {
+    if (mesh.is_boundary(e) || !mesh.status(e).feature()) continue;
+    const auto h = mesh.halfedge_handle(e, 0);
+    out += "l " + std::to_string(mesh.from_vertex_handle(h).idx() + 1) + ' ' +
+           std::to_string(mesh.to_vertex_handle(h).idx() + 1) + '\n';
+  }
   return out;
 }
 

@@ -90,7 +90,8 @@ class FoldCounter {
 }  // namespace
 
 bool is_flip_valid(const TriMesh& mesh, EdgeHandle e, const FlipPolicy& policy) {
-  if (mesh.status(e).deleted() || mesh.is_boundary(e)) return false;  // rule 1
+  // Rule 1; feature edges (features.h) are never flipped either.
+  if (mesh.status(e).deleted() || mesh.is_boundary(e) || mesh.status(e).feature()) return false;
   if (policy.may_flip && !policy.may_flip(e)) return false;
   const Quad q = quad_of(mesh, e);
   if (q.c == q.d) return false;

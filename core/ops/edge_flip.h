@@ -12,7 +12,8 @@
 
 namespace remesh::ops {
 
-/// Which edges may be flipped at all. Boundary edges are never flipped, whatever the policy.
+/// Which edges may be flipped at all. Boundary and feature edges (core/features/features.h: the
+/// edge's status feature bit) are never flipped, whatever the policy.
 struct FlipPolicy {
   /// Extra constraint (feature/locked edges); empty = every interior edge may be flipped.
   std::function<bool(EdgeHandle)> may_flip;

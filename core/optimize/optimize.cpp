@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/features/features.h"
 #include "core/quality/quality.h"
 #include "core/optimize/smoothing.h"
 
@@ -110,6 +111,22 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
 
   std::vector<Vec3> old(mesh.n_vertices());
   for (auto v : mesh.vertices()) old[v.idx()] = mesh.point(v);
+  // Feature vertices do not take the surface step: they slide along their curves below.
+  const bool features = features::count_feature_edges(mesh) > 0;
+  std::vector<char> locked;
+  std::optional<features::FeatureCurves> own_curves;
+  const features::FeatureCurves* curves = options.curves;
+  StepOptions step_options = options.step;
+  if (features && features::has_interior_features(mesh)) {
+    locked.assign(mesh.n_vertices(), 0);
+    for (auto v : mesh.vertices()) {
+      const auto i = static_cast<size_t>(v.idx());
+      locked[i] = features::on_feature(mesh, v) ||
+                  (options.step.locked && i < options.step.locked->size() && (*options.step.locked)[i]);
+    }
+    step_options.locked = &locked;
+  }
+  if (features && !curves) curves = &own_curves.emplace(mesh, options.fit.degree);
   {
     std::optional<fitting::SurfaceFitter> fitter;
     std::unique_ptr<FixedReference> fixed;
@@ -130,11 +147,11 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     }
     if (amin < options.smoothing_below_deg) {
       r.smoothed = true;
-      const auto s = smoothing_step(mesh, surface, options.threads, options.step.locked,
-                                              /*guard_folds=*/true);
+      const auto s = smoothing_step(mesh, surface, options.threads, step_options.locked,
+                                    /*guard_folds=*/true);
       r.max_displacement = s.max_displacement;
     } else {
-      auto step = options.step;
+      auto step = step_options;
       step.threads = options.threads;
       r.step = variational_step(mesh, surface, step);
       r.max_displacement = r.step.max_displacement;
@@ -149,6 +166,12 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     r.accepted = false;
     r.min_angle_after_deg = amin;
     r.max_displacement = 0;
+  }
+  if (curves) {
+    const auto slid = features::slide_features(mesh, *curves, quality::mean_edge_length(mesh));
+    r.feature_moves = slid.moved;
+    r.max_displacement = std::max(r.max_displacement, slid.max_displacement);
+    r.min_angle_after_deg = quality::min_angle(mesh) * kRadToDeg;
   }
   if (options.energy_flips)
     r.energy_flips = ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::energy,

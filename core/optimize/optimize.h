@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/features/feature_curves.h"
 #include "core/fitting/surface_fitter.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/ops/edge_flip.h"
@@ -35,6 +36,10 @@ struct OptimizeOptions {
   /// false: the mesh's vertices are not the reference's (an adapted mesh); every projection
   /// searches the reference spatially.
   bool fixed_reference_hints = true;
+  /// Feature curves the feature vertices slide along (features.h: they never take the
+  /// variational step; corners never move). Null: the curves of the mesh as it is at the
+  /// start of the iteration (built only when the mesh has feature edges).
+  const features::FeatureCurves* curves = nullptr;
 };
 
 struct OptimizeIterationResult {
@@ -45,6 +50,7 @@ struct OptimizeIterationResult {
   double min_angle_before_deg = 0, min_angle_after_deg = 0;  ///< around the vertex step
   double max_displacement = 0;
   int64_t fallbacks = 0;   ///< projections that needed the locate fallback
+  int64_t feature_moves = 0;  ///< feature vertices slid along their curve
 };
 
 /// Runs one outer iteration on `mesh` (vertex count unchanged).

@@ -1,5 +1,4 @@
 target_sources(remesh_core PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/boundary_slide.cpp
   ${CMAKE_CURRENT_LIST_DIR}/isometry_energy.cpp
   ${CMAKE_CURRENT_LIST_DIR}/optimize.cpp
   ${CMAKE_CURRENT_LIST_DIR}/smoothing.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/features/features.h"
 #include "core/optimize/parallel.h"
 #include "core/quality/quality.h"
 
@@ -12,7 +13,10 @@ namespace remesh::pipeline {
 ReferenceMetrics reference_metrics(const TriMesh& mesh, const shapes::ImplicitSurface& reference,
                                    const fitting::SurfaceFitter& fitter) {
   const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
-  std::vector<double> dist(nv, 0), nerr(nv, 0), herr(nv, 0), kerr(nv, 0);
+  std::vector<double> dist(nv, 0), nerr(nv, 0), herr(nv, 0), kerr(nv, 0), ferr(nv, 0);
+  // A reference with creases: feature vertices are measured against the exact crease curves;
+  // their normals and curvatures (one-sided, undefined on the crease) are not compared.
+  const bool creased = reference.feature_distance(Vec3::Zero()).has_value();
   optimize::parallel_for(nv, fitter.options().threads, [&](int64_t b, int64_t e) {
     for (int64_t i = b; i < e; ++i) {
       const VertexHandle v(static_cast<int>(i));
@@ -20,6 +24,10 @@ ReferenceMetrics reference_metrics(const TriMesh& mesh, const shapes::ImplicitSu
       const Vec3& x = mesh.point(v);
       const Vec3 cp = reference.closest_point(x);
       dist[i] = (x - cp).norm();
+      if (creased && features::on_feature(mesh, v)) {
+        ferr[i] = *reference.feature_distance(x);
+        continue;
+      }
       const auto d = fitter.differential(v);
       nerr[i] = (d.normal - reference.normal(cp)).norm();
       herr[i] = std::abs(d.H - reference.mean_curvature(cp));
@@ -34,6 +42,7 @@ ReferenceMetrics reference_metrics(const TriMesh& mesh, const shapes::ImplicitSu
     r.ref_normal_err_max = std::max(r.ref_normal_err_max, nerr[i]);
     r.ref_mean_curv_err_max = std::max(r.ref_mean_curv_err_max, herr[i]);
     r.ref_gauss_curv_err_max = std::max(r.ref_gauss_curv_err_max, kerr[i]);
+    if (creased) r.ref_feature_dist_max = std::max(r.ref_feature_dist_max.value_or(0), ferr[i]);
   }
   r.ref_dist_rms = nv ? std::sqrt(s2 / static_cast<double>(nv)) : 0;
   return r;
@@ -53,6 +62,7 @@ IterationMetrics measure(const TriMesh& mesh, const MeasureContext& context,
   m.valence_min = q.valence_min;
   m.valence_max = q.valence_max;
   m.folded = q.folded;
+  m.feature_edges = features::count_feature_edges(mesh);
   m.energy = q.energy;
   m.max_displacement = max_displacement;
   m.elapsed_s = elapsed_s;

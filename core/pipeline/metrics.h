@@ -18,6 +18,9 @@ struct ReferenceMetrics {
   double ref_normal_err_max = 0;       ///< max |n_fit - n_exact|
   double ref_mean_curv_err_max = 0;    ///< max |H_fit - H_exact|
   double ref_gauss_curv_err_max = 0;   ///< max |K_fit - K_exact|
+  /// References with creases: the largest distance of a feature vertex to the exact creases
+  /// (normal and curvature errors then leave feature vertices out).
+  std::optional<double> ref_feature_dist_max;
 };
 
 /// Extra fields of the mean-curvature-flow stage (defined with the stage, core/evolve).
@@ -30,6 +33,7 @@ struct IterationMetrics {
   double min_angle_deg = 0, max_angle_deg = 0;
   int valence_min = 0, valence_max = 0;
   int64_t folded = 0;
+  int64_t feature_edges = 0;  ///< edges of the feature model (creases, explicit, boundary)
   double energy = 0;
   double max_displacement = 0;
   double dist_to_input_max = 0, dist_to_input_rms = 0;  ///< to the WALF of the job's input

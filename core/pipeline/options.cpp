@@ -70,6 +70,13 @@ void validate_options(const JobOptions& o) {
     fail("evolve: end time must be finite and >= 0");
   if (!std::isfinite(o.evolve_dt) || o.evolve_dt < 0) fail("dt: must be finite and >= 0");
   if (o.adapt_every < 1) fail("adapt_every: must be at least 1");
+  if (!std::isfinite(o.feature_angle_deg) || o.feature_angle_deg < 0 || o.feature_angle_deg > 180)
+    fail("feature_angle: " + std::to_string(o.feature_angle_deg) +
+         " is out of range (0..180 degrees; 0 = no detected creases)");
+  for (const auto& [a, b] : o.feature_edges)
+    if (a < 0 || b < 0 || a == b)
+      fail("feature_edges: (" + std::to_string(a) + ", " + std::to_string(b) +
+           ") is not a pair of two vertex indices");
   if (!o.reference.empty()) (void)shapes::parse_reference(o.reference);  // names the bad part
 }
 

@@ -3,6 +3,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/features/features.h"
 #include "core/fitting/surface_fitter.h"
 #include "core/mesh/repair.h"
 #include "core/mesh/validate.h"
@@ -47,10 +48,27 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   if (options.repair) {  // the repair stage: first, lossless, every action reported
     if (mesh.n_faces() == 0) throw InvalidInput("mesh: no faces");
     const RepairReport repairs = decoded ? *decoded : repair_mesh(mesh);
+    if (!options.feature_edges.empty() &&
+        (repairs.vertices_welded > 0 || repairs.unreferenced_vertices_removed > 0))
+      throw InvalidInput("feature_edges: the repair renumbered the input's vertices (" +
+                         std::to_string(repairs.vertices_welded) + " welded, " +
+                         std::to_string(repairs.unreferenced_vertices_removed) +
+                         " unreferenced removed), so the explicit feature edges' indices no "
+                         "longer apply; give the features of a clean mesh or turn repair off");
     for (auto& w : repairs.describe()) result.warnings.push_back(std::move(w));
     ctx.repaired = repairs.actions();
   }
   check_input(mesh, result.warnings);
+  // The feature model: creases by angle, explicit edges, boundaries; corners never move.
+  features::FeatureOptions fo;
+  fo.feature_angle_deg = options.feature_angle_deg;
+  fo.edges = options.feature_edges;
+  const auto features = features::mark_features(mesh, fo);
+  if (features.dropped_short > 0)
+    result.warnings.push_back("features: " + std::to_string(features.dropped_short) +
+                              " sharp edges are not treated as creases (pieces of fewer than " +
+                              std::to_string(fo.min_detected_chain) +
+                              " edges, or that zigzag: noise)");
   if (options.adapt && options.projection == Projection::none)
     throw InvalidInput("projection none: adaptation needs a point placement (walf, linear, walton)");
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/mesh/repair.h"
@@ -50,6 +51,11 @@ struct JobOptions {
   /// Repair stage first (core/mesh/repair.h), lossless, each action a warning and counted in
   /// the input metrics' `repaired`; off: non-manifold or mis-oriented input is refused.
   bool repair = true;
+  /// Feature detection (core/features/features.h): interior edges whose face normals differ by
+  /// more than this are creases (0 = none detected); boundary edges are always features.
+  double feature_angle_deg = 60;
+  /// Explicit feature edges: pairs of vertex indices of the (repaired) input mesh.
+  std::vector<std::pair<int, int>> feature_edges;
 };
 
 /// Checks every option; @throws InvalidInput naming the parameter and the allowed range.

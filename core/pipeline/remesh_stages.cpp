@@ -8,6 +8,7 @@
 
 #include "core/adapt/adapt.h"
 #include "core/evolve/mcf.h"
+#include "core/features/feature_curves.h"
 #include "core/optimize/optimize.h"
 #include "core/pipeline/stages.h"
 #include "core/quality/quality.h"
@@ -49,7 +50,8 @@ double target_edge_length(const JobOptions& options, double input_mean_edge) {
 }
 
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
-                        const fitting::SurfaceFitter* reference, int64_t max_vertices) {
+                        const fitting::SurfaceFitter* reference, int64_t max_vertices,
+                        const features::FeatureCurves* curves) {
   const auto placement = placement_of(options.projection);
   adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
   ao.max_vertices = max_vertices;
@@ -60,6 +62,7 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int 
   // torus / ellipsoid / spot 98.5 / 97.6 / 96.3 % -> 99.3 / 99.4 / 99.2 %.
   ao.short_abs = 0.7 * h;
   auto oo = stage_optimize_options(options);
+  oo.curves = curves;
   adapt::PointPlacerFactory placers = adapt::placer_factory(placement, options.degree);
   if (reference && placement != adapt::Placement::walton) {
     // Not owned: the reference outlives the stage.
@@ -98,6 +101,9 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   const fitting::SurfaceFitter* reference = stage_reference(mesh, ctx, /*same_vertices=*/false, own);
   auto oo = stage_optimize_options(ctx.options);
   if (reference) oo.fixed_reference = reference, oo.fixed_reference_hints = false;
+  // Feature vertices slide along the stage input's feature curves.
+  const features::FeatureCurves curves(mesh, ctx.options.degree);
+  oo.curves = &curves;
   // Guards [ours]: a pass that adds folds, or that makes far more vertices than h asks for,
   // is undone and adaptation stops (the remaining iterations only optimize); the stage
   // returns its best adapted state (fewest folds, then the largest minimum angle). Reported on
@@ -124,7 +130,8 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
     if (adapting && it <= n - polish) {
       const int64_t folds_before = ctx.result.history.back().folded;
       TriMesh before = mesh;
-      adapt_and_optimize(mesh, ctx.options, h, 1, reference, static_cast<int64_t>(max_vertices));
+      adapt_and_optimize(mesh, ctx.options, h, 1, reference, static_cast<int64_t>(max_vertices),
+                         &curves);
       const int64_t folds = quality::count_folded(mesh);
       if (folds > folds_before || static_cast<double>(mesh.n_vertices()) > max_vertices) {
         ctx.result.warnings.push_back(

@@ -9,7 +9,8 @@
 
 #include "core/adapt/point_placer.h"
 #include "core/fitting/surface_fitter.h"
-#include "core/optimize/boundary_slide.h"
+#include "core/features/feature_curves.h"
+#include "core/features/features.h"
 #include "core/optimize/optimize.h"
 #include "core/quality/quality.h"
 #include "core/untangle/untangle.h"
@@ -102,6 +103,7 @@ void keep_best(TriMesh& mesh, BestState& best, StageContext& ctx, const std::str
 fitting::FitOptions job_fit_options(const JobOptions& options) {
   fitting::FitOptions f;
   f.degree = options.degree;
+  f.one_sided = true;  // fits never reach across a feature edge (features.h)
   return f;
 }
 
@@ -122,7 +124,7 @@ const fitting::SurfaceFitter* stage_reference(const TriMesh& mesh, const StageCo
     return nullptr;
   const auto* in = ctx.measure.input_fitter;
   if (in && in->options().degree == ctx.options.degree && quality::count_folded(in->mesh()) == 0 &&
-      (!same_vertices || (in->mesh().n_vertices() == mesh.n_vertices() &&
+      (!same_vertices || (in->source_vertices() == mesh.n_vertices() &&
                           in->mesh().n_faces() == mesh.n_faces())))
     return in;
   own = std::make_unique<fitting::SurfaceFitter>(mesh, job_fit_options(ctx.options));
@@ -142,6 +144,13 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   // folded one gets none: its fits are not trusted).
   std::unique_ptr<fitting::SurfaceFitter> own;
   uo.fixed_reference = stage_reference(mesh, ctx, /*same_vertices=*/true, own);
+  // Feature vertices (creases, corners) do not move while untangling.
+  std::vector<char> locked;
+  if (features::has_interior_features(mesh)) {
+    locked.assign(mesh.n_vertices(), 0);
+    for (VertexHandle v : mesh.vertices()) locked[static_cast<size_t>(v.idx())] = features::on_feature(mesh, v);
+    uo.locked = &locked;
+  }
   // The stage never returns a mesh worse than the best state it has seen (fewest folds, then
   // largest minimum angle), the input included, and gives up after kNoProgress iterations
   // without a new best: on coarse meshes with high-degree fits the iteration can diverge
@@ -205,18 +214,15 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   // improving the minimum angle (§4.8), and on fandisk 5 such steps went 17.0 -> 12.3 deg.
   BestState best;
   best.offer(mesh, ctx.result.history.back(), 0);
-  // Open boundaries: their vertices slide along the cubic reconstruction of the stage input's
-  // boundary curves (corners stay), so boundary triangles improve too.
-  const optimize::BoundaryCurves boundary(mesh);
-  std::vector<optimize::BoundaryCurves::Param> boundary_params = boundary.params();
+  // Features and open boundaries: their vertices slide along the high-order reconstruction
+  // of the stage input's feature curves (corners stay), so triangles there improve too.
+  const features::FeatureCurves curves(mesh, ctx.options.degree);
+  oo.curves = &curves;
   for (int it = 1; it <= n; ++it) {
     ctx.begin_iteration("optimize");
     const auto r = optimize::optimize_iteration(mesh, oo);
     fallbacks += r.fallbacks;
-    double moved = r.max_displacement;
-    if (boundary.n_loops() > 0)
-      moved = std::max(moved, optimize::slide_boundary(mesh, boundary, boundary_params).max_displacement);
-    const auto& m = ctx.report(mesh, "optimize", it, moved);
+    const auto& m = ctx.report(mesh, "optimize", it, r.max_displacement);
     best.offer(mesh, m, it);
     done = it;
     if (!r.accepted) break;  // §4.8: the step did not improve the minimum angle

@@ -90,8 +90,11 @@ optimize::OptimizeOptions stage_optimize_options(const JobOptions& options);
 /// `reference` (optional): the fixed reconstruction that new and moved points go onto
 /// (ReferenceSurface::input); nullptr: reconstructions of the mesh as it is.
 /// `max_vertices` (0 = none): adaptation stops after the round that exceeds it.
+/// `curves` (optional): the feature curves feature vertices slide along (nullptr: those of
+/// the mesh as it is).
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
-                        const fitting::SurfaceFitter* reference, int64_t max_vertices = 0);
+                        const fitting::SurfaceFitter* reference, int64_t max_vertices = 0,
+                        const features::FeatureCurves* curves = nullptr);
 
 /// The fixed reconstruction a stage projects onto (ReferenceSurface::input): the pipeline
 /// input's when it is fold-free (and, with same_vertices, has the mesh's vertex and face

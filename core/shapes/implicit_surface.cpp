@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/shapes/feature_shapes.h"
 #include "core/shapes/reference_surfaces.h"
 #include "core/util/errors.h"
 
@@ -82,6 +83,10 @@ double ImplicitSurface::gauss_curvature(const Vec3& p) const {
   return goldman_gauss_curvature(gradient(q), hessian(q));
 }
 
+std::optional<double> ImplicitSurface::feature_distance(const Vec3& /*p*/) const {
+  return std::nullopt;
+}
+
 std::optional<Vec3> ImplicitSurface::radial_point(double /*theta*/, double /*phi*/) const {
   return std::nullopt;
 }
@@ -116,6 +121,7 @@ std::unique_ptr<ImplicitSurface> parse_reference(std::string_view spec) {
       {"torus", {{"R", 1.0}, {"r", 0.3}}},
       {"ellipsoid", {{"a", 1.0}, {"b", 2.0}, {"c", 3.0}}},
       {"harmonic", {{"eps", 0.5}}},
+      {"cylinder", {{"r", 1.0}, {"L", 1.0}}},
   };
   const size_t colon = spec.find(':');
   const std::string_view name = trim(spec.substr(0, colon));
@@ -124,7 +130,7 @@ std::unique_ptr<ImplicitSurface> parse_reference(std::string_view spec) {
     if (name == s.name) shape = &s;
   if (shape == nullptr)
     throw InvalidInput(where + "unknown shape '" + std::string(name) +
-                       "' (expected sphere, torus, ellipsoid or harmonic)");
+                       "' (expected sphere, torus, ellipsoid, harmonic or cylinder)");
 
   std::vector<double> values;
   std::vector<bool> given(shape->params.size(), false);
@@ -164,6 +170,7 @@ std::unique_ptr<ImplicitSurface> parse_reference(std::string_view spec) {
     if (n == "sphere") return std::make_unique<Sphere>(values[0]);
     if (n == "torus") return std::make_unique<Torus>(values[0], values[1]);
     if (n == "ellipsoid") return std::make_unique<Ellipsoid>(values[0], values[1], values[2]);
+    if (n == "cylinder") return std::make_unique<CappedCylinder>(values[0], values[1]);
     return std::make_unique<HarmonicSurface>(values[0]);
   } catch (const InvalidInput& e) {
     throw InvalidInput(where + e.what());

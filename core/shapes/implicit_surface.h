@@ -36,6 +36,9 @@ class ImplicitSurface {
   /// origin in direction (sin t cos p, sin t sin p, cos t) meets the surface (used by
   /// latlong_mesh). std::nullopt (the default) for surfaces that are not star-shaped.
   virtual std::optional<Vec3> radial_point(double theta, double phi) const;
+  /// For surfaces with creases: the distance from p to the nearest exact crease curve;
+  /// std::nullopt (the default) for smooth surfaces.
+  virtual std::optional<double> feature_distance(const Vec3& p) const;
 };
 
 /// Goldman's mean curvature (average of the principal curvatures, outward normal grad F/|grad F|,
@@ -49,7 +52,8 @@ double goldman_gauss_curvature(const Vec3& g, const Eigen::Matrix3d& h);
 /// (at most 20 steps). @throws SolverError if the iteration produces a non-finite point.
 Vec3 generic_closest_point(const ImplicitSurface& surface, const Vec3& p);
 
-/// Parses "sphere:r=1", "torus:R=1,r=0.3", "ellipsoid:a=1,b=2,c=3", "harmonic:eps=0.5"
+/// Parses "sphere:r=1", "torus:R=1,r=0.3", "ellipsoid:a=1,b=2,c=3", "harmonic:eps=0.5",
+/// "cylinder:r=1,L=1" (the flat-capped cylinder of feature_shapes.h)
 /// (parameters optional, defaults as shown). @throws InvalidInput naming the bad part.
 std::unique_ptr<ImplicitSurface> parse_reference(std::string_view spec);
 

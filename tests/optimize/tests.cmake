@@ -3,4 +3,3 @@ remesh_add_test(optimize_test
   ${CMAKE_CURRENT_LIST_DIR}/variational_step_test.cpp)
 remesh_add_test(optimize_fig1_test ${CMAKE_CURRENT_LIST_DIR}/fig1_test.cpp)
 remesh_add_test(optimize_fig5_test ${CMAKE_CURRENT_LIST_DIR}/fig5_test.cpp)
-remesh_add_test(optimize_boundary_test ${CMAKE_CURRENT_LIST_DIR}/boundary_slide_test.cpp)

@@ -8,7 +8,10 @@
 // edge of the output (no part lost).
 //
 // CGAL 5.5.1 PMP::isotropic_remeshing, 5 iterations, target = the input's mean edge, no
-// feature detection (tools/peer-cgal runner, measured on this machine's build of it):
+// feature detection (tools/peer-cgal runner, measured on this machine's build of it). Ours keeps
+// creases (core/features, 60 deg): fandisk is compared with CGAL keeping its creases too
+// (detect_sharp_edges at 40 deg + protect constraints: min angle 18.45, 489 folded); without,
+// CGAL rounds the creases and reaches 27.60.
 //   mesh            CGAL min / max angle   CGAL folded (input)
 //   spot            31.97 / 101.36         4 (0)
 //   fandisk         27.60 / 114.49         133 (471, its 90-degree creases)
@@ -116,7 +119,7 @@ TEST_P(RealMeshPipeline, CliDefaults) {
 INSTANTIATE_TEST_SUITE_P(
     Vendored, RealMeshPipeline,
     ::testing::Values(Case{"spot", 31.97, false, false}, Case{"spot", 31.97, true, true},
-                      Case{"fandisk", 27.60, false, false}, Case{"fandisk", 27.60, true, true},
+                      Case{"fandisk", 18.45, false, true}, Case{"fandisk", 18.45, true, true},
                       Case{"suzanne", 19.76, false, false}, Case{"suzanne", 19.76, true, false},
                       Case{"teapot", 14.52, false, false}, Case{"teapot", 14.52, true, false},
                       Case{"stanford-bunny", 21.60, false, false}, Case{"stanford-bunny", 21.60, true, true},

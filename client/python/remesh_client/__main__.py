@@ -55,6 +55,9 @@ def parser():
                    help="points go on the reconstruction of the input or of every iteration")
     j.add_argument("--repair", default="on", choices=("on", "off"),
                    help="repair the input first (on) or refuse what needs it (off)")
+    j.add_argument("--feature-angle", type=float, default=60, metavar="DEG",
+                   help="creases: edges whose faces turn by more than DEG (0 = only explicit "
+                        "and boundary features)")
     j.add_argument("--reference", default="",
                    help="sphere:r=1 | torus:R=1,r=0.3 | ellipsoid:a=1,b=2,c=3 | harmonic:eps=0.5")
     j.add_argument("--evolve", type=float, default=0, metavar="T",
@@ -98,8 +101,8 @@ def main(argv=None):
                 target_edge=a.target_edge, target_edge_rel=a.target_edge_rel, refine=a.refine,
                 degree=a.degree, projection=a.projection, surface=a.surface,
                 reference=a.reference, evolve=a.evolve, dt=a.dt, adapt_every=a.adapt_every,
-                repair=a.repair, draco_bits=a.draco_bits, time_limit=a.time_limit,
-                on_metrics=on_metrics, progress=a.progress and not a.quiet)
+                repair=a.repair, feature_angle=a.feature_angle, draco_bits=a.draco_bits,
+                time_limit=a.time_limit, on_metrics=on_metrics, progress=a.progress and not a.quiet)
         if not a.quiet:
             for w in r.warnings:
                 print(f"remesh_client: warning: {w}", file=sys.stderr)

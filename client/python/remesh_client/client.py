@@ -416,6 +416,7 @@ class Client:
     def remesh(self, vertices, faces=None, *, optimize=0, untangle=False, adapt=False,
                target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
                surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
+               feature_angle=60, feature_edges=None,
                draco_bits=0, time_limit=0, on_metrics=None, progress=False, output_format=None,
                timeout=None, tag="remesh_client"):
         """Remeshes a triangle mesh given as numpy arrays; returns a :class:`Result`.
@@ -441,6 +442,9 @@ class Client:
             adapt_every: evolve: adapt/optimize every K steps.
             repair: repair the input first (True, default) or refuse what needs it (False;
                 also 'on' / 'off').
+            feature_angle: creases are edges whose faces turn by more than this many degrees
+                (default 60; 0 = only explicit and boundary features).
+            feature_edges: explicit feature edges, ``(k, 2)`` 0-based vertex index pairs.
             draco_bits: Draco output quantization bits (0 = lossless).
             time_limit: job time limit on the server, seconds (0 = the server's).
             on_metrics: called with each iteration's metrics dict as it arrives; an exception
@@ -464,7 +468,8 @@ class Client:
             optimize=optimize, untangle=untangle, adapt=adapt, target_edge=target_edge,
             target_edge_rel=target_edge_rel, refine=refine, degree=degree, projection=projection,
             surface=surface, reference=reference, evolve=evolve, dt=dt, adapt_every=adapt_every,
-            repair=repair, draco_bits=draco_bits, time_limit=time_limit, tag=tag)
+            repair=repair, feature_angle=feature_angle, feature_edges=feature_edges,
+            draco_bits=draco_bits, time_limit=time_limit, tag=tag)
         return self._run(spec, lambda: _chunks(buffers, CHUNK_BYTES), on_metrics=on_metrics,
                          progress=progress, timeout=timeout, optimize=optimize)
 
@@ -507,7 +512,7 @@ class Client:
     def _spec(*, input_format, output_format, total, optimize=0, untangle=False, adapt=False,
               target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
               surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
-              draco_bits=0, time_limit=0, tag=""):
+              feature_angle=60, feature_edges=None, draco_bits=0, time_limit=0, tag=""):
         """The JobSpec; bad names and types raise RemeshError(INVALID_ARGUMENT) here."""
         def pick(table, value, what):
             key = value.lower() if isinstance(value, str) else value
@@ -534,7 +539,12 @@ class Client:
                 projection=pick(_PROJECTION, projection, "projection"),
                 reference=str(reference or ""), evolve_time=float(evolve), evolve_dt=float(dt),
                 adapt_every=int(adapt_every), surface=pick(_SURFACE, surface, "surface"),
-                repair=pb.REPAIR_MODE_ON if repair else pb.REPAIR_MODE_OFF)
+                repair=pb.REPAIR_MODE_ON if repair else pb.REPAIR_MODE_OFF,
+                feature_angle_deg=float(feature_angle))
+            if feature_edges is not None:
+                for pair in feature_edges:
+                    a, b = (int(x) for x in pair)
+                    o.feature_edges.extend((a, b))
             spec = pb.JobSpec(
                 options=o, input_format=pick(_FORMATS, input_format, "input_format"),
                 output_format=pick(_FORMATS, output_format, "output_format"),

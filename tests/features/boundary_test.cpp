@@ -1,4 +1,4 @@
-// Open boundaries in the optimize stage (core/optimize/boundary_slide.h), through run_pipeline
+// Open boundaries in the optimize stage (core/features: boundary edges are feature edges), through run_pipeline
 // with the CLI's defaults (`--optimize 5`): a spherical cap whose boundary circle carries
 // irregularly spaced vertices. Boundary vertices slide along the cubic reconstruction of the
 // input's boundary polyline: they stay on the circle to O(h^4) (asserted: observed order >= 3
@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "core/mesh/validate.h"
-#include "core/optimize/boundary_slide.h"
+#include "core/features/feature_curves.h"
 #include "core/pipeline/pipeline.h"
 #include "core/quality/quality.h"
 
-namespace remesh::optimize {
+namespace remesh::features {
 namespace {
 
 constexpr double kThetaMax = 1.0;  // cap of the unit sphere, polar angle <= 1 rad
@@ -96,17 +96,18 @@ TEST(BoundarySlide, CurveEvaluationInterpolatesAndIsFourthOrder) {
   double prev = 0;
   for (double h : {0.1, 0.05, 0.025}) {
     const TriMesh m = cap(h);
-    const BoundaryCurves c(m);
-    ASSERT_EQ(c.n_loops(), 1u);
+    const FeatureCurves c(m);
+    ASSERT_EQ(c.size(), 1u);
+    ASSERT_TRUE(c.closed(0));
     // Through the points, and between them on the circle to O(h^4).
     double at_points = 0, between = 0;
     const double z = std::cos(kThetaMax), r = std::sin(kThetaMax);
     for (auto v : m.vertices()) {
-      const auto& p = c.params()[static_cast<size_t>(v.idx())];
-      if (p.loop < 0) continue;
-      EXPECT_FALSE(p.corner);
-      at_points = std::max(at_points, (c.evaluate(p.loop, p.s) - m.point(v)).norm());
-      const Vec3 q = c.evaluate(p.loop, p.s + 0.5 * h);
+      if (!m.is_boundary(v)) continue;
+      const auto p = c.locate(m.point(v));
+      ASSERT_EQ(p.chain, 0);
+      at_points = std::max(at_points, (c.evaluate(p.chain, p.s) - m.point(v)).norm());
+      const Vec3 q = c.evaluate(p.chain, p.s + 0.5 * h);
       between = std::max(between, std::hypot(std::hypot(q.x(), q.y()) - r, q.z() - z));
     }
     EXPECT_LT(at_points, 1e-12);
@@ -159,15 +160,24 @@ TEST(BoundarySlide, AdaptStageSplitsBoundaryEdgesOnTheCurve) {
     o.adapt = true;
     o.target_edge = 0.5 * quality::mean_edge_length(in);
     const auto r = pipeline::run_pipeline(in, o);
-    for (auto e : r.mesh.edges()) nb += r.mesh.is_boundary(e);
+    size_t in_range = 0;
+    for (auto e : r.mesh.edges()) {
+      if (!r.mesh.is_boundary(e)) continue;
+      ++nb;
+      const double l = r.mesh.calc_edge_length(e);
+      in_range += l >= 0.7 * o.target_edge && l <= 1.4 * o.target_edge;
+    }
     const Boundary b = measure_boundary(r.mesh);
-    std::printf("h %.3f: adapt to h/2: V %zu -> %zu, boundary edges %zu -> %zu, on the circle "
-                "%.3e, min angle %.2f%s\n",
-                h, in.n_vertices(), r.mesh.n_vertices(), nb0, nb, b.circle_err,
+    const double fraction = static_cast<double>(in_range) / static_cast<double>(nb);
+    std::printf("h %.3f: adapt to h/2: V %zu -> %zu, boundary edges %zu -> %zu (%.1f %% in "
+                "[0.7, 1.4] target), on the circle %.3e, min angle %.2f%s\n",
+                h, in.n_vertices(), r.mesh.n_vertices(), nb0, nb, 100 * fraction, b.circle_err,
                 r.summary.min_angle_deg,
                 prev > 0 ? (", order " + std::to_string(std::log2(prev / b.circle_err))).c_str() : "");
     EXPECT_TRUE(validate(r.mesh).ok());
     EXPECT_GT(nb, 3 * nb0 / 2);  // the boundary was refined
+    EXPECT_GE(fraction, 0.95);   // to the target length
+    EXPECT_GE(r.summary.min_angle_deg, 30.0);
     EXPECT_LT(b.circle_err, 0.05 * h * h);
     if (prev > 0) {
       EXPECT_GT(std::log2(prev / b.circle_err), 3.0);
@@ -177,4 +187,4 @@ TEST(BoundarySlide, AdaptStageSplitsBoundaryEdgesOnTheCurve) {
 }
 
 }  // namespace
-}  // namespace remesh::optimize
+}  // namespace remesh::features
