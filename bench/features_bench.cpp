@@ -27,7 +27,7 @@ namespace {
 using namespace remesh;
 
 const shapes::CappedCylinder kCylinder(1.0, 1.0);
-constexpr double kCylinderH = 0.0148;  // about 100k vertices
+constexpr double kCylinderH = 0.0137;  // about 100k vertices
 
 TriMesh read_obj(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -79,10 +79,11 @@ Errors fandisk_errors(const TriMesh& in, const TriMesh& out) {
 void print(const char* who, const char* mesh, const TriMesh& out, const Errors& e, double total,
            double per_iteration) {
   const auto q = quality::quality_report(out);
+  char cv[32] = "-";
+  if (e.crease_vertex >= 0) std::snprintf(cv, sizeof cv, "%.3e", e.crease_vertex);
   std::printf("%-6s %-9s V %7zu  time %7.3f s  per iteration %7.4f s  vertex err %.3e  crease "
               "err %.3e  crease vertices %s  min %5.2f  max %6.2f  folded %lld\n",
-              who, mesh, out.n_vertices(), total, per_iteration, e.vertex, e.crease,
-              e.crease_vertex >= 0 ? (std::to_string(e.crease_vertex)).c_str() : "-",
+              who, mesh, out.n_vertices(), total, per_iteration, e.vertex, e.crease, cv,
               q.min_angle_deg, q.max_angle_deg,
               static_cast<long long>(q.folded));
 }
