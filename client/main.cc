@@ -6,6 +6,7 @@
 // Exit codes: 0 ok, 1 the job or call failed (reason on one line on stderr), 2 bad usage.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include "client/cli_support.h"
 #include "core/io/mesh_io.h"
 #include "core/pipeline/pipeline.h"
+#include "core/shapes/feature_shapes.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
 #include "core/util/errors.h"
@@ -208,9 +210,13 @@ int cmd_generate(const std::string& shape, const std::string& out, int n, double
     mesh = remesh::shapes::latlong_mesh(remesh::shapes::Sphere(1.0), n, n);
   } else if (shape == "icosphere") {
     mesh = remesh::shapes::icosphere(n);
+  } else if (shape == "cylinder") {  // flat-capped, r = L = 1, edges about 2 pi / n
+    if (n < 8) throw remesh::InvalidInput("generate cylinder: --n must be >= 8");
+    mesh = remesh::shapes::capped_cylinder_mesh(remesh::shapes::CappedCylinder(1.0, 1.0),
+                                                2 * M_PI / n, 0.5, 1);
   } else {
     throw remesh::InvalidInput("generate: unknown shape '" + shape +
-                               "' (latlong-harmonic, latlong-sphere, icosphere)");
+                               "' (latlong-harmonic, latlong-sphere, icosphere, cylinder)");
   }
   remesh::io::write_mesh_file(mesh, out);
   return 0;
@@ -255,9 +261,11 @@ int main(int argc, char** argv) {
   int gen_n = 40;
   double gen_eps = 0.5;
   auto* gen = app.add_subcommand("generate", "write a test mesh (Fig. 1: latlong-harmonic)");
-  gen->add_option("SHAPE", shape, "latlong-harmonic | latlong-sphere | icosphere")->required();
+  gen->add_option("SHAPE", shape, "latlong-harmonic | latlong-sphere | icosphere | cylinder")
+      ->required();
   gen->add_option("OUT", gen_out, "output mesh")->required();
-  gen->add_option("--n", gen_n, "lat-long: n x n; icosphere: subdivision level")
+  gen->add_option("--n", gen_n,
+                  "lat-long: n x n; icosphere: subdivision level; cylinder: segments per rim")
       ->capture_default_str();
   gen->add_option("--eps", gen_eps, "harmonic amplitude")->capture_default_str();
 

@@ -54,6 +54,21 @@ expect_ok run_surface_iteration "$CLIENT" run harmonic.obj out_it.obj --quiet --
 expect_ok run_surface_input "$CLIENT" run harmonic.obj out_in.obj --quiet --optimize 2 --surface input
 cmp -s out_it.obj out_in.obj && fail "--surface iteration and input gave the same mesh"
 
+# Features: the cylinder's two rims are creases, kept (metric feature_edges) and written back
+# as OBJ l lines; --feature-angle 0 finds none; a bad --features file names its line.
+expect_ok generate_cylinder "$CLIENT" generate cylinder cyl.obj --n 32
+expect_ok run_features "$CLIENT" run cyl.obj cyl_out.obj --quiet --optimize 3 --reference cylinder:r=1,L=1 --metrics cyl.jsonl
+grep -q '"feature_edges":64' cyl.jsonl || fail "run_features: no 64 feature edges in the input record: $(head -n1 cyl.jsonl)"
+grep -q '"ref_feature_dist_max"' cyl.jsonl || fail "run_features: no ref_feature_dist_max"
+[[ $(grep -c '^l ' cyl_out.obj) -ge 64 ]] || fail "run_features: the output has no l lines for its creases"
+expect_ok run_no_features "$CLIENT" run cyl.obj cyl_nf.obj --quiet --optimize 1 --feature-angle 0 --metrics cyl_nf.jsonl
+grep -q '"feature_edges":0' cyl_nf.jsonl || fail "--feature-angle 0: features found: $(head -n1 cyl_nf.jsonl)"
+printf '0 1\n2 x\n' >bad_features.txt
+expect_error run_bad_features 1 "bad_features.txt line 2" "$CLIENT" run cyl.obj x.obj --quiet --features bad_features.txt
+printf '0 99999\n' >far_features.txt
+expect_error run_far_features 1 "feature_edges: \(0, 99999\)" "$CLIENT" run cyl.obj x.obj --quiet --features far_features.txt
+expect_error run_bad_feature_angle 1 "feature_angle" "$CLIENT" run cyl.obj x.obj --quiet --feature-angle 200
+
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n' >bad.obj
 expect_error run_missing 1 "nope.obj" "$CLIENT" run nope.obj x.obj --quiet
 expect_error run_bad_obj 1 "line 4" "$CLIENT" run bad.obj x.obj --quiet
@@ -92,6 +107,8 @@ if [[ $WITH_SERVICE == 1 || $WITH_SERVICE == ON || $WITH_SERVICE == true ]]; the
     else
       echo "skip: --optimize not available in this build: $(cat opt_run.err)"
     fi
+    expect_ok submit_features "$CLIENT" submit cyl.obj cyl_sub.obj --server "$ADDR" --quiet --optimize 3 --reference cylinder:r=1,L=1
+    cmp -s cyl_out.obj cyl_sub.obj && pass "submit == run with features" || fail "submit differs from run with features"
     expect_error submit_bad_obj 1 "INVALID_ARGUMENT.*line 4" "$CLIENT" submit bad.obj x.obj --server "$ADDR" --quiet
     expect_error submit_bad_degree 1 "error: --degree: 9 is out of range" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --degree 9
     expect_error submit_degree_zero 1 "error: --degree: 0 is out of range" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --degree 0

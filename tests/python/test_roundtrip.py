@@ -102,6 +102,20 @@ class RoundTrip(unittest.TestCase):
         np.testing.assert_allclose(r.vertices, v, atol=1e-7)
         self.assertEqual(r.metrics[0]["max_displacement"], 0.0)
 
+    def test_explicit_features_and_feature_angle(self):
+        v, f = support.icosphere(2)
+        edges = sorted({tuple(sorted((int(t[i]), int(t[(i + 1) % 3])))) for t in f[:6]
+                        for i in range(3)})
+        r = self.client.remesh(v, f, optimize=1, feature_angle=0, feature_edges=edges)
+        self.check_result(r, len(v), len(f))
+        self.assertEqual(r.metrics[0]["feature_edges"], len(edges))
+        r = self.client.remesh(v, f, optimize=1)
+        self.assertEqual(r.metrics[0]["feature_edges"], 0)  # a smooth sphere has no crease
+        with self.assertRaises(remesh_client.RemeshError) as cm:
+            self.client.remesh(v, f, optimize=1, feature_edges=[(0, len(v) + 5)])
+        self.assertEqual(cm.exception.code.name, "INVALID_ARGUMENT")
+        self.assertIn("feature_edges", str(cm.exception))
+
     def test_spot_arrays(self):
         v, f = support.read_obj(SPOT)
         self.assertEqual((len(v), len(f)), (2930, 5856))
