@@ -115,10 +115,12 @@ void Progress::operator()(const pipeline::IterationMetrics& m) {
                         "[%-8s %4d] V %lld  min %.2f deg  max %.2f deg  folds %lld",
                         m.stage.c_str(), m.iteration, static_cast<long long>(m.vertices),
                         m.min_angle_deg, m.max_angle_deg, static_cast<long long>(m.folded));
+  if (m.faceted_dist_max && n > 0 && n < static_cast<int>(sizeof buf))
+    n += std::snprintf(buf + n, sizeof buf - n, "  faceted %.3e", *m.faceted_dist_max);
   if (m.ref && n > 0 && n < static_cast<int>(sizeof buf))
-    n += std::snprintf(buf + n, sizeof buf - n, "  ref dist %.3e  normal %.3e  H %.3e",
-                       m.ref->ref_dist_max, m.ref->ref_normal_err_max,
-                       m.ref->ref_mean_curv_err_max);
+    n += std::snprintf(buf + n, sizeof buf - n, "  ref dist %.3e  faceted %.3e  normal %.3e  H %.3e",
+                       m.ref->ref_dist_max, m.ref->ref_faceted_dist_max,
+                       m.ref->ref_normal_err_max, m.ref->ref_mean_curv_err_max);
   if (m.evolve && n > 0 && n < static_cast<int>(sizeof buf))
     std::snprintf(buf + n, sizeof buf - n, "  t %.4g", m.evolve->time);
   if (tty_) {

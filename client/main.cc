@@ -45,6 +45,7 @@ struct JobArgs {
   int draco_bits = 0;
   double feature_angle = 60;
   std::string features_file;
+  double tolerance = 0, tolerance_rel = 0, min_edge = 0, max_edge = 0, gradation = 1.5;
 };
 
 void add_job_options(CLI::App* c, JobArgs& a) {
@@ -72,6 +73,14 @@ void add_job_options(CLI::App* c, JobArgs& a) {
   c->add_option("--features", a.features_file,
                 "explicit feature edges: a text file of 0-based vertex index pairs, one pair per "
                 "line (OBJ inputs may also carry `l` polylines)");
+  c->add_option("--tolerance", a.tolerance,
+                "error-driven sizing: adapt so that the triangles are within EPS of the surface "
+                "(local edge from the curvature; implies --adapt)");
+  c->add_option("--tolerance-rel", a.tolerance_rel, "the same, EPS = F x the bounding-box diagonal");
+  c->add_option("--min-edge", a.min_edge, "sizing: smallest edge (default 1e-3 x the diagonal)");
+  c->add_option("--max-edge", a.max_edge, "sizing: largest edge (default 0.2 x the diagonal)");
+  c->add_option("--gradation", a.gradation,
+                "sizing: neighbouring sizes grow by at most (G - 1) x their distance (default 1.5)");
   c->add_option("--reference", a.reference,
                 "sphere:r=1 | torus:R=1,r=0.3 | ellipsoid:a=1,b=2,c=3 | harmonic:eps=0.5");
   c->add_option("--evolve", a.evolve, "mean-curvature flow end time T");
@@ -104,6 +113,11 @@ pipeline::JobOptions job_options(const JobArgs& a) {
   o.evolve_dt = a.dt;
   o.adapt_every = a.adapt_every;
   o.feature_angle_deg = a.feature_angle;
+  o.tolerance = a.tolerance;
+  o.tolerance_rel = a.tolerance_rel;
+  o.min_edge = a.min_edge;
+  o.max_edge = a.max_edge;
+  o.gradation = a.gradation;
   if (!a.features_file.empty()) o.feature_edges = cli::read_feature_pairs(a.features_file);
   return o;
 }
@@ -210,13 +224,15 @@ int cmd_generate(const std::string& shape, const std::string& out, int n, double
     mesh = remesh::shapes::latlong_mesh(remesh::shapes::Sphere(1.0), n, n);
   } else if (shape == "icosphere") {
     mesh = remesh::shapes::icosphere(n);
+  } else if (shape == "latlong-ellipsoid") {  // semi-axes 1, 2.1, 3.3: curvature 0.09 .. 3.3
+    mesh = remesh::shapes::latlong_mesh(remesh::shapes::Ellipsoid(1.0, 2.1, 3.3), n, 2 * n);
   } else if (shape == "cylinder") {  // flat-capped, r = L = 1, edges about 2 pi / n
     if (n < 8) throw remesh::InvalidInput("generate cylinder: --n must be >= 8");
     mesh = remesh::shapes::capped_cylinder_mesh(remesh::shapes::CappedCylinder(1.0, 1.0),
                                                 2 * M_PI / n, 0.5, 1);
   } else {
     throw remesh::InvalidInput("generate: unknown shape '" + shape +
-                               "' (latlong-harmonic, latlong-sphere, icosphere, cylinder)");
+                               "' (latlong-harmonic, latlong-sphere, latlong-ellipsoid, icosphere, cylinder)");
   }
   remesh::io::write_mesh_file(mesh, out);
   return 0;
@@ -261,11 +277,13 @@ int main(int argc, char** argv) {
   int gen_n = 40;
   double gen_eps = 0.5;
   auto* gen = app.add_subcommand("generate", "write a test mesh (Fig. 1: latlong-harmonic)");
-  gen->add_option("SHAPE", shape, "latlong-harmonic | latlong-sphere | icosphere | cylinder")
+  gen->add_option("SHAPE", shape,
+                  "latlong-harmonic | latlong-sphere | latlong-ellipsoid | icosphere | cylinder")
       ->required();
   gen->add_option("OUT", gen_out, "output mesh")->required();
   gen->add_option("--n", gen_n,
-                  "lat-long: n x n; icosphere: subdivision level; cylinder: segments per rim")
+                  "lat-long: n x n (ellipsoid: n x 2n); icosphere: subdivision level; cylinder: "
+                  "segments per rim")
       ->capture_default_str();
   gen->add_option("--eps", gen_eps, "harmonic amplitude")->capture_default_str();
 

@@ -53,6 +53,11 @@ pipeline::JobOptions to_core(const v1::JobOptions& p) {
     default: throw InvalidInput("repair: unknown enum value " + std::to_string(p.repair()));
   }
   if (p.has_feature_angle_deg()) o.feature_angle_deg = p.feature_angle_deg();
+  o.tolerance = p.tolerance();
+  o.tolerance_rel = p.tolerance_rel();
+  o.min_edge = p.min_edge();
+  o.max_edge = p.max_edge();
+  if (p.gradation() != 0) o.gradation = p.gradation();
   if (p.feature_edges_size() % 2 != 0)
     throw InvalidInput("feature_edges: " + std::to_string(p.feature_edges_size()) +
                        " indices is not a list of pairs");
@@ -89,6 +94,11 @@ v1::JobOptions to_proto(const pipeline::JobOptions& o) {
                     : v1::REFERENCE_SURFACE_ITERATION);
   p.set_repair(o.repair ? v1::REPAIR_MODE_ON : v1::REPAIR_MODE_OFF);
   p.set_feature_angle_deg(o.feature_angle_deg);
+  p.set_tolerance(o.tolerance);
+  p.set_tolerance_rel(o.tolerance_rel);
+  p.set_min_edge(o.min_edge);
+  p.set_max_edge(o.max_edge);
+  p.set_gradation(o.gradation);
   for (const auto& [a, b] : o.feature_edges) {
     p.add_feature_edges(a);
     p.add_feature_edges(b);
@@ -118,6 +128,7 @@ v1::IterationMetrics to_proto(const pipeline::IterationMetrics& m) {
   p.set_elapsed_s(m.elapsed_s);
   p.set_repaired(m.repaired);
   p.set_feature_edges(m.feature_edges);
+  if (m.faceted_dist_max) p.set_faceted_dist_max(*m.faceted_dist_max);
   if (m.ref) {
     auto* r = p.mutable_ref();
     r->set_ref_dist_max(m.ref->ref_dist_max);
@@ -126,6 +137,7 @@ v1::IterationMetrics to_proto(const pipeline::IterationMetrics& m) {
     r->set_ref_mean_curv_err_max(m.ref->ref_mean_curv_err_max);
     r->set_ref_gauss_curv_err_max(m.ref->ref_gauss_curv_err_max);
     if (m.ref->ref_feature_dist_max) r->set_ref_feature_dist_max(*m.ref->ref_feature_dist_max);
+    r->set_ref_faceted_dist_max(m.ref->ref_faceted_dist_max);
   }
   if (m.evolve) {
     auto* e = p.mutable_evolve();
@@ -156,6 +168,7 @@ pipeline::IterationMetrics to_core(const v1::IterationMetrics& p) {
   m.elapsed_s = p.elapsed_s();
   m.repaired = p.repaired();
   m.feature_edges = p.feature_edges();
+  if (p.has_faceted_dist_max()) m.faceted_dist_max = p.faceted_dist_max();
   if (p.has_ref()) {
     const auto& r = p.ref();
     m.ref = pipeline::ReferenceMetrics{.ref_dist_max = r.ref_dist_max(),
@@ -164,6 +177,7 @@ pipeline::IterationMetrics to_core(const v1::IterationMetrics& p) {
                                        .ref_mean_curv_err_max = r.ref_mean_curv_err_max(),
                                        .ref_gauss_curv_err_max = r.ref_gauss_curv_err_max()};
     if (r.has_ref_feature_dist_max()) m.ref->ref_feature_dist_max = r.ref_feature_dist_max();
+    m.ref->ref_faceted_dist_max = r.ref_faceted_dist_max();
   }
   if (p.has_evolve()) {
     const auto& e = p.evolve();

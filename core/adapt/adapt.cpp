@@ -70,6 +70,14 @@ bool wants_contract(const EdgeStats& s, const AdaptThresholds& t, double l_mesh)
 
 using LazyPlacer = std::function<const PointPlacer&()>;
 
+/// The thresholds at edge e: scaled by the local size at its midpoint (sizing), else t.
+AdaptThresholds local(const TriMesh& mesh, EdgeHandle e, const AdaptThresholds& t) {
+  if (!t.sizing) return t;
+  const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
+  const Vec3 mid = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
+  return scaled(t, (*t.sizing)(mid) / t.l);
+}
+
 /// How sharply the feature curve turns at v (corner bit or not): an end or a junction (not
 /// two feature edges) turns most.
 double curve_turn(const TriMesh& mesh, VertexHandle v) {
@@ -81,22 +89,12 @@ double curve_turn(const TriMesh& mesh, VertexHandle v) {
   return turning_angle(mesh.point(ends[0]), mesh.point(v), mesh.point(ends[1]));
 }
 
-/// Whether edge e belongs to a feature handled as one (boundary edges only with t.boundary).
-bool along_feature(const TriMesh& mesh, EdgeHandle e, const AdaptThresholds& t) {
-  return mesh.is_boundary(e) ? t.boundary : mesh.status(e).feature();
-}
-
-int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlacer& placer) {
-  std::vector<std::pair<double, EdgeHandle>> cand;
-  for (EdgeHandle e : mesh.edges()) {
-    const EdgeStats s = edge_stats(mesh, e);
-    if (wants_split(s, t)) cand.emplace_back(s.len, e);
-  }
-  if (cand.empty()) return 0;
+/// Splits the candidates (sorted here, longest first), at most one split per face.
+int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle>> cand,
+                         const PointPlacer& pl, bool boundary_curves) {
   std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
     return x.first > y.first || (x.first == y.first && x.second.idx() < y.second.idx());
   });
-  const PointPlacer& pl = placer();
   auto modified = OpenMesh::makeTemporaryProperty<FaceHandle, bool>(mesh);
   for (FaceHandle f : mesh.faces()) modified[f] = false;
   int64_t n = 0;
@@ -110,13 +108,23 @@ int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlace
     const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
     const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
     // Feature edges are split on their curve, the rest on the surface.
-    const Vec3 p = along_feature(mesh, e, t) ? features::feature_edge_point(mesh, e)
-                                             : pl.edge_point(a, b, 0.5);
+    const bool on_curve = mesh.is_boundary(e) ? boundary_curves : mesh.status(e).feature();
+    const Vec3 p = on_curve ? features::feature_edge_point(mesh, e) : pl.edge_point(a, b, 0.5);
     const VertexHandle m = features::split_feature_edge(mesh, e, p);
     for (FaceHandle f : mesh.vf_range(m)) modified[f] = true;
     ++n;
   }
   return n;
+}
+
+int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlacer& placer) {
+  std::vector<std::pair<double, EdgeHandle>> cand;
+  for (EdgeHandle e : mesh.edges()) {
+    const EdgeStats s = edge_stats(mesh, e);
+    if (wants_split(s, local(mesh, e, t))) cand.emplace_back(s.len, e);
+  }
+  if (cand.empty()) return 0;
+  return split_candidates(mesh, std::move(cand), placer(), t.boundary);
 }
 
 std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresholds& t,
@@ -128,7 +136,7 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
   for (EdgeHandle e : mesh.edges()) {
     if (mesh.is_boundary(e) && !t.boundary) continue;
     const EdgeStats s = edge_stats(mesh, e);
-    if (wants_contract(s, t, l_mesh)) cand.emplace_back(s.len, e);
+    if (wants_contract(s, local(mesh, e, t), l_mesh)) cand.emplace_back(s.len, e);
   }
   if (cand.empty()) return {0, 0};
   std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
@@ -146,7 +154,8 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
     HalfedgeHandle h = mesh.halfedge_handle(e, 0);
     const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
     if (modified[a] || modified[b]) continue;
-    if (!wants_contract(edge_stats(mesh, e), t, l_mesh)) continue;
+    const AdaptThresholds te = local(mesh, e, t);
+    if (!wants_contract(edge_stats(mesh, e), te, l_mesh)) continue;
     std::vector<HalfedgeHandle> tries;
     Vec3 p;
     if (features::is_feature(mesh, e)) {
@@ -178,7 +187,7 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
     }
     bool done = false;
     for (HalfedgeHandle hc : tries) {
-      if (!collapse_valid(mesh, hc, p, t)) continue;
+      if (!collapse_valid(mesh, hc, p, te)) continue;
       const VertexHandle keep = mesh.to_vertex_handle(hc);
       const features::FeatureEdgeMemo memo(mesh, hc);
       mesh.collapse(hc);
@@ -220,7 +229,26 @@ AdaptThresholds resolve_thresholds(const AdaptOptions& o) {
   t.normal_cos = o.normal_cos;
   t.short_abs = std::max(o.short_abs, 0.0);
   t.boundary = o.contract_boundary;
+  if (o.sizing) t.sizing = &o.sizing;
   return t;
+}
+
+AdaptThresholds scaled(const AdaptThresholds& t, double s) {
+  AdaptThresholds u = t;
+  u.sizing = nullptr;
+  u.l *= s;
+  u.L *= s;
+  u.s *= s;
+  u.S *= s;
+  u.short_abs *= s;
+  return u;
+}
+
+int64_t split_edges(TriMesh& mesh, std::vector<EdgeHandle> edges, const PointPlacer& placer) {
+  std::vector<std::pair<double, EdgeHandle>> cand;
+  for (EdgeHandle e : edges)
+    if (!mesh.status(e).deleted()) cand.emplace_back(mesh.calc_edge_length(e), e);
+  return split_candidates(mesh, std::move(cand), placer, true);
 }
 
 bool link_condition(const TriMesh& mesh, HalfedgeHandle h) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <utility>
+#include <vector>
 
 #include "core/adapt/point_placer.h"
 #include "core/mesh/tri_mesh.h"
@@ -49,6 +50,9 @@ struct AdaptOptions {
   /// the surface placer's point. Off: boundary edges are never contracted and are split with
   /// the placer.
   bool contract_boundary = false;
+  /// Local target edge length at a point (error-driven sizing, sizing.h); empty: h everywhere.
+  /// Every length threshold of an edge is scaled by sizing(midpoint) / h.
+  std::function<double(const Vec3&)> sizing;
 };
 
 /// Thresholds of §6.2 resolved from AdaptOptions (all absolute).
@@ -56,7 +60,11 @@ struct AdaptThresholds {
   double l, L, s, theta_l, theta_s, r, R, S, normal_cos;
   double short_abs = 0;  ///< absolute shortness (0 = off)
   bool boundary = false; ///< AdaptOptions::contract_boundary
+  /// AdaptOptions::sizing (points into the options, which must outlive the thresholds), or null.
+  const std::function<double(const Vec3&)>* sizing = nullptr;
 };
+/// The thresholds with every length scaled by s (local sizing).
+AdaptThresholds scaled(const AdaptThresholds& t, double s);
 /// @throws InvalidInput if h is not finite and positive.
 AdaptThresholds resolve_thresholds(const AdaptOptions& options);
 
@@ -77,6 +85,11 @@ struct AdaptResult {
 /// @pre closed or bordered 2-manifold triangle mesh.
 /// @throws InvalidInput for bad options.
 AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options, const PointPlacerFactory& factory = {});
+
+/// Splits the given edges (longest first, at most one split per face), feature and boundary
+/// edges at their curve's midpoint (features.h), the others at the placer's edge point.
+/// @return number of splits.
+int64_t split_edges(TriMesh& mesh, std::vector<EdgeHandle> edges, const PointPlacer& placer);
 
 /// One split pass (exposed for tests and custom loops). @return number of splits.
 int64_t split_pass(TriMesh& mesh, const AdaptThresholds& t, const PointPlacer& placer);

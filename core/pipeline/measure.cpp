@@ -10,6 +10,36 @@
 
 namespace remesh::pipeline {
 
+std::array<Vec3, 7> face_samples(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return {(a + b + c) / 3,           0.5 * (a + b),           0.5 * (b + c),
+          0.5 * (c + a),             (4 * a + b + c) / 6,     (a + 4 * b + c) / 6,
+          (a + b + 4 * c) / 6};
+}
+
+namespace {
+
+/// Largest distance of the triangles' sample points to a surface, `closest(p)` its closest point.
+template <class Closest>
+double faceted_distance(const TriMesh& mesh, int threads, const Closest& closest) {
+  const int64_t nf = static_cast<int64_t>(mesh.n_faces());
+  std::vector<double> d(static_cast<size_t>(nf), 0);
+  optimize::parallel_for(nf, threads, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) {
+      const FaceHandle f(static_cast<int>(i));
+      if (mesh.status(f).deleted()) continue;
+      auto it = mesh.cfv_iter(f);
+      const Vec3 x0 = mesh.point(*it), x1 = mesh.point(*++it), x2 = mesh.point(*++it);
+      for (const Vec3& p : face_samples(x0, x1, x2)) {
+        const Vec3 q = closest(p);
+        if (q.allFinite()) d[static_cast<size_t>(i)] = std::max(d[static_cast<size_t>(i)], (p - q).norm());
+      }
+    }
+  });
+  return d.empty() ? 0 : *std::max_element(d.begin(), d.end());
+}
+
+}  // namespace
+
 ReferenceMetrics reference_metrics(const TriMesh& mesh, const shapes::ImplicitSurface& reference,
                                    const fitting::SurfaceFitter& fitter) {
   const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
@@ -45,6 +75,8 @@ ReferenceMetrics reference_metrics(const TriMesh& mesh, const shapes::ImplicitSu
     if (creased) r.ref_feature_dist_max = std::max(r.ref_feature_dist_max.value_or(0), ferr[i]);
   }
   r.ref_dist_rms = nv ? std::sqrt(s2 / static_cast<double>(nv)) : 0;
+  r.ref_faceted_dist_max = faceted_distance(mesh, fitter.options().threads,
+                                            [&](const Vec3& p) { return reference.closest_point(p); });
   return r;
 }
 
@@ -80,6 +112,10 @@ IterationMetrics measure(const TriMesh& mesh, const MeasureContext& context,
     for (double x : d) m.dist_to_input_max = std::max(m.dist_to_input_max, x), s2 += x * x;
     m.dist_to_input_rms = nv ? std::sqrt(s2 / static_cast<double>(nv)) : 0;
   }
+  if (context.faceted && context.input_fitter)
+    m.faceted_dist_max = faceted_distance(mesh, context.fit.threads, [&](const Vec3& p) {
+      return context.input_fitter->project_global(p);
+    });
   if (context.reference) {
     std::optional<fitting::SurfaceFitter> own;
     if (!current_fitter) current_fitter = &own.emplace(mesh, context.fit);

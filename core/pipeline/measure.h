@@ -2,6 +2,7 @@
 /// @file measure.h
 /// Per-iteration metrics of ARCHITECTURE.md §4, reusable by every stage.
 
+#include <array>
 #include <string>
 
 #include "core/fitting/surface_fitter.h"
@@ -18,7 +19,14 @@ struct MeasureContext {
   /// Analytic reference surface (ref_* fields); null: no `ref` group.
   const shapes::ImplicitSurface* reference = nullptr;
   fitting::FitOptions fit;  ///< fits built on the measured mesh for normals/curvatures
+  /// Also faceted_dist_max: the largest distance of points inside the triangles to the input's
+  /// reconstruction (jobs with a sizing tolerance).
+  bool faceted = false;
 };
+
+/// Sample points inside triangle (a, b, c) where a flat triangle is farthest from a curved
+/// surface through its corners: the centroid, the edge midpoints and the points (4, 1, 1)/6.
+std::array<Vec3, 7> face_samples(const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// Quality fields (quality_report), distance to the input's WALF (project_global), and with a
 /// reference: ref_dist = |x - cp(x)|, normal/H/K errors of a degree-`fit.degree` fit of the

@@ -61,6 +61,7 @@ void fields(JsonLine& j, const IterationMetrics& m) {
   j.num("valence_max", m.valence_max);
   j.num("folded", m.folded);
   j.num("feature_edges", m.feature_edges);
+  if (m.faceted_dist_max) j.num("faceted_dist_max", *m.faceted_dist_max);
   j.num("energy", m.energy);
   j.num("max_displacement", m.max_displacement);
   j.num("dist_to_input_max", m.dist_to_input_max);
@@ -74,6 +75,7 @@ void fields(JsonLine& j, const IterationMetrics& m) {
     j.num("ref_mean_curv_err_max", m.ref->ref_mean_curv_err_max);
     j.num("ref_gauss_curv_err_max", m.ref->ref_gauss_curv_err_max);
     if (m.ref->ref_feature_dist_max) j.num("ref_feature_dist_max", *m.ref->ref_feature_dist_max);
+    j.num("ref_faceted_dist_max", m.ref->ref_faceted_dist_max);
   }
   if (m.evolve) {
     j.num("time", m.evolve->time);

@@ -21,6 +21,9 @@ struct ReferenceMetrics {
   /// References with creases: the largest distance of a feature vertex to the exact creases
   /// (normal and curvature errors then leave feature vertices out).
   std::optional<double> ref_feature_dist_max;
+  /// Largest distance of points inside the triangles (pipeline::face_samples) to the exact
+  /// surface: the faceted output's geometric error.
+  double ref_faceted_dist_max = 0;
 };
 
 /// Extra fields of the mean-curvature-flow stage (defined with the stage, core/evolve).
@@ -34,6 +37,9 @@ struct IterationMetrics {
   int valence_min = 0, valence_max = 0;
   int64_t folded = 0;
   int64_t feature_edges = 0;  ///< edges of the feature model (creases, explicit, boundary)
+  /// Jobs with a sizing tolerance: the largest distance of points inside the triangles to the
+  /// reconstruction of the job's input (the estimate of ref_faceted_dist_max).
+  std::optional<double> faceted_dist_max;
   double energy = 0;
   double max_displacement = 0;
   double dist_to_input_max = 0, dist_to_input_rms = 0;  ///< to the WALF of the job's input

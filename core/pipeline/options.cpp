@@ -1,5 +1,6 @@
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "core/pipeline/pipeline.h"
 #include "core/shapes/implicit_surface.h"
@@ -64,8 +65,24 @@ void validate_options(const JobOptions& o) {
     fail("target_edge and target_edge_rel: give only one of them");
   if (o.target_edge_rel > 0 && (o.target_edge_rel < 1e-3 || o.target_edge_rel > 1e3))
     fail("target_edge_rel: " + std::to_string(o.target_edge_rel) + " is out of range (0.001..1000)");
-  if (o.adapt && o.target_edge == 0 && o.target_edge_rel == 0)
-    fail("adapt: needs target_edge or target_edge_rel");
+  for (const auto& [name, v] : {std::pair{"tolerance", o.tolerance}, {"tolerance_rel", o.tolerance_rel},
+                                 {"min_edge", o.min_edge}, {"max_edge", o.max_edge}})
+    if (!std::isfinite(v) || v < 0) fail(std::string(name) + ": must be finite and >= 0");
+  if (o.tolerance > 0 && o.tolerance_rel > 0)
+    fail("tolerance and tolerance_rel: give only one of them");
+  if (o.tolerance_rel > 0.1)
+    fail("tolerance_rel: " + std::to_string(o.tolerance_rel) + " is out of range (0..0.1)");
+  if (!(o.gradation > 1) || !std::isfinite(o.gradation))
+    fail("gradation: " + std::to_string(o.gradation) + " must be > 1");
+  if (o.min_edge > 0 && o.max_edge > 0 && o.min_edge > o.max_edge)
+    fail("min_edge: " + std::to_string(o.min_edge) + " exceeds max_edge " + std::to_string(o.max_edge));
+  const bool sizing = o.tolerance > 0 || o.tolerance_rel > 0;
+  if (sizing && (o.target_edge > 0 || o.target_edge_rel > 0))
+    fail("tolerance: give a tolerance or a target edge (target_edge, target_edge_rel), not both");
+  if (sizing && o.evolve_time > 0)
+    fail("tolerance: error-driven sizing is not available with evolve (the surface moves)");
+  if (o.adapt && !sizing && o.target_edge == 0 && o.target_edge_rel == 0)
+    fail("adapt: needs target_edge, target_edge_rel or a tolerance");
   if (!std::isfinite(o.evolve_time) || o.evolve_time < 0)
     fail("evolve: end time must be finite and >= 0");
   if (!std::isfinite(o.evolve_dt) || o.evolve_dt < 0) fail("dt: must be finite and >= 0");

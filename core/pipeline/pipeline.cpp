@@ -69,7 +69,7 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
                               " sharp edges are not treated as creases (pieces of fewer than " +
                               std::to_string(fo.min_detected_chain) +
                               " edges, or that zigzag: noise)");
-  if (options.adapt && options.projection == Projection::none)
+  if (adapts(options) && options.projection == Projection::none)
     throw InvalidInput("projection none: adaptation needs a point placement (walf, linear, walton)");
 
   // Input metrics, with the WALF of the input (dist_to_input_*) and the reference (ref_*).
@@ -77,6 +77,7 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   if (!options.reference.empty()) reference = shapes::parse_reference(options.reference);
   const double t_in = ctx.elapsed();
   ctx.measure.fit = job_fit_options(options);
+  ctx.measure.faceted = options.tolerance > 0 || options.tolerance_rel > 0;
   const fitting::SurfaceFitter input_fitter(mesh, ctx.measure.fit);
   ctx.measure.input_fitter = &input_fitter;
   ctx.measure.reference = reference.get();
@@ -84,9 +85,9 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   ctx.time_stage("input", ctx.elapsed() - t_in, 0);
 
   // Stages in the order of ALGORITHMS.md §0.
-  if (options.untangle || options.optimize_iterations > 0 || options.adapt)
+  if (options.untangle || options.optimize_iterations > 0 || adapts(options))
     run_untangle_stage(mesh, ctx);
-  if (options.adapt)
+  if (adapts(options))
     run_adapt_stage(mesh, ctx, quality::mean_edge_length(mesh));  // interleaves optimization
   else
     run_optimize_stage(mesh, ctx);

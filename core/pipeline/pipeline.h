@@ -56,7 +56,19 @@ struct JobOptions {
   double feature_angle_deg = 60;
   /// Explicit feature edges: pairs of vertex indices of the (repaired) input mesh.
   std::vector<std::pair<int, int>> feature_edges;
+  /// Error-driven sizing (core/adapt/sizing.h): adapt so that the output's triangles are within
+  /// this distance of the surface (absolute; or tolerance_rel x the input's bounding-box
+  /// diagonal); either one turns the adapt stage on, with the local target edge from the
+  /// curvature instead of target_edge.
+  double tolerance = 0;
+  double tolerance_rel = 0;
+  double min_edge = 0;    ///< sizing: smallest target edge (0 = 1e-3 x the diagonal)
+  double max_edge = 0;    ///< sizing: largest target edge (0 = 0.2 x the diagonal)
+  double gradation = 1.5; ///< sizing: neighbouring sizes grow by at most (gradation - 1) x distance
 };
+
+/// Whether the job runs the adapt stage (adapt, or a tolerance).
+inline bool adapts(const JobOptions& o) { return o.adapt || o.tolerance > 0 || o.tolerance_rel > 0; }
 
 /// Checks every option; @throws InvalidInput naming the parameter and the allowed range.
 void validate_options(const JobOptions& options);

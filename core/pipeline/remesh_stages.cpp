@@ -1,9 +1,12 @@
 // Stages that change the vertex set or the element type: adapt (interleaved with
 // optimization, ALGORITHMS.md §0/§6), evolve (mean-curvature flow, §11) and refine (§8).
 #include <algorithm>
+#include <array>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/adapt/adapt.h"
@@ -40,6 +43,14 @@ std::string num(double x) {
 
 }  // namespace
 
+double sizing_tolerance(const JobOptions& options, const TriMesh& mesh) {
+  if (options.tolerance > 0) return options.tolerance;
+  if (!(options.tolerance_rel > 0)) return 0;
+  Eigen::AlignedBox3d box;
+  for (VertexHandle v : mesh.vertices()) box.extend(mesh.point(v));
+  return options.tolerance_rel * box.diagonal().norm();
+}
+
 double target_edge_length(const JobOptions& options, double input_mean_edge) {
   const double h = options.target_edge > 0 ? options.target_edge
                                            : options.target_edge_rel * input_mean_edge;
@@ -49,9 +60,38 @@ double target_edge_length(const JobOptions& options, double input_mean_edge) {
   return h;
 }
 
+namespace {
+
+/// The longest edge of every triangle with a sample point (face_samples) farther than eps from
+/// the reference's reconstruction.
+std::vector<EdgeHandle> edges_over_tolerance(const TriMesh& mesh, const fitting::SurfaceFitter& ref,
+                                             double eps) {
+  std::vector<EdgeHandle> out;
+  for (FaceHandle f : mesh.faces()) {
+    std::array<Vec3, 3> x;
+    size_t i = 0;
+    for (VertexHandle v : mesh.fv_range(f)) x[i++] = mesh.point(v);
+    bool over = false;
+    for (const Vec3& p : face_samples(x[0], x[1], x[2]))
+      over = over || (ref.project_global(p) - p).norm() > eps;
+    if (!over) continue;
+    EdgeHandle longest;
+    double lmax = -1;
+    for (HalfedgeHandle h : mesh.fh_range(f))
+      if (const double l = mesh.calc_edge_length(h); l > lmax) lmax = l, longest = mesh.edge_handle(h);
+    out.push_back(longest);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace
+
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
                         const fitting::SurfaceFitter* reference, int64_t max_vertices,
-                        const features::FeatureCurves* curves) {
+                        const features::FeatureCurves* curves, const adapt::SizingField* sizing,
+                        double tolerance) {
   const auto placement = placement_of(options.projection);
   adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
   ao.max_vertices = max_vertices;
@@ -71,20 +111,48 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int 
     oo.fixed_reference = reference;
     oo.fixed_reference_hints = false;  // splits and contractions renumber the vertices
   }
+  if (sizing) ao.sizing = [sizing](const Vec3& p) { return (*sizing)(p); };
   adapt::adapt(mesh, ao, placers);
+  if (sizing && reference && tolerance > 0) {
+    // A posteriori: split where a triangle is still farther than eps from the surface.
+    for (int round = 0; round < 3; ++round) {
+      // With a 10 % margin: the optimization that follows moves the vertices a little.
+      const auto over = edges_over_tolerance(mesh, *reference, 0.9 * tolerance);
+      if (over.empty()) break;
+      const auto placer = placers(mesh);
+      adapt::split_edges(mesh, over, *placer);
+      mesh.garbage_collection();
+    }
+  }
   for (int i = 0; i < optimize_steps; ++i)
     if (!optimize::optimize_iteration(mesh, oo).accepted) break;
 }
 
 void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
-  if (!ctx.options.adapt) return;
-  const double h = target_edge_length(ctx.options, input_mean_edge);
+  if (!adapts(ctx.options)) return;
+  // Error-driven sizing: the local target edge from the curvature of the stage input's
+  // reconstruction (its own fits when points do not go onto the input's).
+  const double tolerance = sizing_tolerance(ctx.options, mesh);
+  std::unique_ptr<fitting::SurfaceFitter> sizing_fit;
+  std::optional<adapt::SizingField> sizing;
+  if (tolerance > 0) {
+    const auto* in = ctx.measure.input_fitter;
+    const fitting::SurfaceFitter* base = in && in->source_vertices() == mesh.n_vertices() ? in : nullptr;
+    if (!base) base = (sizing_fit = std::make_unique<fitting::SurfaceFitter>(mesh, job_fit_options(ctx.options))).get();
+    sizing.emplace(*base, adapt::SizingOptions{.tolerance = tolerance,
+                                               .min_edge = ctx.options.min_edge,
+                                               .max_edge = ctx.options.max_edge,
+                                               .gradation = ctx.options.gradation});
+  }
+  const double h = sizing ? sizing->max_size() : target_edge_length(ctx.options, input_mean_edge);
   // Guard against absurd targets before any work: the vertex count scales as (h0/h)^2.
   // (The prediction can exceed any integer type: it is printed as a double, never cast.)
-  const double predicted = std::pow(input_mean_edge / h, 2.0) * static_cast<double>(mesh.n_vertices());
+  const double predicted =
+      sizing ? sizing->predicted_vertices()
+             : std::pow(input_mean_edge / h, 2.0) * static_cast<double>(mesh.n_vertices());
   if (!(predicted <= 5e7))
-    throw LimitExceeded("target_edge: " + num(h) + " would make about " + num(predicted) +
-                        " vertices (limit 5e7)");
+    throw LimitExceeded((sizing ? "tolerance: " + num(tolerance) : "target_edge: " + num(h)) +
+                        " would make about " + num(predicted) + " vertices (limit 5e7)");
   const int n = ctx.options.optimize_iterations > 0 ? ctx.options.optimize_iterations
                                                     : kDefaultAdaptIterations;
   const double t0 = ctx.elapsed();
@@ -131,7 +199,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
       const int64_t folds_before = ctx.result.history.back().folded;
       TriMesh before = mesh;
       adapt_and_optimize(mesh, ctx.options, h, 1, reference, static_cast<int64_t>(max_vertices),
-                         &curves);
+                         &curves, sizing ? &*sizing : nullptr, tolerance);
       const int64_t folds = quality::count_folded(mesh);
       if (folds > folds_before || static_cast<double>(mesh.n_vertices()) > max_vertices) {
         ctx.result.warnings.push_back(

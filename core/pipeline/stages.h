@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "core/adapt/sizing.h"
 #include "core/evolve/mcf.h"
 #include "core/optimize/optimize.h"
 #include "core/pipeline/measure.h"
@@ -83,6 +84,9 @@ void run_optimize_stage(TriMesh& mesh, StageContext& context);
 /// The target edge length h of an adapt job (absolute, or relative to the input's mean edge).
 /// @throws InvalidInput when it does not resolve to a positive length.
 double target_edge_length(const JobOptions& options, double input_mean_edge);
+/// The job's absolute sizing tolerance (tolerance, or tolerance_rel x the bounding-box
+/// diagonal of `mesh`); 0 without one.
+double sizing_tolerance(const JobOptions& options, const TriMesh& mesh);
 /// Optimizer options of the job (fit degree, projection).
 optimize::OptimizeOptions stage_optimize_options(const JobOptions& options);
 /// One adaptation (split/contract with the job's point placement) followed by up to
@@ -92,9 +96,14 @@ optimize::OptimizeOptions stage_optimize_options(const JobOptions& options);
 /// `max_vertices` (0 = none): adaptation stops after the round that exceeds it.
 /// `curves` (optional): the feature curves feature vertices slide along (nullptr: those of
 /// the mesh as it is).
+/// `sizing` (optional): error-driven sizing (the local target edge; h is then only the base the
+/// thresholds scale from), with `tolerance` its eps: after adaptation, the longest edge of every
+/// triangle farther than 0.9 eps from `reference` (at face_samples) is split, for up to 3
+/// rounds.
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
                         const fitting::SurfaceFitter* reference, int64_t max_vertices = 0,
-                        const features::FeatureCurves* curves = nullptr);
+                        const features::FeatureCurves* curves = nullptr,
+                        const adapt::SizingField* sizing = nullptr, double tolerance = 0);
 
 /// The fixed reconstruction a stage projects onto (ReferenceSurface::input): the pipeline
 /// input's when it is fold-free (and, with same_vertices, has the mesh's vertex and face

@@ -58,6 +58,11 @@ def parser():
     j.add_argument("--feature-angle", type=float, default=60, metavar="DEG",
                    help="creases: edges whose faces turn by more than DEG (0 = only explicit "
                         "and boundary features)")
+    j.add_argument("--tolerance", type=float, default=0, metavar="EPS",
+                   help="error-driven sizing: triangles within EPS of the surface (implies "
+                        "--adapt)")
+    j.add_argument("--tolerance-rel", type=float, default=0, metavar="F",
+                   help="the same, EPS = F x the bounding-box diagonal")
     j.add_argument("--reference", default="",
                    help="sphere:r=1 | torus:R=1,r=0.3 | ellipsoid:a=1,b=2,c=3 | harmonic:eps=0.5")
     j.add_argument("--evolve", type=float, default=0, metavar="T",
@@ -101,7 +106,8 @@ def main(argv=None):
                 target_edge=a.target_edge, target_edge_rel=a.target_edge_rel, refine=a.refine,
                 degree=a.degree, projection=a.projection, surface=a.surface,
                 reference=a.reference, evolve=a.evolve, dt=a.dt, adapt_every=a.adapt_every,
-                repair=a.repair, feature_angle=a.feature_angle, draco_bits=a.draco_bits,
+                repair=a.repair, feature_angle=a.feature_angle, tolerance=a.tolerance,
+                tolerance_rel=a.tolerance_rel, draco_bits=a.draco_bits,
                 time_limit=a.time_limit, on_metrics=on_metrics, progress=a.progress and not a.quiet)
         if not a.quiet:
             for w in r.warnings:

@@ -416,7 +416,7 @@ class Client:
     def remesh(self, vertices, faces=None, *, optimize=0, untangle=False, adapt=False,
                target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
                surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
-               feature_angle=60, feature_edges=None,
+               feature_angle=60, feature_edges=None, tolerance=0, tolerance_rel=0,
                draco_bits=0, time_limit=0, on_metrics=None, progress=False, output_format=None,
                timeout=None, tag="remesh_client"):
         """Remeshes a triangle mesh given as numpy arrays; returns a :class:`Result`.
@@ -445,6 +445,9 @@ class Client:
             feature_angle: creases are edges whose faces turn by more than this many degrees
                 (default 60; 0 = only explicit and boundary features).
             feature_edges: explicit feature edges, ``(k, 2)`` 0-based vertex index pairs.
+            tolerance: error-driven sizing: adapt so that the triangles are within this
+                distance of the surface (implies ``adapt``); ``tolerance_rel``: the same as a
+                factor of the bounding-box diagonal.
             draco_bits: Draco output quantization bits (0 = lossless).
             time_limit: job time limit on the server, seconds (0 = the server's).
             on_metrics: called with each iteration's metrics dict as it arrives; an exception
@@ -469,7 +472,7 @@ class Client:
             target_edge_rel=target_edge_rel, refine=refine, degree=degree, projection=projection,
             surface=surface, reference=reference, evolve=evolve, dt=dt, adapt_every=adapt_every,
             repair=repair, feature_angle=feature_angle, feature_edges=feature_edges,
-            draco_bits=draco_bits, time_limit=time_limit, tag=tag)
+            tolerance=tolerance, tolerance_rel=tolerance_rel, draco_bits=draco_bits, time_limit=time_limit, tag=tag)
         return self._run(spec, lambda: _chunks(buffers, CHUNK_BYTES), on_metrics=on_metrics,
                          progress=progress, timeout=timeout, optimize=optimize)
 
@@ -512,7 +515,8 @@ class Client:
     def _spec(*, input_format, output_format, total, optimize=0, untangle=False, adapt=False,
               target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
               surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
-              feature_angle=60, feature_edges=None, draco_bits=0, time_limit=0, tag=""):
+              feature_angle=60, feature_edges=None, tolerance=0, tolerance_rel=0, draco_bits=0,
+              time_limit=0, tag=""):
         """The JobSpec; bad names and types raise RemeshError(INVALID_ARGUMENT) here."""
         def pick(table, value, what):
             key = value.lower() if isinstance(value, str) else value
@@ -540,7 +544,8 @@ class Client:
                 reference=str(reference or ""), evolve_time=float(evolve), evolve_dt=float(dt),
                 adapt_every=int(adapt_every), surface=pick(_SURFACE, surface, "surface"),
                 repair=pb.REPAIR_MODE_ON if repair else pb.REPAIR_MODE_OFF,
-                feature_angle_deg=float(feature_angle))
+                feature_angle_deg=float(feature_angle), tolerance=float(tolerance),
+                tolerance_rel=float(tolerance_rel))
             if feature_edges is not None:
                 for pair in feature_edges:
                     a, b = (int(x) for x in pair)
@@ -562,7 +567,8 @@ class Client:
         bar = None
         if progress:
             o = spec.options
-            simple = not (o.adapt or o.evolve_time > 0 or o.untangle)
+            simple = not (o.adapt or o.tolerance > 0 or o.tolerance_rel > 0 or o.evolve_time > 0
+                          or o.untangle)
             bar = _ProgressBar(1 + int(optimize) if simple else None)
         backoff = self.backoff_s
         try:

@@ -1,0 +1,74 @@
+#include "core/adapt/sizing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/util/errors.h"
+
+namespace remesh::adapt {
+
+SizingField::SizingField(const fitting::SurfaceFitter& reference, const SizingOptions& o)
+    : ref_(&reference) {
+  if (!(std::isfinite(o.tolerance) && o.tolerance > 0))
+    throw InvalidInput("tolerance: must be a finite distance > 0");
+  if (!(o.gradation > 1) || !std::isfinite(o.gradation))
+    throw InvalidInput("gradation: must be > 1");
+  const TriMesh& m = reference.mesh();
+  Eigen::AlignedBox3d box;
+  for (VertexHandle v : m.vertices()) box.extend(m.point(v));
+  const double diag = box.isEmpty() ? 1.0 : box.diagonal().norm();
+  const double lo = o.min_edge > 0 ? o.min_edge : 1e-3 * diag;
+  const double hi = o.max_edge > 0 ? o.max_edge : 0.2 * diag;
+  if (!(lo <= hi))
+    throw InvalidInput("min_edge / max_edge: min_edge " + std::to_string(lo) +
+                       " exceeds max_edge " + std::to_string(hi));
+  h_.assign(m.n_vertices(), hi);
+  for (VertexHandle v : m.vertices()) {
+    if (m.is_isolated(v)) continue;
+    const auto d = reference.differential(v);
+    const double k = std::max(std::abs(d.k1), std::abs(d.k2));
+    const double h = k > 0 && std::isfinite(k) ? std::sqrt(6 * o.tolerance / k) / 1.4 : hi;
+    h_[static_cast<size_t>(v.idx())] = std::clamp(h, lo, hi);
+  }
+  // Gradation: h_a <= h_b + (gradation - 1) |ab|, swept until nothing changes.
+  const double g = o.gradation - 1;
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    bool changed = false;
+    for (EdgeHandle e : m.edges()) {
+      const HalfedgeHandle he = m.halfedge_handle(e, 0);
+      const auto a = static_cast<size_t>(m.from_vertex_handle(he).idx());
+      const auto b = static_cast<size_t>(m.to_vertex_handle(he).idx());
+      const double len = m.calc_edge_length(e);
+      if (h_[a] > h_[b] + g * len) h_[a] = h_[b] + g * len, changed = true;
+      if (h_[b] > h_[a] + g * len) h_[b] = h_[a] + g * len, changed = true;
+    }
+    if (!changed) break;
+  }
+  h_min_ = hi;
+  h_max_ = lo;
+  for (double h : h_) h_min_ = std::min(h_min_, h), h_max_ = std::max(h_max_, h);
+  for (FaceHandle f : m.faces()) {
+    double inv = 0;
+    Vec3 x[3];
+    int k = 0;
+    for (VertexHandle v : m.fv_range(f)) {
+      const double h = h_[static_cast<size_t>(v.idx())];
+      inv += 1 / (h * h);
+      x[k++] = m.point(v);
+    }
+    const double area = 0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm();
+    predicted_ += area * inv / 3 * 2 / std::sqrt(3.0);
+  }
+}
+
+double SizingField::operator()(const Vec3& p) const {
+  const auto loc = ref_->locate_global(p);
+  if (!loc.face.is_valid()) return h_max_;
+  double h = 0;
+  int i = 0;
+  for (VertexHandle v : ref_->mesh().fv_range(loc.face)) h += loc.bary[i++] * h_[static_cast<size_t>(v.idx())];
+  return h;
+}
+
+}  // namespace remesh::adapt

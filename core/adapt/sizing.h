@@ -1,0 +1,49 @@
+#pragma once
+/// @file sizing.h
+/// Error-driven sizing [ours; the paper's future work]: a target edge length h(x) on a
+/// reference reconstruction from its principal curvatures and a tolerance eps on the distance
+/// of the output's elements to the surface. A flat triangle inscribed in a surface of
+/// curvature k deviates from it by about r_c^2 k / 2 at its circumcentre (r_c = h / sqrt(3)
+/// for an equilateral triangle of edge h: h^2 k / 6, where the edge midpoints give h^2 k / 8),
+/// and adaptation leaves edges up to 1.5 h (its split length), most under 1.4 h:
+/// h = sqrt(6 eps / k) / 1.4 (measured on an ellipsoid, 1 : 2.1 : 3.3: the triangles end within
+/// 0.65-0.8 eps with 1.5, so 1.4 keeps them within eps with 13 % fewer vertices).
+/// Clamped to [min_edge, max_edge], with a gradation limit (neighbouring sizes differ by at most
+/// (gradation - 1) x their distance, relative), queried anywhere near the surface.
+
+#include <memory>
+#include <vector>
+
+#include "core/fitting/surface_fitter.h"
+#include "core/mesh/tri_mesh.h"
+
+namespace remesh::adapt {
+
+struct SizingOptions {
+  double tolerance = 0;   ///< eps, absolute (> 0)
+  double min_edge = 0;    ///< 0: 1e-3 x the bounding-box diagonal
+  double max_edge = 0;    ///< 0: 0.2 x the bounding-box diagonal
+  double gradation = 1.5; ///< > 1: h may grow by (gradation - 1) x the distance travelled
+};
+
+/// Target edge length at `p` (thread-safe queries).
+class SizingField {
+ public:
+  /// Per-vertex sizes on the reference's mesh (`reference` must outlive the field).
+  /// @throws InvalidInput for a tolerance <= 0, min_edge > max_edge or gradation <= 1.
+  SizingField(const fitting::SurfaceFitter& reference, const SizingOptions& options);
+  /// h at a point near the surface: the reference's vertex sizes blended in its parent triangle.
+  double operator()(const Vec3& p) const;
+  const std::vector<double>& vertex_sizes() const { return h_; }
+  double min_size() const { return h_min_; }
+  double max_size() const { return h_max_; }
+  /// Mean of 1/h^2 over the reference's area, the vertex count it predicts (~ 2/sqrt(3) per h^2).
+  double predicted_vertices() const { return predicted_; }
+
+ private:
+  const fitting::SurfaceFitter* ref_;
+  std::vector<double> h_;
+  double h_min_ = 0, h_max_ = 0, predicted_ = 0;
+};
+
+}  // namespace remesh::adapt

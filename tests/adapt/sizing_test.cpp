@@ -1,0 +1,89 @@
+// Error-driven sizing (core/adapt/sizing.h) through run_pipeline with the CLI's defaults
+// (`--tolerance EPS`, which implies the adapt stage, 5 iterations): an ellipsoid whose
+// semi-axes are in ratio 1 : 2.1 : 3.3 (curvature from 0.09 to 11), from a fine lat-long
+// mesh. Asserted: the output's triangles (points inside them, not only the vertices) are
+// within 1.1 eps of the exact surface, no folds, min angle >= 30 deg, the vertex count grows
+// as eps^-1 (within 15 %), and a uniform mesh that meets the same eps (its h found by
+// bisection, each step a uniform adapt run) needs at least twice the vertices.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "core/pipeline/pipeline.h"
+#include "core/quality/quality.h"
+#include "core/shapes/generators.h"
+#include "core/shapes/reference_surfaces.h"
+
+namespace remesh::pipeline {
+namespace {
+
+const char* kSpec = "ellipsoid:a=0.3,b=0.63,c=0.99";
+
+const TriMesh& input() {
+  static const TriMesh m = shapes::latlong_mesh(shapes::Ellipsoid(0.3, 0.63, 0.99), 80, 160);
+  return m;
+}
+
+JobResult run(const JobOptions& o) { return run_pipeline(input(), o); }
+
+JobOptions sized(double eps) {
+  JobOptions o;
+  o.tolerance = eps;
+  o.reference = kSpec;
+  return o;
+}
+
+TEST(Sizing, MeetsTheToleranceWithFewerVerticesThanUniform) {
+  std::vector<double> eps_list{1e-2, 3e-3, 1e-3}, counts;
+  for (double eps : eps_list) {
+    const auto r = run(sized(eps));
+    const auto& s = r.summary;
+    ASSERT_TRUE(s.ref.has_value());
+    std::printf("eps %.0e: V %lld, triangles to the ellipsoid %.3e (%.2f eps), estimate %.3e, "
+                "vertices %.2e, min angle %.2f, max %.2f, folded %lld\n",
+                eps, static_cast<long long>(s.vertices), s.ref->ref_faceted_dist_max,
+                s.ref->ref_faceted_dist_max / eps, s.faceted_dist_max.value_or(-1),
+                s.ref->ref_dist_max, s.min_angle_deg, s.max_angle_deg,
+                static_cast<long long>(s.folded));
+    EXPECT_LE(s.ref->ref_faceted_dist_max, 1.1 * eps);
+    EXPECT_EQ(s.folded, 0);
+    EXPECT_GE(s.min_angle_deg, 30.0);
+    counts.push_back(static_cast<double>(s.vertices));
+  }
+  const double slope = std::log(counts.back() / counts.front()) / std::log(eps_list.back() / eps_list.front());
+  std::printf("vertex count ~ eps^%.3f\n", slope);
+  EXPECT_NEAR(slope, -1.0, 0.15);
+
+  // The uniform mesh for eps = 1e-2: the largest target edge whose adapted mesh meets it
+  // (bisection on log h, each step `--adapt --target-edge H`).
+  const double eps = eps_list.front();
+  JobOptions u;
+  u.adapt = true;
+  u.reference = kSpec;
+  double lo = 0.005, hi = 0.08;  // meets / misses eps
+  int64_t v_lo = 0;
+  for (int step = 0; step < 6; ++step) {
+    const double h = std::sqrt(lo * hi);
+    u.target_edge = h;
+    const auto r = run(u);
+    const bool meets = r.summary.ref->ref_faceted_dist_max <= eps;
+    std::printf("uniform h %.4f: V %lld, triangles to the ellipsoid %.3e%s\n", h,
+                static_cast<long long>(r.summary.vertices), r.summary.ref->ref_faceted_dist_max,
+                meets ? " (meets eps)" : "");
+    if (meets) {
+      lo = h;
+      v_lo = r.summary.vertices;
+    } else {
+      hi = h;
+    }
+  }
+  ASSERT_GT(v_lo, 0) << "no uniform h in the bracket meets eps";
+  std::printf("eps %.0e: sized %.0f vertices, uniform %lld (h %.4f): ratio %.2f\n", eps,
+              counts.front(), static_cast<long long>(v_lo), lo, static_cast<double>(v_lo) / counts.front());
+  EXPECT_LE(2 * counts.front(), static_cast<double>(v_lo));
+}
+
+}  // namespace
+}  // namespace remesh::pipeline
