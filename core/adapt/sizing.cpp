@@ -8,10 +8,20 @@
 
 namespace remesh::adapt {
 
+namespace {
+/// C_p of the curved elements' error C_p k^p h^(p+1) (p = 2, 3), measured through the pipeline
+/// (--tolerance 1e-3 --refine quadratic|cubic, extra nodes on the input's reconstruction) on
+/// the ellipsoid 0.3 : 0.63 : 0.99, whose curvature varies: the elements end at 1.05 and 0.89
+/// eps. Not monotone at this coarseness (0.012 / 0.006: 1.03 / 1.22 eps): a few hundred
+/// elements, whose worst one depends on more than the local curvature.
+constexpr double kCurved[2] = {0.009, 0.005};
+}  // namespace
+
 SizingField::SizingField(const fitting::SurfaceFitter& reference, const SizingOptions& o)
     : ref_(&reference) {
   if (!(std::isfinite(o.tolerance) && o.tolerance > 0))
     throw InvalidInput("tolerance: must be a finite distance > 0");
+  if (o.order < 1 || o.order > 3) throw InvalidInput("sizing: element order must be 1, 2 or 3");
   if (!(o.gradation > 1) || !std::isfinite(o.gradation))
     throw InvalidInput("gradation: must be > 1");
   const TriMesh& m = reference.mesh();
@@ -28,7 +38,11 @@ SizingField::SizingField(const fitting::SurfaceFitter& reference, const SizingOp
     if (m.is_isolated(v)) continue;
     const auto d = reference.differential(v);
     const double k = std::max(std::abs(d.k1), std::abs(d.k2));
-    const double h = k > 0 && std::isfinite(k) ? std::sqrt(6 * o.tolerance / k) / 1.4 : hi;
+    double h = hi;
+    if (k > 0 && std::isfinite(k))
+      h = o.order <= 1 ? std::sqrt(6 * o.tolerance / k) / 1.4
+                       : std::pow(o.tolerance / (kCurved[o.order == 2 ? 0 : 1] * std::pow(k, o.order)),
+                                  1.0 / (o.order + 1)) / 1.4;
     h_[static_cast<size_t>(v.idx())] = std::clamp(h, lo, hi);
   }
   // Gradation: h_a <= h_b + (gradation - 1) |ab|, swept until nothing changes.

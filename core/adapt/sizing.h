@@ -21,6 +21,9 @@ namespace remesh::adapt {
 
 struct SizingOptions {
   double tolerance = 0;   ///< eps, absolute (> 0)
+  /// Element order of the output: 1 (flat triangles), 2 or 3 (6- and 10-node curved
+  /// elements, whose error is C_p k^p h^(p+1): h = (eps / (C_p k^p))^(1/(p+1)) / 1.4).
+  int order = 1;
   double min_edge = 0;    ///< 0: 1e-3 x the bounding-box diagonal
   double max_edge = 0;    ///< 0: 0.2 x the bounding-box diagonal
   double gradation = 1.5; ///< > 1: h may grow by (gradation - 1) x the distance travelled

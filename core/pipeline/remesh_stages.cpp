@@ -113,10 +113,12 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int 
   }
   if (sizing) ao.sizing = [sizing](const Vec3& p) { return (*sizing)(p); };
   adapt::adapt(mesh, ao, placers);
-  if (sizing && reference && tolerance > 0) {
-    // A posteriori: split where a triangle is still farther than eps from the surface.
+  if (sizing && reference && tolerance > 0 && options.refine == RefineOrder::none) {
+    // A posteriori (flat output): split where a triangle is still farther than eps from the
+    // surface, with a 10 % margin (the optimization that follows moves the vertices a little).
+    // [Curved output has none: splitting every triangle whose 6-node element was over eps
+    // made adaptation passes fold and be undone (ellipsoid, eps 1e-3: 8.6 eps).]
     for (int round = 0; round < 3; ++round) {
-      // With a 10 % margin: the optimization that follows moves the vertices a little.
       const auto over = edges_over_tolerance(mesh, *reference, 0.9 * tolerance);
       if (over.empty()) break;
       const auto placer = placers(mesh);
@@ -139,7 +141,10 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
     const auto* in = ctx.measure.input_fitter;
     const fitting::SurfaceFitter* base = in && in->source_vertices() == mesh.n_vertices() ? in : nullptr;
     if (!base) base = (sizing_fit = std::make_unique<fitting::SurfaceFitter>(mesh, job_fit_options(ctx.options))).get();
+    const int order = ctx.options.refine == RefineOrder::none ? 1
+                      : ctx.options.refine == RefineOrder::quadratic ? 2 : 3;
     sizing.emplace(*base, adapt::SizingOptions{.tolerance = tolerance,
+                                               .order = order,
                                                .min_edge = ctx.options.min_edge,
                                                .max_edge = ctx.options.max_edge,
                                                .gradation = ctx.options.gradation});
@@ -308,11 +313,40 @@ void run_refine_stage(TriMesh& mesh, StageContext& ctx) {
   const auto placement = ctx.options.projection == Projection::none
                              ? adapt::Placement::linear
                              : placement_of(ctx.options.projection);
-  const auto placer = adapt::make_placer(mesh, placement, ctx.options.degree);
-  ctx.result.refined = refine::refine_uniform(*placer, order);
+  // The extra nodes go on the reconstruction of the job's input (ReferenceSurface::input,
+  // WALF or linear) when the mesh is fold-free, as the other stages' points do, else on the
+  // mesh's own: on a coarse sized mesh its own fits are far less accurate (ellipsoid,
+  // --tolerance 1e-3 --refine quadratic: 4.0e-3 off with its own, against the input's).
+  const auto* in = ctx.measure.input_fitter;
+  const bool on_input = in && ctx.options.surface == ReferenceSurface::input &&
+                        placement != adapt::Placement::walton && quality::count_folded(mesh) == 0 &&
+                        quality::count_folded(in->mesh()) == 0;
+  const auto placer =
+      on_input ? adapt::reference_placer_factory(
+                     std::shared_ptr<const fitting::SurfaceFitter>(in, [](const auto*) {}), placement)(mesh)
+               : adapt::make_placer(mesh, placement, ctx.options.degree);
+  ctx.result.refined = refine::refine_uniform(mesh, *placer, order);
   if (!(ctx.result.refined->min_jacobian > 0))
     ctx.result.warnings.push_back("refine: non-positive element Jacobian (min scaled " +
                                   std::to_string(ctx.result.refined->min_jacobian) + ")");
+  // The curved elements' geometric error: a "refine" record with the faceted distances of
+  // the curved elements (points inside them) in place of the flat triangles'.
+  if (ctx.measure.reference || ctx.measure.faceted) {
+    IterationMetrics m = ctx.result.history.back();
+    const auto& ho = *ctx.result.refined;
+    double ref_err = 0, est = 0;
+    for (int e = 0; e < static_cast<int>(ho.elements.size()); ++e)
+      for (const Vec3& l : face_samples(Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1))) {
+        const Vec3 x = refine::evaluate_element(ho, e, l).x;
+        if (ctx.measure.reference)
+          ref_err = std::max(ref_err, (x - ctx.measure.reference->closest_point(x)).norm());
+        if (ctx.measure.faceted && ctx.measure.input_fitter)
+          est = std::max(est, (x - ctx.measure.input_fitter->project_global(x)).norm());
+      }
+    if (m.ref) m.ref->ref_faceted_dist_max = ref_err;
+    if (ctx.measure.faceted) m.faceted_dist_max = est;
+    ctx.record_again(m, "refine", 1);
+  }
   ctx.time_stage("refine", ctx.elapsed() - t0, 1);
 }
 

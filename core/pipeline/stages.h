@@ -97,9 +97,9 @@ optimize::OptimizeOptions stage_optimize_options(const JobOptions& options);
 /// `curves` (optional): the feature curves feature vertices slide along (nullptr: those of
 /// the mesh as it is).
 /// `sizing` (optional): error-driven sizing (the local target edge; h is then only the base the
-/// thresholds scale from), with `tolerance` its eps: after adaptation, the longest edge of every
-/// triangle farther than 0.9 eps from `reference` (at face_samples) is split, for up to 3
-/// rounds.
+/// thresholds scale from), with `tolerance` its eps: after adaptation of a flat output, the
+/// longest edge of every triangle farther than 0.9 eps from `reference` (at face_samples) is
+/// split, for up to 3 rounds.
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
                         const fitting::SurfaceFitter* reference, int64_t max_vertices = 0,
                         const features::FeatureCurves* curves = nullptr,

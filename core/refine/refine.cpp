@@ -146,9 +146,12 @@ HighOrderMesh linear_elements(const TriMesh& mesh) {
 }
 
 HighOrderMesh refine_uniform(const adapt::PointPlacer& placer, int order) {
+  return refine_uniform(placer.fitter().mesh(), placer, order);
+}
+
+HighOrderMesh refine_uniform(const TriMesh& mesh, const adapt::PointPlacer& placer, int order) {
   if (order != 2 && order != 3)
     throw InvalidInput("refine: order must be 2 or 3, got " + std::to_string(order));
-  const TriMesh& mesh = placer.fitter().mesh();
   HighOrderMesh out;
   out.order = order;
   for (VertexHandle v : mesh.vertices()) out.nodes.push_back(mesh.point(v));

@@ -21,6 +21,9 @@ namespace remesh::refine {
 /// interior node. min_jacobian is set by min_scaled_jacobian.
 /// @throws InvalidInput if order is not 2 or 3.
 HighOrderMesh refine_uniform(const adapt::PointPlacer& placer, int order);
+/// The same for `mesh` with a placer whose handles are mesh's (e.g. reference_placer_factory's:
+/// the extra nodes on a fixed reconstruction such as the job input's).
+HighOrderMesh refine_uniform(const TriMesh& mesh, const adapt::PointPlacer& placer, int order);
 
 /// Convenience: WALF of degree `degree` built on `mesh` (no deleted elements).
 HighOrderMesh refine_uniform(const TriMesh& mesh, int order, int degree);

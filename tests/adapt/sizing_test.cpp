@@ -85,5 +85,30 @@ TEST(Sizing, MeetsTheToleranceWithFewerVerticesThanUniform) {
   EXPECT_LE(2 * counts.front(), static_cast<double>(v_lo));
 }
 
+TEST(Sizing, CurvedElementsNeedFewerVertices) {
+  // `--tolerance 1e-3 --refine quadratic|cubic`: the curved elements (points inside them) are
+  // within 1.1 eps (measured 1.05 and 0.89: the curved sizing has no a-posteriori step) with
+  // positive Jacobians, on over 10x fewer vertices than flat triangles need.
+  const double eps = 1e-3;
+  const auto linear = run(sized(eps));
+  for (RefineOrder order : {RefineOrder::quadratic, RefineOrder::cubic}) {
+    JobOptions o = sized(eps);
+    o.refine = order;
+    const auto r = run(o);
+    ASSERT_TRUE(r.refined.has_value());
+    const auto& m = r.history.back();  // the refine record: the curved elements' errors
+    ASSERT_EQ(m.stage, "refine");
+    std::printf("%s, eps %.0e: V %lld (flat triangles: %lld), curved elements to the ellipsoid "
+                "%.3e (%.2f eps), estimate %.3e, min scaled Jacobian %.3f\n",
+                order == RefineOrder::quadratic ? "quadratic" : "cubic", eps,
+                static_cast<long long>(m.vertices), static_cast<long long>(linear.summary.vertices),
+                m.ref->ref_faceted_dist_max, m.ref->ref_faceted_dist_max / eps,
+                m.faceted_dist_max.value_or(-1), r.refined->min_jacobian);
+    EXPECT_LE(m.ref->ref_faceted_dist_max, 1.1 * eps);
+    EXPECT_GT(r.refined->min_jacobian, 0);
+    EXPECT_LE(10 * m.vertices, linear.summary.vertices);
+  }
+}
+
 }  // namespace
 }  // namespace remesh::pipeline

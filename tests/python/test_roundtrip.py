@@ -15,7 +15,8 @@ from remesh_client.remesh.v1 import remesh_pb2
 
 SPOT = os.path.join(support.REAL_DATA, "spot.obj")
 SERVER = None
-METRIC_FIELDS = {f.name for f in remesh_pb2.IterationMetrics.DESCRIPTOR.fields} - {"ref", "evolve"}
+METRIC_FIELDS = ({f.name for f in remesh_pb2.IterationMetrics.DESCRIPTOR.fields}
+                 - {"ref", "evolve", "faceted_dist_max"})  # optional groups and fields
 
 
 def setUpModule():
