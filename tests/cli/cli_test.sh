@@ -69,6 +69,13 @@ printf '0 99999\n' >far_features.txt
 expect_error run_far_features 1 "feature_edges: \(0, 99999\)" "$CLIENT" run cyl.obj x.obj --quiet --features far_features.txt
 expect_error run_bad_feature_angle 1 "feature_angle" "$CLIENT" run cyl.obj x.obj --quiet --feature-angle 200
 
+# Error-driven sizing: --tolerance implies adapt and reports the faceted error estimate.
+expect_ok run_tolerance "$CLIENT" run harmonic.obj tol.obj --quiet --tolerance 3e-3 --reference harmonic:eps=0.5 --metrics tol.jsonl
+grep -q '"stage":"adapt"' tol.jsonl || fail "run_tolerance: no adapt stage"
+tail -n1 tol.jsonl | grep -q '"faceted_dist_max"' || fail "run_tolerance: no faceted_dist_max in the summary"
+tail -n1 tol.jsonl | grep -q '"ref_faceted_dist_max"' || fail "run_tolerance: no ref_faceted_dist_max"
+expect_error run_tolerance_and_target 1 "tolerance" "$CLIENT" run harmonic.obj x.obj --quiet --tolerance 1e-3 --adapt --target-edge-rel 1
+
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n' >bad.obj
 expect_error run_missing 1 "nope.obj" "$CLIENT" run nope.obj x.obj --quiet
 expect_error run_bad_obj 1 "line 4" "$CLIENT" run bad.obj x.obj --quiet
