@@ -1,8 +1,8 @@
 #pragma once
 /// @file curve.h
-/// Small curve helpers shared by the boundary handling of adapt and optimize: the turning
-/// angle of a polyline, of a mesh boundary at a vertex, and Lagrange interpolation of points
-/// given at parameters (the boundary curves' local cubics).
+/// Small curve helpers of the feature model (core/features) and adaptation: the turning angle
+/// of a polyline and Lagrange interpolation of points given at parameters (the feature curves'
+/// local polynomials).
 
 #include <cmath>
 #include <span>
@@ -16,15 +16,6 @@ namespace remesh {
 inline double turning_angle(const Vec3& prev, const Vec3& p, const Vec3& next) {
   const Vec3 in = p - prev, out = next - p;
   return std::atan2(in.cross(out).norm(), in.dot(out));
-}
-
-/// Turning angle of the boundary at boundary vertex v (0 for an interior vertex), radians.
-inline double boundary_turn(const TriMesh& mesh, VertexHandle v) {
-  for (HalfedgeHandle h : mesh.voh_range(v))
-    if (mesh.is_boundary(h))
-      return turning_angle(mesh.point(mesh.from_vertex_handle(mesh.prev_halfedge_handle(h))),
-                           mesh.point(v), mesh.point(mesh.to_vertex_handle(h)));
-  return 0;
 }
 
 /// The Lagrange interpolant through the (parameter, point) pairs, evaluated at s.
