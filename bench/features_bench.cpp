@@ -45,7 +45,6 @@ struct Errors {
 
 Errors cylinder_errors(const TriMesh& out) {
   Errors e;
-  std::vector<FaceHandle> near;
   for (VertexHandle v : out.vertices()) {
     const Vec3& x = out.point(v);
     e.vertex = std::max(e.vertex, (x - kCylinder.closest_point(x)).norm());

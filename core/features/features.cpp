@@ -14,6 +14,21 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+/// Union-find over 0..n-1 with path halving.
+class DisjointSets {
+ public:
+  explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int find(int i) {
+    while (parent_[static_cast<size_t>(i)] != i)
+      i = parent_[static_cast<size_t>(i)] = parent_[static_cast<size_t>(parent_[static_cast<size_t>(i)])];
+    return i;
+  }
+  void unite(int a, int b) { parent_[static_cast<size_t>(find(a))] = find(b); }
+
+ private:
+  std::vector<int> parent_;
+};
+
 /// Corners from the current bits: other than two feature edges, or a turn above the angle.
 int64_t mark_corners(TriMesh& m, double corner_angle_deg) {
   int64_t n = 0;
@@ -57,13 +72,8 @@ void drop_noise(TriMesh& m, const FeatureOptions& o, const std::vector<char>& is
   auto detected = [&](EdgeHandle e) {
     return !m.is_boundary(e) && m.status(e).feature() && !is_explicit[static_cast<size_t>(e.idx())];
   };
-  std::vector<int> parent(m.n_vertices());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int i) {
-    while (parent[static_cast<size_t>(i)] != i)
-      i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
-    return i;
-  };
+  DisjointSets sets(m.n_vertices());
+  auto find = [&](int i) { return sets.find(i); };
   std::vector<int> degree(m.n_vertices(), 0);
   for (EdgeHandle e : m.edges()) {
     if (!detected(e)) continue;
@@ -71,7 +81,7 @@ void drop_noise(TriMesh& m, const FeatureOptions& o, const std::vector<char>& is
     const int a = m.from_vertex_handle(h).idx(), b = m.to_vertex_handle(h).idx();
     ++degree[static_cast<size_t>(a)];
     ++degree[static_cast<size_t>(b)];
-    parent[static_cast<size_t>(find(a))] = find(b);
+    sets.unite(a, b);
   }
   std::vector<int> edges(m.n_vertices(), 0), vertices(m.n_vertices(), 0), kinks(m.n_vertices(), 0);
   std::vector<char> keep(m.n_vertices(), 0);
@@ -215,26 +225,18 @@ TriMesh cut_along_features(const TriMesh& mesh, std::vector<int>* source) {
   std::vector<int> src(static_cast<size_t>(nv));
   std::iota(src.begin(), src.end(), 0);
   std::vector<FaceHandle> fan;
-  std::vector<int> parent;
   for (VertexHandle v : mesh.vertices()) {
     fan.clear();
     for (FaceHandle f : mesh.vf_range(v)) fan.push_back(f);
-    parent.resize(fan.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int i) {
-      while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)] =
-          parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
-      return i;
-    };
+    DisjointSets sectors(fan.size());
+    auto find = [&](int i) { return sectors.find(i); };
     auto index_of = [&](FaceHandle f) {
       return static_cast<int>(std::find(fan.begin(), fan.end(), f) - fan.begin());
     };
     for (HalfedgeHandle h : mesh.voh_range(v)) {
       const EdgeHandle e = mesh.edge_handle(h);
       if (mesh.is_boundary(e) || mesh.status(e).feature()) continue;
-      const int a = find(index_of(mesh.face_handle(h)));
-      const int b = find(index_of(mesh.opposite_face_handle(h)));
-      parent[static_cast<size_t>(a)] = b;
+      sectors.unite(index_of(mesh.face_handle(h)), index_of(mesh.opposite_face_handle(h)));
     }
     // Sector ids: the first face's sector keeps v's index.
     std::vector<std::pair<int, int>> ids;  // (root, vertex index)

@@ -14,31 +14,10 @@
 #include "core/pipeline/pipeline.h"
 #include "core/quality/quality.h"
 #include "core/shapes/feature_shapes.h"
+#include "tests/support/mesh_distance.h"
 
 namespace remesh::features {
 namespace {
-
-double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  // Ericson, Real-Time Collision Detection, 5.1.5.
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double den = 1 / (va + vb + vc);
-  return (p - (a + ab * vb * den + ac * vc * den)).norm();
-}
 
 struct CreaseStats {
   double vertex_err = 0;   // max distance of a feature vertex to the exact creases
@@ -65,7 +44,7 @@ CreaseStats crease_stats(const TriMesh& m, const shapes::CappedCylinder& s) {
       for (FaceHandle f : near) {
         auto it = m.cfv_iter(f);
         const Vec3 a = m.point(*it), b = m.point(*++it), cc = m.point(*++it);
-        d = std::min(d, point_triangle_distance(p, a, b, cc));
+        d = std::min(d, (p - test_support::closest_on_triangle(p, a, b, cc)).norm());
       }
       c.coverage = std::max(c.coverage, d);
     }
