@@ -169,8 +169,18 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   auto eligible = [&](const IterationMetrics& m) {
     return !automatic || (m.min_angle_deg >= angle_floor && m.dist_to_input_max <= dist_cap);
   };
+  // A fold-free input (started on its own for its small angles) has nothing to untangle: the
+  // stage stops as soon as it stops helping (kPatienceFoldFree iterations without raising the
+  // minimum angle by kMinGainDeg) and at the first fold it would create, keeping the best
+  // state. On a 400k lat-long sphere it had spent 11 iterations changing nothing
+  // (0.40 -> 0.40 deg); on the 100k one it made folds (0 -> 4 -> 6 -> 3 -> 0) on the way.
+  constexpr int kPatienceFoldFree = 2;
+  constexpr double kMinGainDeg = 0.05;
+  const bool fold_free_start = automatic && entry.folded == 0;
   BestState best;
   best.offer(mesh, entry, 0);
+  auto best_score = BestState::score(entry);
+  int last_gain = 0;
   int it = 0;
   bool done = false;
   for (it = 1; it <= uo.max_iterations; ++it) {
@@ -182,7 +192,17 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
       done = true;
       break;
     }
-    if (!(ok && best.offer(mesh, m, it)) && it - best.iteration >= kNoProgress) break;
+    if (!fold_free_start) {
+      if (!(ok && best.offer(mesh, m, it)) && it - best.iteration >= kNoProgress) break;
+      continue;
+    }
+    if (ok) best.offer(mesh, m, it);
+    const auto score = BestState::score(m);
+    if (ok && score.first == 0 && score.second > best_score.second + kMinGainDeg) {
+      best_score = score;
+      last_gain = it;
+    }
+    if (m.folded > 0 || it - last_gain >= kPatienceFoldFree) break;
   }
   const int last = std::min(it, uo.max_iterations);
   if (!done) keep_best(mesh, best, ctx, "untangle", last);

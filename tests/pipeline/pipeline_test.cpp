@@ -49,6 +49,32 @@ TEST(Pipeline, ProgressPerIterationWithSaneMetrics) {
   std::printf("%s\n", to_json(r.summary, "ok", r.timings).c_str());
 }
 
+// A fold-free input with pole slivers (under 5 deg) starts the untangle stage on its own; with
+// nothing to untangle it must stop at once (one iteration here: the first made a fold) and hand
+// on a fold-free mesh at least as good as its input.
+TEST(Pipeline, UntangleOnAFoldFreeInputStopsWhenItStopsHelping) {
+  const TriMesh mesh = shapes::latlong_mesh(*shapes::parse_reference("sphere:r=1"), 120, 120);
+  JobOptions o;
+  o.optimize_iterations = 1;
+  const auto r = run_pipeline(mesh, o);
+  const IterationMetrics& in = r.history.front();
+  ASSERT_EQ(in.folded, 0);
+  ASSERT_LT(in.min_angle_deg, 5.0);
+  int untangle_iterations = -1;
+  for (const auto& t : r.timings)
+    if (t.stage == "untangle") untangle_iterations = t.iterations;
+  ASSERT_GE(untangle_iterations, 1) << "the stage should have started (angles under 5 deg)";
+  EXPECT_LE(untangle_iterations, 3);
+  // What the stage hands on (its last record) has no fold and keeps the input's worst angle.
+  const IterationMetrics* last_untangle = nullptr;
+  for (const auto& m : r.history)
+    if (m.stage == "untangle") last_untangle = &m;
+  ASSERT_NE(last_untangle, nullptr);
+  EXPECT_EQ(last_untangle->folded, 0);
+  EXPECT_GE(last_untangle->min_angle_deg, in.min_angle_deg - 1e-9);
+  EXPECT_EQ(r.summary.folded, 0);
+}
+
 TEST(Pipeline, InputMetricsOnlyReportAccuracy) {
   JobOptions o;
   o.reference = "sphere:r=1";
