@@ -46,12 +46,8 @@ OutputTarget output_target(const std::string& path, const pipeline::JobOptions& 
 }
 
 std::string encode_result(const pipeline::JobResult& result, const OutputTarget& target,
-                          int draco_bits) {
-  if (target.linear) {
-    io::EncodeOptions e;
-    e.draco_quantization_bits = draco_bits;
-    return io::encode_mesh(result.mesh, *target.linear, e);
-  }
+                          const io::EncodeOptions& encode) {
+  if (target.linear) return io::encode_mesh(result.mesh, *target.linear, encode);
 #if REMESH_HAVE_REFINED_WRITERS
   if (!result.refined) throw SolverError("refine: the pipeline returned no refined mesh");
   return target.name == "msh" ? refine::msh_string(*result.refined)
@@ -59,6 +55,11 @@ std::string encode_result(const pipeline::JobResult& result, const OutputTarget&
 #else
   throw InvalidInput("refined-mesh output is not available in this build");
 #endif
+}
+
+std::string base_name(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
 std::string read_file(const std::string& path) {

@@ -19,7 +19,7 @@ namespace remesh::cli {
 
 /// Where a result goes: a linear mesh format, or a refined (.msh / .vtu) writer.
 struct OutputTarget {
-  std::string name;                 ///< "obj", "draco", "ply", "off", "stl", "msh", "vtu"
+  std::string name;                 ///< "obj", "draco", "ply", "off", "stl", "glb", "msh", "vtu"
   std::optional<io::MeshFormat> linear;  ///< set for linear formats
 };
 
@@ -28,11 +28,13 @@ struct OutputTarget {
 OutputTarget output_target(const std::string& path, const pipeline::JobOptions& options);
 /// Encodes a job's result for `target` (bytes identical to the server's encoding).
 std::string encode_result(const pipeline::JobResult& result, const OutputTarget& target,
-                          int draco_bits);
+                          const io::EncodeOptions& encode);
 
 std::string read_file(const std::string& path);  ///< @throws InvalidInput naming the path
 void write_file(const std::string& path, const std::string& bytes);  ///< same
 std::string trim(std::string s);
+/// The file name of a path, without its directories ("a/b/spot.obj" -> "spot.obj").
+std::string base_name(const std::string& path);
 
 /// --metrics FILE: one JSON object per iteration (pipeline::to_json), then the summary line.
 class MetricsWriter {

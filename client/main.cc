@@ -20,6 +20,7 @@
 #include "client/cli_support.h"
 #include "core/io/mesh_io.h"
 #include "core/pipeline/pipeline.h"
+#include "core/report/report.h"
 #include "core/shapes/feature_shapes.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
@@ -43,6 +44,8 @@ struct JobArgs {
   int adapt_every = 5;
   std::string metrics_file;
   int draco_bits = 0;
+  bool glb_plain = false;
+  std::string report_file;
   double feature_angle = 60;
   std::string features_file;
   double tolerance = 0, tolerance_rel = 0, min_edge = 0, max_edge = 0, gradation = 1.5;
@@ -87,7 +90,11 @@ void add_job_options(CLI::App* c, JobArgs& a) {
   c->add_option("--dt", a.dt, "mean-curvature flow time step (0 = automatic)");
   c->add_option("--adapt-every", a.adapt_every, "evolve: adapt/optimize every K steps");
   c->add_option("--metrics", a.metrics_file, "JSON Lines: one object per iteration, then summary");
-  c->add_option("--draco-bits", a.draco_bits, "Draco output quantization bits (0 = lossless)");
+  c->add_option("--draco-bits", a.draco_bits,
+                 "Draco (.drc, .glb) output quantization bits (0 = lossless)");
+  c->add_flag("--glb-plain", a.glb_plain, ".glb output without Draco compression");
+  c->add_option("--report", a.report_file,
+                "also write a self-contained HTML report (plots, histograms, 3D viewer)");
   c->add_flag("--quiet", a.quiet, "no progress on stderr");
 }
 
@@ -122,6 +129,13 @@ pipeline::JobOptions job_options(const JobArgs& a) {
   return o;
 }
 
+remesh::io::EncodeOptions encode_options(const JobArgs& a) {
+  remesh::io::EncodeOptions e;
+  e.draco_quantization_bits = a.draco_bits;
+  e.glb_draco = !a.glb_plain;
+  return e;
+}
+
 int cmd_run(const std::string& in, const std::string& out, const JobArgs& a) {
   auto options = job_options(a);
   const auto target = cli::output_target(out, options);  // checks OUT before the work
@@ -132,6 +146,8 @@ int cmd_run(const std::string& in, const std::string& out, const JobArgs& a) {
   remesh::TriMesh mesh = remesh::io::read_mesh_file(in, {.repair = options.repair}, &decoded);
   options.feature_edges.insert(options.feature_edges.end(), decoded.feature_edges.begin(),
                                decoded.feature_edges.end());
+  std::optional<remesh::TriMesh> report_input;  // the report shows it beside the result
+  if (!a.report_file.empty()) report_input = mesh;
   try {
     auto result = pipeline::run_pipeline(std::move(mesh), options, decoded.repair,
                                          [&](const auto& m) {
@@ -141,8 +157,13 @@ int cmd_run(const std::string& in, const std::string& out, const JobArgs& a) {
     progress.done();
     cli::print_warnings(result.warnings, a.quiet);
     result.mesh.garbage_collection();
-    cli::write_file(out, cli::encode_result(result, target, a.draco_bits));
+    cli::write_file(out, cli::encode_result(result, target, encode_options(a)));
     metrics.summary(result.summary, "ok", result.timings);
+    if (report_input)
+      cli::write_file(a.report_file,
+                      remesh::report::report_html(*report_input, result, options,
+                                                  {.input_name = cli::base_name(in),
+                                                   .output_name = cli::base_name(out)}));
     return 0;
   } catch (const std::exception& e) {
     progress.done();
@@ -194,6 +215,8 @@ int cmd_submit(const std::string& in, const std::string& out, const JobArgs& a,
   job.output_format = target.name;
   job.options = options;
   job.draco_bits = a.draco_bits;
+  job.glb_uncompressed = a.glb_plain;
+  job.report = !a.report_file.empty();
   job.tag = in;
   cli::MetricsWriter metrics(a.metrics_file);
   cli::Progress progress(a.quiet);
@@ -206,6 +229,7 @@ int cmd_submit(const std::string& in, const std::string& out, const JobArgs& a,
     progress.done();
     cli::print_warnings(r.warnings, a.quiet);
     cli::write_file(out, r.result);
+    if (job.report) cli::write_file(a.report_file, r.report);
     metrics.summary(r.summary, "ok", r.timings);
     return 0;
   } catch (const remesh::client::RemeshError& e) {
@@ -247,8 +271,8 @@ int main(int argc, char** argv) {
   std::string run_in, run_out, sub_in, sub_out;
 
   auto* run = app.add_subcommand("run", "remesh IN into OUT in-process (no server needed)");
-  run->add_option("IN", run_in, "input mesh (.obj .drc .ply .off .stl)")->required();
-  run->add_option("OUT", run_out, "output mesh (.obj .drc .ply .off .stl; .msh .vtu refined)")
+  run->add_option("IN", run_in, "input mesh (.obj .drc .ply .off .stl .glb)")->required();
+  run->add_option("OUT", run_out, "output mesh (.obj .drc .ply .off .stl .glb; .msh .vtu refined)")
       ->required();
   add_job_options(run, run_args);
 

@@ -62,6 +62,7 @@ v1::MeshFormat format_by_name(const std::string& name, const char* field) {
   if (name == "ply") return v1::MESH_FORMAT_PLY;
   if (name == "off") return v1::MESH_FORMAT_OFF;
   if (name == "stl") return v1::MESH_FORMAT_STL;
+  if (name == "glb") return v1::MESH_FORMAT_GLB;
   if (name == "msh" || name == "gmsh") return v1::MESH_FORMAT_GMSH;
   if (name == "vtu") return v1::MESH_FORMAT_VTU;
   throw InvalidInput(std::string(field) + ": unknown format '" + name + "'");
@@ -198,6 +199,9 @@ JobOutcome attempt(v1::Remesher::Stub& stub, const ClientOptions& o, const v1::J
       case v1::RemeshEvent::kResultChunk:
         out.result += ev.result_chunk();
         break;
+      case v1::RemeshEvent::kReportChunk:
+        out.report += ev.report_chunk();
+        break;
       case v1::RemeshEvent::kSummary: {
         const auto& s = ev.summary();
         out.summary = convert::to_core(s.metrics());
@@ -241,6 +245,8 @@ JobOutcome RemeshClient::submit(const Job& job, const ProgressCallback& progress
   spec.set_time_limit_s(job.time_limit_s);
   spec.set_total_bytes(job.mesh.size());
   spec.set_client_tag(job.tag);
+  spec.set_glb_uncompressed(job.glb_uncompressed);
+  spec.set_report(job.report);
 
   std::mt19937 rng(std::random_device{}());
   int backoff = std::max(1, options_.backoff_ms);

@@ -29,14 +29,16 @@ struct ClientOptions {
   std::string tls_target_name;   ///< TLS name override (test certificates only)
 };
 
-/// A mesh job, in the wire's terms: formats by name ("obj", "draco", "ply", "off", "stl";
+/// A mesh job, in the wire's terms: formats by name ("obj", "draco", "ply", "off", "stl", "glb";
 /// output also "msh", "vtu"; "" = same as input).
 struct Job {
   std::string mesh;             ///< the input bytes
   std::string input_format = "obj";
   std::string output_format;    ///< "" = the input format
   pipeline::JobOptions options;
-  int draco_bits = 0;           ///< Draco output quantization (0 = lossless)
+  int draco_bits = 0;           ///< Draco output quantization (0 = lossless); also GLB
+  bool glb_uncompressed = false;  ///< GLB output without Draco compression
+  bool report = false;          ///< also return the HTML report (JobOutcome::report)
   double time_limit_s = 0;      ///< 0 = the server's limit
   std::string tag;              ///< copied into the server's log line
 };
@@ -46,6 +48,7 @@ struct JobOutcome {
   int queue_position = 0;
   std::string result;           ///< result bytes in `result_format`
   std::string result_format;
+  std::string report;           ///< the HTML report, when Job::report
   std::vector<pipeline::IterationMetrics> history;  ///< as streamed (last attempt)
   pipeline::IterationMetrics summary;
   std::vector<pipeline::StageTiming> timings;

@@ -10,7 +10,7 @@ target_link_libraries(remesh_core
 target_compile_definitions(remesh_core PUBLIC _USE_MATH_DEFINES)
 
 # Each module lists its own sources in core/<module>/sources.cmake (target_sources on remesh_core).
-foreach(module mesh util geometry io quality features shapes fitting differential ops optimize untangle adapt refine evolve pipeline)
+foreach(module mesh util geometry io quality features shapes fitting differential ops optimize untangle adapt refine evolve pipeline report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
   endif()

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package the project needs; skips apt when all are present.
+#   scripts/deps.sh          what building and running need
+#   scripts/deps.sh --test   also what only the tests need: chromium (headless, for the report
+#                            test, tests/report/) -- scripts/test.sh passes it
 set -euo pipefail
 PKGS=(g++ cmake make pkg-config
       libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
-      libeigen3-dev libopenmesh-dev libdraco-dev draco
-      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev python3-yaml
+      libeigen3-dev libopenmesh-dev libdraco-dev libtinygltf-dev draco
+      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev python3-yaml libjs-three
       python3-grpcio python3-grpc-tools python3-numpy python3-pip python3-setuptools python3-venv)
+[[ ${1:-} == --test ]] && PKGS+=(chromium)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,6 +2,6 @@
 # Installs what is missing, builds (Release) and runs every test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/deps.sh
+scripts/deps.sh --test
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" "$@"

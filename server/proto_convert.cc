@@ -211,6 +211,7 @@ std::optional<io::MeshFormat> to_core(v1::MeshFormat f) {
     case v1::MESH_FORMAT_PLY: return io::MeshFormat::ply;
     case v1::MESH_FORMAT_OFF: return io::MeshFormat::off;
     case v1::MESH_FORMAT_STL: return io::MeshFormat::stl;
+    case v1::MESH_FORMAT_GLB: return io::MeshFormat::glb;
     default: return std::nullopt;
   }
 }
@@ -222,6 +223,7 @@ v1::MeshFormat to_proto(io::MeshFormat f) {
     case io::MeshFormat::ply: return v1::MESH_FORMAT_PLY;
     case io::MeshFormat::off: return v1::MESH_FORMAT_OFF;
     case io::MeshFormat::stl: return v1::MESH_FORMAT_STL;
+    case io::MeshFormat::glb: return v1::MESH_FORMAT_GLB;
   }
   return v1::MESH_FORMAT_UNSPECIFIED;
 }
@@ -234,10 +236,11 @@ v1::MeshFormat format_from_path(std::string_view path) {
   if (ext == ".ply") return v1::MESH_FORMAT_PLY;
   if (ext == ".off") return v1::MESH_FORMAT_OFF;
   if (ext == ".stl") return v1::MESH_FORMAT_STL;
+  if (ext == ".glb") return v1::MESH_FORMAT_GLB;
   if (ext == ".msh") return v1::MESH_FORMAT_GMSH;
   if (ext == ".vtu") return v1::MESH_FORMAT_VTU;
   throw InvalidInput(std::string(path) +
-                     ": unknown mesh format extension (expected .obj .drc .ply .off .stl, "
+                     ": unknown mesh format extension (expected .obj .drc .ply .off .stl .glb, "
                      "or .msh .vtu for refined output)");
 }
 
@@ -248,6 +251,7 @@ std::string_view format_name(v1::MeshFormat f) {
     case v1::MESH_FORMAT_PLY: return "ply";
     case v1::MESH_FORMAT_OFF: return "off";
     case v1::MESH_FORMAT_STL: return "stl";
+    case v1::MESH_FORMAT_GLB: return "glb";
     case v1::MESH_FORMAT_GMSH: return "msh";
     case v1::MESH_FORMAT_VTU: return "vtu";
     default: return "unspecified";

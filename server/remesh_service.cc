@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/io/mesh_io.h"
+#include "core/report/report.h"
 #include "core/util/errors.h"
 #include "server/proto_convert.h"
 #include "server/status.h"
@@ -159,7 +160,7 @@ class RemesherService::Job final
                          (v1::MeshFormat_IsValid(spec.input_format())
                               ? std::string(convert::format_name(spec.input_format()))
                               : "unknown enum value " + std::to_string(spec.input_format())) +
-                         " cannot be decoded (expected obj, draco, ply, off or stl)");
+                         " cannot be decoded (expected obj, draco, ply, off, stl or glb)");
     in_fmt_ = *in;
     const auto out_proto = spec.output_format() == v1::MESH_FORMAT_UNSPECIFIED
                                ? spec.input_format()
@@ -277,6 +278,8 @@ class RemesherService::Job final
 
       TriMesh mesh = std::move(*mesh_);
       mesh_.reset();  // OpenMesh's move may copy: free the job's own copy now
+      std::optional<TriMesh> report_input;  // the report shows the input beside the result
+      if (spec_.report()) report_input = mesh;
 
       const pipeline::ProgressCallback progress = [this](const pipeline::IterationMetrics& m) {
         v1::RemeshEvent ev;
@@ -294,6 +297,14 @@ class RemesherService::Job final
                                                                    &token_);
       result.mesh.garbage_collection();
       std::string bytes = encode_result(result);
+      std::string report;
+      if (report_input) {
+        report::ReportOptions ro;
+        if (!spec_.client_tag().empty()) ro.input_name = spec_.client_tag();
+        ro.output_name = "result." + std::string(convert::format_name(out_proto_));
+        report = report::report_html(*report_input, result, options_, ro);
+        report_input.reset();
+      }
 
       v1::RemeshEvent header;
       auto* h = header.mutable_result_header();
@@ -315,7 +326,7 @@ class RemesherService::Job final
       faces_out_ = h->faces();
       output_bytes_ = bytes.size();
       finished_run_ = Clock::now();
-      succeed(std::move(bytes), std::move(header), std::move(summary));
+      succeed(std::move(bytes), std::move(report), std::move(header), std::move(summary));
     } catch (...) {
       finished_run_ = Clock::now();
       fail(to_status(std::current_exception(), &token_, reason_.load()));
@@ -334,6 +345,7 @@ class RemesherService::Job final
     }
     io::EncodeOptions eopt;
     eopt.draco_quantization_bits = spec_.draco_quantization_bits();
+    eopt.glb_draco = !spec_.glb_uncompressed();
     return io::encode_mesh(result.mesh, out_fmt_, eopt);
   }
 
@@ -348,7 +360,8 @@ class RemesherService::Job final
     pump();
   }
 
-  void succeed(std::string result, v1::RemeshEvent header, v1::RemeshEvent summary) {
+  void succeed(std::string result, std::string report, v1::RemeshEvent header,
+               v1::RemeshEvent summary) {
     {
       std::lock_guard lock(mu_);
       if (final_) return;
@@ -357,6 +370,8 @@ class RemesherService::Job final
         out_.push_back(std::move(header));
         result_ = std::move(result);
         result_off_ = 0;
+        report_ = std::move(report);
+        report_off_ = 0;
         streaming_result_ = true;
         summary_ = std::move(summary);
       }
@@ -408,8 +423,16 @@ class RemesherService::Job final
         result_off_ += n;
         return true;
       }
+      if (report_off_ < report_.size()) {
+        const size_t n = std::min(service_->options_.result_chunk_bytes, report_.size() - report_off_);
+        cur_.Clear();
+        cur_.set_report_chunk(report_.substr(report_off_, n));
+        report_off_ += n;
+        return true;
+      }
       streaming_result_ = false;
       std::string().swap(result_);
+      std::string().swap(report_);
     }
     if (summary_) {
       cur_ = std::move(*summary_);
@@ -489,6 +512,8 @@ class RemesherService::Job final
   bool writing_ = false, write_failed_ = false, finished_ = false;
   std::string result_;
   size_t result_off_ = 0;
+  std::string report_;  // JobSpec.report: streamed after the result
+  size_t report_off_ = 0;
   bool streaming_result_ = false;
   std::optional<v1::RemeshEvent> summary_;
   std::optional<grpc::Status> final_;
@@ -525,7 +550,7 @@ grpc::ServerUnaryReactor* RemesherService::GetServerInfo(grpc::CallbackServerCon
     return reactor;
   }
   r->set_version(REMESH_VERSION);
-  for (const char* f : {"obj", "draco", "ply", "off", "stl"}) {
+  for (const char* f : {"obj", "draco", "ply", "off", "stl", "glb"}) {
     r->add_input_formats(f);
     r->add_output_formats(f);
   }

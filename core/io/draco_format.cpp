@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/io/draco_mesh.h"
 #include "core/io/mesh_builder.h"
 #include "core/util/errors.h"
 
@@ -121,6 +122,77 @@ class DracoHeader {
 
 }  // namespace
 
+TriMesh from_draco_mesh(const draco::Mesh& dm, const DecodeOptions& options, DecodeReport* report,
+                        const char* what) {
+  const draco::PointAttribute* pos = dm.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  if (pos == nullptr) throw InvalidInput(std::string(what) + ": mesh has no POSITION attribute");
+  if (pos->num_components() < 3)
+    throw InvalidInput(std::string(what) + ": POSITION attribute has " + std::to_string(pos->num_components()) +
+                       " components, need 3");
+  // Numeric positions only: libdraco converts a bool attribute by loading its bytes as bool,
+  // undefined behaviour for any byte other than 0 and 1 (found by draco_fuzz).
+  const draco::DataType dt = pos->data_type();
+  if (dt == draco::DT_BOOL || dt <= draco::DT_INVALID || dt >= draco::DT_TYPES_COUNT)
+    throw InvalidInput(std::string(what) + ": POSITION attribute has data type " + std::to_string(dt) +
+                       (dt == draco::DT_BOOL ? " (bool)" : "") + ", need a numeric type");
+  // Vertices are the unique position values: points split only by other attributes
+  // (normals, texture seams) map to one vertex.
+  const int64_t nv = static_cast<int64_t>(pos->size());
+  const int64_t nf = static_cast<int64_t>(dm.num_faces());
+  check_limits(nv, nf, options, what);
+  if (nf == 0) throw InvalidInput(std::string(what) + ": no faces (" + std::to_string(nv) + " vertices)");
+  std::vector<Vec3> points(static_cast<size_t>(nv));
+  for (int64_t i = 0; i < nv; ++i) {
+    float v[3] = {0, 0, 0};
+    if (!pos->ConvertValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)), 3, v))
+      throw InvalidInput(std::string(what) + ": cannot read position " + std::to_string(i));
+    points[static_cast<size_t>(i)] = Vec3(v[0], v[1], v[2]);
+    if (!points[static_cast<size_t>(i)].allFinite())
+      throw InvalidInput(std::string(what) + ": vertex " + std::to_string(i) + ": non-finite coordinate");
+  }
+  Triangles triangles(static_cast<size_t>(nf));
+  for (int64_t f = 0; f < nf; ++f) {
+    const auto& face = dm.face(draco::FaceIndex(static_cast<uint32_t>(f)));
+    for (int k = 0; k < 3; ++k)
+      triangles[static_cast<size_t>(f)][k] = static_cast<int>(pos->mapped_index(face[k]).value());
+  }
+  const auto where = [what](size_t t) { return std::string(what) + " face " + std::to_string(t); };
+  return build_mesh(points, triangles, where, 0, report, nullptr, options.repair);
+}
+
+std::unique_ptr<draco::Mesh> to_draco_mesh(const TriMesh& mesh, const char* what) {
+  require_no_deleted(mesh);
+  if (mesh.n_faces() == 0) throw InvalidInput(std::string(what) + ": mesh has no faces");
+  const auto nv = static_cast<uint32_t>(mesh.n_vertices());
+
+  auto dm_ptr = std::make_unique<draco::Mesh>();
+  draco::Mesh& dm = *dm_ptr;
+  draco::GeometryAttribute ga;
+  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false,
+          sizeof(float) * 3, 0);
+  const int att_id = dm.AddAttribute(ga, /*identity_mapping=*/true, nv);
+  draco::PointAttribute* pa = dm.attribute(att_id);
+  for (auto v : mesh.vertices()) {
+    const Vec3& p = mesh.point(v);
+    const float x[3] = {static_cast<float>(p[0]), static_cast<float>(p[1]),
+                        static_cast<float>(p[2])};
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+      throw InvalidInput(std::string(what) + ": vertex " + std::to_string(v.idx()) +
+                         ": coordinate not finite in float32");
+    pa->SetAttributeValue(draco::AttributeValueIndex(static_cast<uint32_t>(v.idx())), x);
+  }
+  dm.set_num_points(nv);
+  dm.SetNumFaces(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    draco::Mesh::Face face;
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) face[k++] = draco::PointIndex(static_cast<uint32_t>(v.idx()));
+    dm.SetFace(draco::FaceIndex(static_cast<uint32_t>(f.idx())), face);
+  }
+
+  return dm_ptr;
+}
+
 TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, DecodeReport* report) {
   if (bytes.empty()) throw InvalidInput("Draco: empty input");
   draco::DecoderBuffer buffer;
@@ -161,40 +233,7 @@ TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, Decod
   auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
   if (!decoded.ok()) throw InvalidInput("Draco: " + decoded.status().error_msg_string());
   const std::unique_ptr<draco::Mesh> dm = std::move(decoded).value();
-  const draco::PointAttribute* pos = dm->GetNamedAttribute(draco::GeometryAttribute::POSITION);
-  if (pos == nullptr) throw InvalidInput("Draco: mesh has no POSITION attribute");
-  if (pos->num_components() < 3)
-    throw InvalidInput("Draco: POSITION attribute has " + std::to_string(pos->num_components()) +
-                       " components, need 3");
-  // Numeric positions only: libdraco converts a bool attribute by loading its bytes as bool,
-  // undefined behaviour for any byte other than 0 and 1 (found by draco_fuzz).
-  const draco::DataType dt = pos->data_type();
-  if (dt == draco::DT_BOOL || dt <= draco::DT_INVALID || dt >= draco::DT_TYPES_COUNT)
-    throw InvalidInput("Draco: POSITION attribute has data type " + std::to_string(dt) +
-                       (dt == draco::DT_BOOL ? " (bool)" : "") + ", need a numeric type");
-  // Vertices are the unique position values: points split only by other attributes
-  // (normals, texture seams) map to one vertex.
-  const int64_t nv = static_cast<int64_t>(pos->size());
-  const int64_t nf = static_cast<int64_t>(dm->num_faces());
-  check_limits(nv, nf, options, "Draco");
-  if (nf == 0) throw InvalidInput("Draco: no faces (" + std::to_string(nv) + " vertices)");
-  std::vector<Vec3> points(static_cast<size_t>(nv));
-  for (int64_t i = 0; i < nv; ++i) {
-    float v[3] = {0, 0, 0};
-    if (!pos->ConvertValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)), 3, v))
-      throw InvalidInput("Draco: cannot read position " + std::to_string(i));
-    points[static_cast<size_t>(i)] = Vec3(v[0], v[1], v[2]);
-    if (!points[static_cast<size_t>(i)].allFinite())
-      throw InvalidInput("Draco: vertex " + std::to_string(i) + ": non-finite coordinate");
-  }
-  Triangles triangles(static_cast<size_t>(nf));
-  for (int64_t f = 0; f < nf; ++f) {
-    const auto& face = dm->face(draco::FaceIndex(static_cast<uint32_t>(f)));
-    for (int k = 0; k < 3; ++k)
-      triangles[static_cast<size_t>(f)][k] = static_cast<int>(pos->mapped_index(face[k]).value());
-  }
-  const auto where = [](size_t t) { return "Draco face " + std::to_string(t); };
-  return build_mesh(points, triangles, where, 0, report, nullptr, options.repair);
+  return from_draco_mesh(*dm, options, report, "Draco");
 }
 
 std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options) {
@@ -206,34 +245,8 @@ std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options) {
   if (level < 0 || level > 10)
     throw InvalidInput("draco_compression_level = " + std::to_string(level) +
                        ": must be in 0..10");
-  require_no_deleted(mesh);
-  if (mesh.n_faces() == 0) throw InvalidInput("Draco encode: mesh has no faces");
-  const auto nv = static_cast<uint32_t>(mesh.n_vertices());
-
-  draco::Mesh dm;
-  draco::GeometryAttribute ga;
-  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false,
-          sizeof(float) * 3, 0);
-  const int att_id = dm.AddAttribute(ga, /*identity_mapping=*/true, nv);
-  draco::PointAttribute* pa = dm.attribute(att_id);
-  for (auto v : mesh.vertices()) {
-    const Vec3& p = mesh.point(v);
-    const float x[3] = {static_cast<float>(p[0]), static_cast<float>(p[1]),
-                        static_cast<float>(p[2])};
-    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
-      throw InvalidInput("Draco encode: vertex " + std::to_string(v.idx()) +
-                         ": coordinate not finite in float32");
-    pa->SetAttributeValue(draco::AttributeValueIndex(static_cast<uint32_t>(v.idx())), x);
-  }
-  dm.set_num_points(nv);
-  dm.SetNumFaces(mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    draco::Mesh::Face face;
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) face[k++] = draco::PointIndex(static_cast<uint32_t>(v.idx()));
-    dm.SetFace(draco::FaceIndex(static_cast<uint32_t>(f.idx())), face);
-  }
-
+  const std::unique_ptr<draco::Mesh> dm_ptr = to_draco_mesh(mesh, "Draco encode");
+  const draco::Mesh& dm = *dm_ptr;
   draco::Encoder encoder;
   if (bits > 0) encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, bits);
   const int speed = 10 - level;  // as draco_encoder's -cl

@@ -69,6 +69,10 @@ std::string encode_obj(const TriMesh& mesh);
 TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, DecodeReport* report);
 std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options);
 
+/// Binary glTF 2.0 (.glb) through libdraco's glTF support.
+TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeReport* report);
+std::string encode_glb(const TriMesh& mesh, const EncodeOptions& options);
+
 /// PLY, OFF, STL through OpenMesh's readers/writers.
 TriMesh decode_openmesh(std::string_view bytes, MeshFormat format, const DecodeOptions& options,
                         DecodeReport* report);

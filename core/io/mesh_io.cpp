@@ -43,9 +43,10 @@ MeshFormat format_from_path(std::string_view path) {
     if (ext == "ply") return MeshFormat::ply;
     if (ext == "off") return MeshFormat::off;
     if (ext == "stl") return MeshFormat::stl;
+    if (ext == "glb") return MeshFormat::glb;
   }
   throw InvalidInput(std::string(path) +
-                     ": unknown mesh file extension (expected .obj .drc .ply .off .stl)");
+                     ": unknown mesh file extension (expected .obj .drc .ply .off .stl .glb)");
 }
 
 std::string_view format_name(MeshFormat f) {
@@ -55,6 +56,7 @@ std::string_view format_name(MeshFormat f) {
     case MeshFormat::ply: return "ply";
     case MeshFormat::off: return "off";
     case MeshFormat::stl: return "stl";
+    case MeshFormat::glb: return "glb";
   }
   return "unknown";
 }
@@ -66,8 +68,9 @@ MeshFormat parse_format(std::string_view name) {
   if (n == "ply") return MeshFormat::ply;
   if (n == "off") return MeshFormat::off;
   if (n == "stl") return MeshFormat::stl;
+  if (n == "glb") return MeshFormat::glb;
   throw InvalidInput("unknown mesh format '" + std::string(name) +
-                     "' (expected obj, draco, ply, off, stl)");
+                     "' (expected obj, draco, ply, off, stl, glb)");
 }
 
 TriMesh decode_mesh(std::string_view bytes, MeshFormat format, const DecodeOptions& options,
@@ -77,11 +80,13 @@ TriMesh decode_mesh(std::string_view bytes, MeshFormat format, const DecodeOptio
                            : format == MeshFormat::draco ? "Draco"
                            : format == MeshFormat::ply   ? "PLY"
                            : format == MeshFormat::off   ? "OFF"
+                           : format == MeshFormat::glb   ? "glTF"
                                                          : "STL";
   try {
     switch (format) {
       case MeshFormat::obj: return detail::decode_obj(bytes, options, report);
       case MeshFormat::draco: return detail::decode_draco(bytes, options, report);
+      case MeshFormat::glb: return detail::decode_glb(bytes, options, report);
       case MeshFormat::ply:
       case MeshFormat::off:
       case MeshFormat::stl: return detail::decode_openmesh(bytes, format, options, report);
@@ -105,6 +110,7 @@ std::string encode_mesh(const TriMesh& mesh, MeshFormat format, const EncodeOpti
   switch (format) {
     case MeshFormat::obj: return detail::encode_obj(mesh);
     case MeshFormat::draco: return detail::encode_draco(mesh, options);
+    case MeshFormat::glb: return detail::encode_glb(mesh, options);
     case MeshFormat::ply:
     case MeshFormat::off:
     case MeshFormat::stl: return detail::encode_openmesh(mesh, format, options);

@@ -38,9 +38,9 @@
 
 namespace remesh::io {
 
-enum class MeshFormat { obj, draco, ply, off, stl };
+enum class MeshFormat { obj, draco, ply, off, stl, glb };
 
-/// Format from a file name's extension (.obj .drc .ply .off .stl, case-insensitive).
+/// Format from a file name's extension (.obj .drc .ply .off .stl .glb, case-insensitive).
 /// @throws InvalidInput naming the path when the extension is unknown.
 MeshFormat format_from_path(std::string_view path);
 /// "obj", "draco", ...; and back (@throws InvalidInput on an unknown name; "drc" is accepted).
@@ -78,6 +78,9 @@ struct EncodeOptions {
   int draco_quantization_bits = 0;
   int draco_compression_level = 7;  ///< 0 (fastest) .. 10 (sequential encoding)
   bool binary = true;               ///< PLY/STL binary output
+  /// glTF (.glb): the mesh compressed with KHR_draco_mesh_compression (the quantization bits and
+  /// level above apply); false: plain float32 positions and uint32 indices.
+  bool glb_draco = true;
 };
 
 /// Decodes a mesh from bytes. Only the three typed errors below leave it: an allocation

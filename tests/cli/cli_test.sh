@@ -48,6 +48,10 @@ grep -q 'input' run.err || fail "run: no progress line on stderr"
 expect_ok run_quiet "$CLIENT" run in.obj out_q.obj --quiet
 [[ -s run_quiet.err ]] && fail "run --quiet printed: $(cat run_quiet.err)"
 expect_ok run_draco "$CLIENT" run in.obj out.drc --quiet --draco-bits 0
+expect_ok run_glb "$CLIENT" run in.obj out.glb --quiet --report run_report.html
+[[ $(head -c 4 out.glb) == glTF ]] && pass "run .glb starts with glTF" || fail "run .glb: no glTF magic"
+grep -q 'id="report-data"' run_report.html && pass "run --report wrote the report" || fail "run --report: no report"
+expect_ok run_glb_back "$CLIENT" run out.glb back_glb.obj --quiet
 expect_ok generate_harmonic "$CLIENT" generate latlong-harmonic harmonic.obj --n 40 --eps 0.5
 grep -c '^v ' harmonic.obj | grep -qx 1562 || fail "latlong-harmonic 40x40: not 1562 vertices"
 expect_ok run_surface_iteration "$CLIENT" run harmonic.obj out_it.obj --quiet --optimize 2 --surface iteration
@@ -107,6 +111,9 @@ if [[ $WITH_SERVICE == 1 || $WITH_SERVICE == ON || $WITH_SERVICE == true ]]; the
     [[ $(wc -l <sub.jsonl) -eq $(wc -l <run.jsonl) ]] || fail "submit and run metrics differ in line count"
     expect_ok submit_draco "$CLIENT" submit in.obj sub.drc --server "$ADDR" --quiet --draco-bits 0
     cmp -s out.drc sub.drc && pass "submit output == run output (drc)" || fail "submit output differs from run output (drc)"
+    expect_ok submit_glb "$CLIENT" submit in.obj sub.glb --server "$ADDR" --quiet --report sub_report.html
+    cmp -s out.glb sub.glb && pass "submit output == run output (glb)" || fail "submit output differs from run output (glb)"
+    grep -q 'id="report-data"' sub_report.html && pass "submit --report: the server's report" || fail "submit --report: no report"
     # A real stage, when this build has it: both routes must give the same bytes.
     if "$CLIENT" run harmonic.obj opt_run.obj --quiet --optimize 2 --reference harmonic:eps=0.5 2>opt_run.err; then
       expect_ok submit_optimize "$CLIENT" submit harmonic.obj opt_sub.obj --server "$ADDR" --quiet --optimize 2 --reference harmonic:eps=0.5

@@ -20,7 +20,7 @@ namespace {
 
 using io::MeshFormat;
 constexpr MeshFormat kAll[] = {MeshFormat::obj, MeshFormat::draco, MeshFormat::ply,
-                               MeshFormat::off, MeshFormat::stl};
+                               MeshFormat::off, MeshFormat::stl, MeshFormat::glb};
 
 /// Each format's encoding of a small closed mesh (both PLY/STL flavours).
 struct Encoded {
@@ -38,7 +38,9 @@ std::vector<Encoded> encodings() {
           {MeshFormat::ply, "ply-ascii", io::encode_mesh(m, MeshFormat::ply, {.binary = false})},
           {MeshFormat::off, "off", io::encode_mesh(m, MeshFormat::off)},
           {MeshFormat::stl, "stl-bin", io::encode_mesh(m, MeshFormat::stl, {.binary = true})},
-          {MeshFormat::stl, "stl-ascii", io::encode_mesh(m, MeshFormat::stl, {.binary = false})}};
+          {MeshFormat::stl, "stl-ascii", io::encode_mesh(m, MeshFormat::stl, {.binary = false})},
+          {MeshFormat::glb, "glb-draco", io::encode_mesh(m, MeshFormat::glb)},
+          {MeshFormat::glb, "glb-plain", io::encode_mesh(m, MeshFormat::glb, {.glb_draco = false})}};
 }
 
 TEST(HostileDecode, EmptyInputIsInvalidInputNamingTheFormat) {
@@ -72,7 +74,8 @@ void check_truncations(std::initializer_list<std::string_view> labels) {
 }
 
 TEST(HostileDecode, TruncatedInputNeverCrashesAndBinaryTruncationIsRefused) {
-  check_truncations({"obj", "draco", "draco-seq", "ply-bin", "ply-ascii", "stl-ascii"});
+  check_truncations({"obj", "draco", "draco-seq", "ply-bin", "ply-ascii", "stl-ascii",
+                     "glb-draco", "glb-plain"});
 }
 
 // DEFECT (core/io/openmesh_formats.cpp, decode_openmesh, OFF): an OFF input without counts
@@ -106,13 +109,16 @@ void check_random_bytes(std::initializer_list<MeshFormat> formats) {
         s.replace(0, 0, f == MeshFormat::ply   ? "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n"
                         : f == MeshFormat::off ? "OFF\n"
                         : f == MeshFormat::draco ? "DRACO\x02\x02\x01\x01"
+                        : f == MeshFormat::glb   ? std::string("glTF\x02\0\0\0", 8)
                                                  : "solid x\n");
       succeeds_or_typed_error([&] { (void)io::decode_mesh(s, f); },
                               format_label(f) + " random #" + std::to_string(i));
     }
 }
 
-TEST(HostileDecode, RandomBytesGiveTypedErrorsOnly) { check_random_bytes({MeshFormat::obj, MeshFormat::draco}); }
+TEST(HostileDecode, RandomBytesGiveTypedErrorsOnly) {
+  check_random_bytes({MeshFormat::obj, MeshFormat::draco, MeshFormat::glb});
+}
 
 // Random bytes as PLY/OFF/STL run into the OFF/STL/PLY defects of this file (hangs on trusted
 // header counts, uninitialized OFF counts): the test did not finish in 200 s.
@@ -146,7 +152,7 @@ void check_mutations(std::initializer_list<std::string_view> labels) {
 }
 
 TEST(HostileDecode, MutatedValidMeshesGiveTypedErrorsOnly) {
-  check_mutations({"obj", "draco", "draco-seq", "ply-bin", "ply-ascii"});
+  check_mutations({"obj", "draco", "draco-seq", "ply-bin", "ply-ascii", "glb-draco", "glb-plain"});
 }
 
 // Mutated OFF/STL counts hit the trusted-header-count defects below (hang / huge allocation).

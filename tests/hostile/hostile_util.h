@@ -72,6 +72,7 @@ inline std::string format_label(io::MeshFormat f) {
     case io::MeshFormat::ply: return "PLY";
     case io::MeshFormat::off: return "OFF";
     case io::MeshFormat::stl: return "STL";
+    case io::MeshFormat::glb: return "glTF";
   }
   return "?";
 }

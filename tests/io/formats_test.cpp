@@ -1,4 +1,4 @@
-// Draco, PLY, OFF, STL round trips, option checks, file wrappers, and interoperability with
+// Draco, GLB, PLY, OFF, STL round trips, option checks, file wrappers, and interoperability with
 // Debian's draco_encoder / draco_decoder executables.
 #include <gtest/gtest.h>
 
@@ -79,6 +79,8 @@ TEST(Formats, NamesAndExtensions) {
   EXPECT_EQ(format_from_path("x.ply"), MeshFormat::ply);
   EXPECT_EQ(format_from_path("x.Off"), MeshFormat::off);
   EXPECT_EQ(format_from_path("x.stl"), MeshFormat::stl);
+  EXPECT_EQ(format_from_path("x.GLB"), MeshFormat::glb);
+  EXPECT_THROW(format_from_path("x.gltf"), InvalidInput);  // JSON glTF: not supported
   EXPECT_THROW(format_from_path("dir.obj/file"), InvalidInput);
   try {
     format_from_path("some/mesh.xyz");
@@ -87,7 +89,7 @@ TEST(Formats, NamesAndExtensions) {
     EXPECT_NE(std::string(e.what()).find("some/mesh.xyz"), std::string::npos);
   }
   for (auto f : {MeshFormat::obj, MeshFormat::draco, MeshFormat::ply, MeshFormat::off,
-                 MeshFormat::stl})
+                 MeshFormat::stl, MeshFormat::glb})
     EXPECT_EQ(parse_format(format_name(f)), f);
   EXPECT_EQ(parse_format("DRC"), MeshFormat::draco);
   EXPECT_THROW(parse_format("gltf"), InvalidInput);
@@ -159,6 +161,64 @@ TEST(Draco, GarbageAndEmptyAreInvalidInputWithDracosMessage) {
   const std::string bytes = encode_mesh(testing::uv_sphere(8, 12), MeshFormat::draco);
   EXPECT_THROW(decode_mesh(bytes.substr(0, bytes.size() / 2), MeshFormat::draco), InvalidInput);
   EXPECT_THROW(decode_mesh(bytes, MeshFormat::draco, {.max_vertices = 10}), LimitExceeded);
+}
+
+// ---- binary glTF (.glb) ----
+
+TEST(Glb, LosslessRoundTripIsFloat32Exact) {
+  const TriMesh m = testing::noisy_sphere(24, 40);
+  for (bool draco : {true, false}) {
+    const std::string bytes =
+        encode_mesh(m, MeshFormat::glb, {.draco_quantization_bits = 0, .glb_draco = draco});
+    ASSERT_EQ(bytes.substr(0, 4), "glTF");
+    EXPECT_EQ(bytes.find("KHR_draco_mesh_compression") != std::string::npos, draco);
+    const TriMesh back = decode_mesh(bytes, MeshFormat::glb);
+    EXPECT_TRUE(same_mesh_up_to_order(m, back, as_float)) << "draco " << draco;
+  }
+}
+
+TEST(Glb, QuantizedIsSmallerAndWithinHalfAStep) {
+  const TriMesh m = testing::noisy_sphere(24, 40);
+  const double range = bbox(m).sizes().maxCoeff();
+  const std::string lossless = encode_mesh(m, MeshFormat::glb);
+  const std::string plain = encode_mesh(m, MeshFormat::glb, {.glb_draco = false});
+  const std::string q = encode_mesh(m, MeshFormat::glb, {.draco_quantization_bits = 14});
+  EXPECT_LT(lossless.size(), plain.size());
+  EXPECT_LT(q.size(), lossless.size());
+  const TriMesh back = decode_mesh(q, MeshFormat::glb);
+  ASSERT_EQ(back.n_vertices(), m.n_vertices());
+  ASSERT_EQ(back.n_faces(), m.n_faces());
+  const double bound = 0.5 * range / ((1 << 14) - 1) * 1.001 + 4e-7 * range;
+  for (auto v : back.vertices()) {
+    double best = 1e300;
+    for (auto u : m.vertices())
+      best = std::min(best, (back.point(v) - m.point(u)).cwiseAbs().maxCoeff());
+    ASSERT_LE(best, bound) << "vertex " << v.idx();
+  }
+}
+
+TEST(Glb, BadInputIsInvalidInputSayingWhat) {
+  const auto message = [](const std::string& bytes) {
+    try {
+      decode_mesh(bytes, MeshFormat::glb);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no InvalidInput");
+  };
+  EXPECT_NE(message("").find("empty"), std::string::npos) << message("");
+  EXPECT_NE(message("glTF").find("too short"), std::string::npos) << message("glTF");
+  EXPECT_NE(message("{\"asset\":{\"version\":\"2.0\"}}   ").find("not a binary glTF"),
+            std::string::npos);
+  const std::string bytes = encode_mesh(testing::uv_sphere(8, 12), MeshFormat::glb);
+  EXPECT_NE(message(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
+  std::string v1 = bytes;
+  v1[4] = 1;
+  EXPECT_NE(message(v1).find("version 1"), std::string::npos) << message(v1);
+  // A body of garbage behind a valid header reaches the glTF parser: its message, no crash.
+  std::string junk = bytes.substr(0, 12) + std::string(bytes.size() - 12, '\x5a');
+  EXPECT_NE(message(junk).find("glTF"), std::string::npos) << message(junk);
+  EXPECT_THROW(decode_mesh(bytes, MeshFormat::glb, {.max_vertices = 10}), LimitExceeded);
 }
 
 // ---- PLY / OFF / STL through OpenMesh ----

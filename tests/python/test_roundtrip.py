@@ -142,6 +142,24 @@ class RoundTrip(unittest.TestCase):
         np.testing.assert_array_equal(f2, r2.faces)
         self.assertIn('"tag":"spot.obj"', SERVER.log())
 
+    def test_glb_and_report(self):
+        out = os.path.join(self.tmp, "spot.glb")
+        page = os.path.join(self.tmp, "spot.html")
+        r = self.client.remesh_file(SPOT, out, optimize=1, report=page)
+        self.assertEqual(r.format, "glb")
+        with open(out, "rb") as fh:
+            self.assertEqual(fh.read(4), b"glTF")
+        with open(page, encoding="utf-8") as fh:
+            html = fh.read()
+        self.assertEqual(html, r.report)
+        self.assertIn('id="report-data"', html)
+        self.assertIn('"title":"spot.obj"', html)
+        self.assertGreater(len(html), 500_000)  # three.js inlined: no network needed
+        plain = self.client.remesh_file(out, os.path.join(self.tmp, "plain.glb"), glb_plain=True)
+        self.assertEqual((plain.num_vertices, plain.num_faces), (2930, 5856))
+        self.assertIsNone(plain.report)
+        self.assertGreater(len(plain.data), len(r.data))  # no Draco compression
+
     def test_duck_typed_mesh_object(self):
         class Mesh:  # what trimesh.Trimesh offers: .vertices and .faces
             def __init__(self, v, f):

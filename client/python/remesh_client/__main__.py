@@ -28,9 +28,9 @@ def parser():
     ap = argparse.ArgumentParser(
         prog="python -m remesh_client",
         description="remesh IN into OUT on a remesh-server (formats from the extensions: "
-                    ".obj .drc .ply .off .stl; .msh .vtu for refined output)")
-    ap.add_argument("input", metavar="IN", help="input mesh (.obj .drc .ply .off .stl)")
-    ap.add_argument("output", metavar="OUT", help="output mesh (.obj .drc .ply .off .stl .msh .vtu)")
+                    ".obj .drc .ply .off .stl .glb; .msh .vtu for refined output)")
+    ap.add_argument("input", metavar="IN", help="input mesh (.obj .drc .ply .off .stl .glb)")
+    ap.add_argument("output", metavar="OUT", help="output mesh (.obj .drc .ply .off .stl .glb .msh .vtu)")
     c = ap.add_argument_group("connection")
     c.add_argument("--server", default="127.0.0.1:50051", help="HOST:PORT of remesh-server")
     c.add_argument("--auth-token-file", help="send 'authorization: Bearer <token>'")
@@ -71,7 +71,10 @@ def parser():
     j.add_argument("--adapt-every", type=int, default=5, metavar="K",
                    help="evolve: adapt/optimize every K steps")
     j.add_argument("--draco-bits", type=int, default=0,
-                   help="Draco output quantization bits (0 = lossless)")
+                   help="Draco (.drc, .glb) output quantization bits (0 = lossless)")
+    j.add_argument("--glb-plain", action="store_true", help=".glb output without Draco compression")
+    j.add_argument("--report", metavar="FILE",
+                   help="also write the job's self-contained HTML report")
     j.add_argument("--time-limit", type=float, default=0,
                    help="job time limit on the server, s (0 = the server's)")
     j.add_argument("--metrics", metavar="FILE",
@@ -107,8 +110,8 @@ def main(argv=None):
                 degree=a.degree, projection=a.projection, surface=a.surface,
                 reference=a.reference, evolve=a.evolve, dt=a.dt, adapt_every=a.adapt_every,
                 repair=a.repair, feature_angle=a.feature_angle, tolerance=a.tolerance,
-                tolerance_rel=a.tolerance_rel, draco_bits=a.draco_bits,
-                time_limit=a.time_limit, on_metrics=on_metrics, progress=a.progress and not a.quiet)
+                tolerance_rel=a.tolerance_rel, draco_bits=a.draco_bits, glb_plain=a.glb_plain,
+                report=a.report, time_limit=a.time_limit, on_metrics=on_metrics, progress=a.progress and not a.quiet)
         if not a.quiet:
             for w in r.warnings:
                 print(f"remesh_client: warning: {w}", file=sys.stderr)

@@ -28,12 +28,13 @@ CHUNK_BYTES = 1 << 20
 _FORMATS = {
     "obj": pb.MESH_FORMAT_OBJ, "drc": pb.MESH_FORMAT_DRACO, "draco": pb.MESH_FORMAT_DRACO,
     "ply": pb.MESH_FORMAT_PLY, "off": pb.MESH_FORMAT_OFF, "stl": pb.MESH_FORMAT_STL,
+    "glb": pb.MESH_FORMAT_GLB,
     "msh": pb.MESH_FORMAT_GMSH, "gmsh": pb.MESH_FORMAT_GMSH, "vtu": pb.MESH_FORMAT_VTU,
 }
 _FORMAT_NAMES = {pb.MESH_FORMAT_OBJ: "obj", pb.MESH_FORMAT_DRACO: "drc", pb.MESH_FORMAT_PLY: "ply",
                  pb.MESH_FORMAT_OFF: "off", pb.MESH_FORMAT_STL: "stl", pb.MESH_FORMAT_GMSH: "msh",
-                 pb.MESH_FORMAT_VTU: "vtu"}
-_INPUT_FORMATS = ("obj", "drc", "draco", "ply", "off", "stl")
+                 pb.MESH_FORMAT_VTU: "vtu", pb.MESH_FORMAT_GLB: "glb"}
+_INPUT_FORMATS = ("obj", "drc", "draco", "ply", "off", "stl", "glb")
 _REFINE = {None: pb.REFINE_ORDER_NONE, "": pb.REFINE_ORDER_NONE, "none": pb.REFINE_ORDER_NONE,
            "quadratic": pb.REFINE_ORDER_QUADRATIC, "cubic": pb.REFINE_ORDER_CUBIC}
 _PROJECTION = {"walf": pb.PROJECTION_WALF, "linear": pb.PROJECTION_LINEAR,
@@ -120,7 +121,7 @@ class Result:
 
     Attributes:
         vertices: float64 ``(n, 3)`` array of the result mesh (decoded on first access; None
-            for output that this client cannot decode: Draco and STL).
+            for output that this client cannot decode: Draco, STL and GLB).
         faces: int64 ``(m, 3)`` triangles, 0-based (same conditions).
         metrics: list of dicts, one per iteration as streamed, stage ``'input'`` first, keyed
             by the proto's IterationMetrics field names (see :func:`message_to_dict`).
@@ -128,7 +129,9 @@ class Result:
             ``timings``, ``warnings``, ``total_seconds``, ``queue_seconds``).
         warnings: list of str, the job's non-fatal warnings (repair actions, ...).
         data: the raw result bytes (a ``bytearray``), in ``format``.
-        format: the result encoding: 'ply', 'obj', 'off', 'stl', 'drc', 'msh' or 'vtu'.
+        format: the result encoding: 'ply', 'obj', 'off', 'stl', 'drc', 'glb', 'msh' or 'vtu'.
+        report: the job's self-contained HTML report (str) when asked for with
+            ``report=True``, else None; :meth:`write_report` saves it.
         num_vertices, num_faces: the counts from the server's ResultHeader.
         nodes, elements: refined output ('msh' / 'vtu') only: float64 ``(k, 3)`` nodes and
             int64 ``(m, 6)`` or ``(m, 10)`` elements (0-based, in the file's node order:
@@ -141,8 +144,10 @@ class Result:
     ``output_format='obj'`` when the result needs full double precision.
     """
 
-    def __init__(self, *, data, fmt, header, metrics, summary, job_id, queue_position, attempts):
+    def __init__(self, *, data, fmt, header, metrics, summary, job_id, queue_position, attempts,
+                 report=None):
         self.data = data
+        self.report = report
         self.format = fmt
         self.num_vertices = int(header.vertices)
         self.num_faces = int(header.faces)
@@ -209,6 +214,13 @@ class Result:
         """Writes the raw result bytes to ``path``."""
         with open(path, "wb") as f:
             f.write(self.data)
+
+    def write_report(self, path):
+        """Writes the HTML report (the job must have asked for it: ``report=True``)."""
+        if self.report is None:
+            raise ValueError("no report: submit the job with report=True")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.report)
 
     def __repr__(self):
         return (f"Result(format={self.format!r}, vertices={self.num_vertices}, "
@@ -417,8 +429,8 @@ class Client:
                target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
                surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
                feature_angle=60, feature_edges=None, tolerance=0, tolerance_rel=0,
-               draco_bits=0, time_limit=0, on_metrics=None, progress=False, output_format=None,
-               timeout=None, tag="remesh_client"):
+               draco_bits=0, glb_plain=False, report=False, time_limit=0, on_metrics=None,
+               progress=False, output_format=None, timeout=None, tag="remesh_client"):
         """Remeshes a triangle mesh given as numpy arrays; returns a :class:`Result`.
 
         Args:
@@ -448,13 +460,16 @@ class Client:
             tolerance: error-driven sizing: adapt so that the triangles are within this
                 distance of the surface (implies ``adapt``); ``tolerance_rel``: the same as a
                 factor of the bounding-box diagonal.
-            draco_bits: Draco output quantization bits (0 = lossless).
+            draco_bits: Draco (drc, glb) output quantization bits (0 = lossless).
+            glb_plain: GLB output without Draco compression.
+            report: also return the job's self-contained HTML report (``Result.report``:
+                plots per iteration, angle histograms, a 3D before/after viewer).
             time_limit: job time limit on the server, seconds (0 = the server's).
             on_metrics: called with each iteration's metrics dict as it arrives; an exception
                 it raises cancels the job and propagates.
             progress: show a tqdm progress bar (when tqdm is installed; else lines on stderr).
             output_format: 'ply' (default; 'msh' with refine), 'obj', 'off', 'stl', 'drc',
-                'msh' or 'vtu'.
+                'glb', 'msh' or 'vtu'.
             timeout: this call's deadline, seconds (default: the client's).
             tag: free text for the server's log line.
 
@@ -472,7 +487,8 @@ class Client:
             target_edge_rel=target_edge_rel, refine=refine, degree=degree, projection=projection,
             surface=surface, reference=reference, evolve=evolve, dt=dt, adapt_every=adapt_every,
             repair=repair, feature_angle=feature_angle, feature_edges=feature_edges,
-            tolerance=tolerance, tolerance_rel=tolerance_rel, draco_bits=draco_bits, time_limit=time_limit, tag=tag)
+            tolerance=tolerance, tolerance_rel=tolerance_rel, draco_bits=draco_bits,
+            glb_plain=glb_plain, report=report, time_limit=time_limit, tag=tag)
         return self._run(spec, lambda: _chunks(buffers, CHUNK_BYTES), on_metrics=on_metrics,
                          progress=progress, timeout=timeout, optimize=optimize)
 
@@ -480,18 +496,19 @@ class Client:
         """Remeshes the mesh file ``in_path`` into ``out_path``; returns a :class:`Result`.
 
         The file's bytes are streamed as they are (no decoding here); the input format comes
-        from the extension (.obj .drc .ply .off .stl), the output format from ``out_path``'s
-        (also .msh .vtu with ``refine``). ``out_path`` is written only when the job succeeded.
-        Takes the keyword options of :meth:`remesh` (not ``output_format``).
+        from the extension (.obj .drc .ply .off .stl .glb), the output format from
+        ``out_path``'s (also .msh .vtu with ``refine``). ``out_path`` is written only when the
+        job succeeded. Takes the keyword options of :meth:`remesh` (not ``output_format``);
+        ``report`` may also be a path, where the HTML report is written.
         """
         in_fmt = os.path.splitext(os.fspath(in_path))[1].lower().lstrip(".")
         out_fmt = os.path.splitext(os.fspath(out_path))[1].lower().lstrip(".")
         if in_fmt not in _INPUT_FORMATS:
             raise _invalid(f"{in_path}: unknown mesh file extension (expected .obj .drc .ply "
-                           ".off .stl)")
+                           ".off .stl .glb)")
         if out_fmt not in _FORMATS:
             raise _invalid(f"{out_path}: unknown output extension (expected .obj .drc .ply "
-                           ".off .stl .msh .vtu)")
+                           ".off .stl .glb .msh .vtu)")
         if "output_format" in options:
             raise TypeError("remesh_file: the output format comes from out_path's extension")
         try:
@@ -502,11 +519,18 @@ class Client:
         progress = options.pop("progress", False)
         timeout = options.pop("timeout", None)
         options.setdefault("tag", os.path.basename(os.fspath(in_path)))
+        report_path = options.get("report")
+        if isinstance(report_path, (str, os.PathLike)):
+            options["report"] = True
+        else:
+            report_path = None
         spec = self._spec(input_format=in_fmt, output_format=out_fmt, total=total, **options)
         result = self._run(spec, lambda: _file_chunks(in_path, CHUNK_BYTES),
                            on_metrics=on_metrics, progress=progress, timeout=timeout,
                            optimize=options.get("optimize", 0))
         result.write(out_path)
+        if report_path is not None:
+            result.write_report(report_path)
         return result
 
     # -- internals --
@@ -516,7 +540,7 @@ class Client:
               target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
               surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
               feature_angle=60, feature_edges=None, tolerance=0, tolerance_rel=0, draco_bits=0,
-              time_limit=0, tag=""):
+              glb_plain=False, report=False, time_limit=0, tag=""):
         """The JobSpec; bad names and types raise RemeshError(INVALID_ARGUMENT) here."""
         def pick(table, value, what):
             key = value.lower() if isinstance(value, str) else value
@@ -554,7 +578,8 @@ class Client:
                 options=o, input_format=pick(_FORMATS, input_format, "input_format"),
                 output_format=pick(_FORMATS, output_format, "output_format"),
                 draco_quantization_bits=int(draco_bits), time_limit_s=float(time_limit),
-                total_bytes=int(total), client_tag=str(tag or ""))
+                total_bytes=int(total), client_tag=str(tag or ""),
+                glb_uncompressed=bool(glb_plain), report=bool(report))
         except (TypeError, ValueError) as e:
             raise _invalid(f"job options: {e}") from None
         # On the wire degree 0 means "the default (2)": refuse it here as the server and the
@@ -598,7 +623,7 @@ class Client:
                 yield pb.RemeshRequest(mesh_chunk=chunk)
 
         call = self._stub.Remesh(requests(), timeout=timeout, metadata=self._metadata)
-        metrics, result, header, summary = [], None, None, None
+        metrics, result, header, summary, report = [], None, None, None, bytearray()
         job_id, position, received = "", 0, 0
         try:
             for ev in call:
@@ -617,6 +642,8 @@ class Client:
                                           "result bytes beyond the ResultHeader's total_bytes")
                     result[received:received + len(chunk)] = chunk
                     received += len(chunk)
+                elif kind == "report_chunk":
+                    report += ev.report_chunk
                 elif kind == "accepted":
                     job_id, position = ev.accepted.job_id, ev.accepted.queue_position
                 elif kind == "result_header":
@@ -636,4 +663,5 @@ class Client:
                               f"{'received' if summary else 'missing'}")
         return Result(data=result, fmt=_FORMAT_NAMES.get(header.format, "ply"), header=header,
                       metrics=metrics, summary=summary, job_id=job_id, queue_position=position,
-                      attempts=attempt)
+                      attempts=attempt,
+                      report=report.decode("utf-8") if spec.report else None)

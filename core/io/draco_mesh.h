@@ -1,0 +1,25 @@
+#pragma once
+/// @file draco_mesh.h
+/// Internal to core/io: TriMesh <-> draco::Mesh (positions only), shared by the Draco and the
+/// glTF formats.
+
+#include <draco/mesh/mesh.h>
+
+#include <memory>
+
+#include "core/io/mesh_io.h"
+
+namespace remesh::io::detail {
+
+/// Vertices are the unique POSITION values (points split only by other attributes map to one
+/// vertex); checks the limits, the attribute's type and finiteness, then builds the mesh
+/// (build_mesh). `what` prefixes every message ("Draco", "glTF").
+/// @throws InvalidInput, TopologyError, LimitExceeded
+TriMesh from_draco_mesh(const draco::Mesh& dm, const DecodeOptions& options, DecodeReport* report,
+                        const char* what);
+
+/// Positions as float32 (identity mapping), faces in the mesh's order.
+/// @throws InvalidInput on deleted elements, no faces, or a coordinate not finite in float32.
+std::unique_ptr<draco::Mesh> to_draco_mesh(const TriMesh& mesh, const char* what);
+
+}  // namespace remesh::io::detail
