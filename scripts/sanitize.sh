@@ -6,8 +6,10 @@
 #   SANITIZE_JOBS=2                        build and ctest parallelism
 #   ASAN_TESTS=REGEX                       ctest -R filter for the asan run (default: every test;
 #                                          "fast" = the unit tests, without the convergence
-#                                          and figure studies (Table 1, Fig. 1, Fig. 5),
-#                                          service, cli, container and deploy tests)
+#                                          and figure studies (Table 1, Fig. 1, Fig. 4's folded
+#                                          ellipsoid, Fig. 5, the input-surface accuracy
+#                                          studies: 290 s under ASan), service, cli, container,
+#                                          deploy, report-rendering and GLB interop tests)
 #   ASAN_BUILD=DIR                         use this already configured ASan+UBSan build instead
 #                                          of the asan preset (CI: build-fuzz, which
 #                                          scripts/fuzz.sh configures with clang, ASan+UBSan
@@ -15,6 +17,8 @@
 #   ASAN_TARGETS="t1 t2"                   build only these targets (default: all); ctest then
 #                                          runs only the tests of the built test targets
 #                                          (<target>.* and <target>_*), within ASAN_TESTS
+#   TSAN_EXCLUDE=REGEX                     ctest -E for the tsan run (default: the 100 MB mesh
+#                                          end to end, 72 s under TSan, data path only; "" = none)
 #   TSAN_TESTS=REGEX                       default: the service-level tests (service_test,
 #                                          cli_test, reliability_test, load_soak_short)
 #   TSAN_TARGETS="..."                     build only these targets (default: all)
@@ -55,7 +59,7 @@ run_asan() {
   fi
   phase "asan build" "$t"
   local filter=${ASAN_TESTS:-}
-  [ "$filter" = fast ] && filter='' && set -- -E '(convergence|table1|fig1|fig5|service_test|cli_test|container|deploy)'
+  [ "$filter" = fast ] && filter='' && set -- -E '(convergence|table1|fig1|fig5|Fig4\.UntangleFoldedEllipsoid|InputSurface|service_test|cli_test|container|deploy|report_render|glb_interop)'
   if [ -z "$filter" ] && [ -n "${ASAN_TARGETS:-}" ]; then
     # shellcheck disable=SC2086
     filter=$(tests_of_targets ${ASAN_TARGETS})
@@ -86,7 +90,8 @@ run_tsan() {
   # matched against the suppressions (gRPC threads).
   TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:history_size=7:second_deadlock_stack=1${supp:+:suppressions=$PWD/$supp}} \
     ctest --test-dir build-tsan --output-on-failure -j"$JOBS" \
-      -R "${TSAN_TESTS:-^(service_test\.|cli_test\$|reliability_test\.|load_soak_short\$)}" || status=1
+      -R "${TSAN_TESTS:-^(service_test\.|cli_test\$|reliability_test\.|load_soak_short\$)}" \
+      -E "${TSAN_EXCLUDE-MeshOver100MBEndToEnd}" || status=1
   phase "tsan ctest" "$t"
   phase "tsan total" "$t0"
 }

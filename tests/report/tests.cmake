@@ -9,5 +9,5 @@ foreach(case fandisk sphere)
     COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/render_test.sh $<TARGET_FILE:remesh-client>
             ${PROJECT_SOURCE_DIR}/tests/data ${CMAKE_CURRENT_BINARY_DIR}/report ${case})
   set_tests_properties(report_render_${case} PROPERTIES TIMEOUT 300 LABELS "report;cli"
-                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+                       SKIP_RETURN_CODE 77)
 endforeach()
