@@ -104,7 +104,7 @@ Metrics read_metrics(const std::string& path) {
 struct Args {
   std::string client, cgal, work = "/tmp/job_bench";
   bool scaling = false, quality = false;
-  long max_size = 1'000'000;
+  long max_size = 2'000'000;
 };
 
 void scaling(const Args& a) {
