@@ -1,10 +1,22 @@
 #include "core/mesh/tri_mesh.h"
 
+#include <cstring>
 #include <string>
 
 #include "core/util/errors.h"
 
 namespace remesh {
+
+static_assert(sizeof(TriMesh) == sizeof(TriMesh::Base), "TriMesh must add no data members");
+
+void TriMesh::swap(TriMesh& other) noexcept {
+  if (this == &other) return;
+  // See tri_mesh.h: the kernel holds no pointer into itself, so its bytes can change places.
+  alignas(TriMesh) unsigned char tmp[sizeof(TriMesh)];
+  std::memcpy(tmp, static_cast<const void*>(this), sizeof(TriMesh));
+  std::memcpy(static_cast<void*>(this), static_cast<const void*>(&other), sizeof(TriMesh));
+  std::memcpy(static_cast<void*>(&other), tmp, sizeof(TriMesh));
+}
 
 TriMesh mesh_from_arrays(const std::vector<Vec3>& points,
                          const std::vector<std::array<int, 3>>& faces) {

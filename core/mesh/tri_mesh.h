@@ -26,7 +26,31 @@ struct MeshTraits : public OpenMesh::DefaultTraits {
   HalfedgeAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::PrevHalfedge);
 };
 
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
+/// OpenMesh's array-kernel triangle mesh with a constant-time move.
+/// OpenMesh 9 declares no move constructor or move assignment (nor a swap), so std::move of
+/// its meshes copies every element and property: 0.58 s for a 1M-vertex mesh, and a job went
+/// through four such copies between reading the file and writing the result. Every member of
+/// the kernel is a std::vector, a property container (a vector of owned pointers), a property
+/// handle or a counter, and none points into the mesh object itself, so exchanging two
+/// meshes' object bytes exchanges their contents (mesh_test's MeshMove tests check that both
+/// meshes stay fully usable, properties, status bits and garbage collection included).
+/// Moving leaves the source an empty mesh (construction) or the target's old contents
+/// (assignment, a swap).
+class TriMesh : public OpenMesh::TriMesh_ArrayKernelT<MeshTraits> {
+ public:
+  using Base = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
+  TriMesh() = default;
+  TriMesh(const TriMesh&) = default;
+  TriMesh& operator=(const TriMesh&) = default;
+  TriMesh(TriMesh&& other) noexcept : TriMesh() { swap(other); }
+  TriMesh& operator=(TriMesh&& other) noexcept {
+    swap(other);
+    return *this;
+  }
+  ~TriMesh() = default;
+  /// Exchanges the contents of two meshes in constant time.
+  void swap(TriMesh& other) noexcept;
+};
 using Vec3 = Eigen::Vector3d;
 using VertexHandle = OpenMesh::VertexHandle;
 using FaceHandle = OpenMesh::FaceHandle;

@@ -1,1 +1,2 @@
-remesh_add_test(mesh_test ${CMAKE_CURRENT_LIST_DIR}/validate_test.cpp ${CMAKE_CURRENT_LIST_DIR}/repair_test.cpp)
+remesh_add_test(mesh_test ${CMAKE_CURRENT_LIST_DIR}/validate_test.cpp ${CMAKE_CURRENT_LIST_DIR}/repair_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/move_test.cpp)

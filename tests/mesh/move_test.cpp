@@ -1,0 +1,71 @@
+// TriMesh's constant-time move (tri_mesh.h): both meshes stay fully usable afterwards, with
+// their elements, custom and status properties, and garbage collection; the source of a move
+// construction is left empty (OpenMesh's own "move" copies and leaves it full). Its cost is
+// measured in bench/, not here.
+#include <gtest/gtest.h>
+
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "core/mesh/tri_mesh.h"
+#include "core/mesh/validate.h"
+#include "core/shapes/generators.h"
+
+namespace remesh {
+namespace {
+
+TriMesh marked_icosphere(int level, OpenMesh::VPropHandleT<int>& tag) {
+  TriMesh m = shapes::icosphere(level);
+  m.add_property(tag, "test:tag");
+  for (auto v : m.vertices()) m.property(tag, v) = v.idx() * 3;
+  m.status(*m.edges_begin()).set_feature(true);
+  return m;
+}
+
+TEST(MeshMove, MoveConstructionTakesEverythingAndLeavesAnEmptyMesh) {
+  OpenMesh::VPropHandleT<int> tag;
+  TriMesh a = marked_icosphere(2, tag);
+  const size_t nv = a.n_vertices(), nf = a.n_faces();
+  const Vec3 p5 = a.point(VertexHandle(5));
+  TriMesh b(std::move(a));
+  EXPECT_EQ(b.n_vertices(), nv);
+  EXPECT_EQ(b.n_faces(), nf);
+  EXPECT_EQ(b.point(VertexHandle(5)), p5);
+  EXPECT_EQ(b.property(tag, VertexHandle(7)), 21);
+  EXPECT_TRUE(b.status(*b.edges_begin()).feature());
+  EXPECT_TRUE(validate(b).ok());
+  EXPECT_EQ(a.n_vertices(), 0u);  // NOLINT(bugprone-use-after-move): the documented state
+  // The emptied source is a working mesh.
+  a.add_vertex(Vec3(0, 0, 0));
+  a.add_vertex(Vec3(1, 0, 0));
+  a.add_vertex(Vec3(0, 1, 0));
+  EXPECT_TRUE(a.add_face(VertexHandle(0), VertexHandle(1), VertexHandle(2)).is_valid());
+  EXPECT_EQ(a.n_faces(), 1u);
+}
+
+TEST(MeshMove, MoveAssignmentSwapsAndBothMeshesKeepWorking) {
+  OpenMesh::VPropHandleT<int> tag;
+  TriMesh a = marked_icosphere(1, tag);
+  TriMesh b = shapes::icosphere(3);
+  const size_t na = a.n_vertices(), nb = b.n_vertices();
+  b = std::move(a);
+  EXPECT_EQ(b.n_vertices(), na);
+  EXPECT_EQ(a.n_vertices(), nb);  // NOLINT(bugprone-use-after-move): assignment swaps
+  EXPECT_EQ(b.property(tag, VertexHandle(4)), 12);
+  // Deleting and collecting on both, then copying: no stale state left behind.
+  for (TriMesh* m : {&a, &b}) {
+    m->delete_vertex(VertexHandle(0), true);
+    m->garbage_collection();
+    EXPECT_TRUE(validate(*m).ok());
+    const TriMesh copy = *m;
+    EXPECT_EQ(copy.n_faces(), m->n_faces());
+  }
+  std::vector<TriMesh> many;  // reallocation moves (noexcept) instead of copying
+  for (int i = 0; i < 9; ++i) many.push_back(shapes::icosphere(1));
+  for (const auto& m : many) EXPECT_TRUE(validate(m).ok());
+  static_assert(std::is_nothrow_move_constructible_v<TriMesh>);
+}
+
+}  // namespace
+}  // namespace remesh
