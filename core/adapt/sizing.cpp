@@ -45,8 +45,15 @@ SizingField::SizingField(const fitting::SurfaceFitter& reference, const SizingOp
                                   1.0 / (o.order + 1)) / 1.4;
     h_[static_cast<size_t>(v.idx())] = std::clamp(h, lo, hi);
   }
+  lo_ = lo;
+  gradation_ = o.gradation;
+  grade_and_summarize();
+}
+
+void SizingField::grade_and_summarize() {
+  const TriMesh& m = ref_->mesh();
   // Gradation: h_a <= h_b + (gradation - 1) |ab|, swept until nothing changes.
-  const double g = o.gradation - 1;
+  const double g = gradation_ - 1;
   for (int sweep = 0; sweep < 100; ++sweep) {
     bool changed = false;
     for (EdgeHandle e : m.edges()) {
@@ -59,9 +66,12 @@ SizingField::SizingField(const fitting::SurfaceFitter& reference, const SizingOp
     }
     if (!changed) break;
   }
-  h_min_ = hi;
-  h_max_ = lo;
-  for (double h : h_) h_min_ = std::min(h_min_, h), h_max_ = std::max(h_max_, h);
+  if (!h_.empty()) {
+    const auto [lo, hi] = std::minmax_element(h_.begin(), h_.end());
+    h_min_ = *lo;
+    h_max_ = *hi;
+  }
+  predicted_ = 0;
   for (FaceHandle f : m.faces()) {
     double inv = 0;
     Vec3 x[3];
@@ -74,6 +84,34 @@ SizingField::SizingField(const fitting::SurfaceFitter& reference, const SizingOp
     const double area = 0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm();
     predicted_ += area * inv / 3 * 2 / std::sqrt(3.0);
   }
+}
+
+void SizingField::shrink(const std::vector<Shrink>& regions) {
+  const TriMesh& m = ref_->mesh();
+  std::vector<double> factor(h_.size(), 1.0);
+  std::vector<int> seen(h_.size(), -1);
+  std::vector<VertexHandle> stack;
+  for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
+    const Shrink& s = regions[static_cast<size_t>(r)];
+    const auto loc = ref_->locate_global(s.centre);
+    if (!loc.face.is_valid() || !(s.factor > 0)) continue;
+    stack.clear();
+    for (VertexHandle v : m.fv_range(loc.face)) stack.push_back(v);
+    while (!stack.empty()) {
+      const VertexHandle v = stack.back();
+      stack.pop_back();
+      const auto i = static_cast<size_t>(v.idx());
+      if (seen[i] == r) continue;
+      seen[i] = r;
+      factor[i] = std::min(factor[i], s.factor);
+      for (VertexHandle w : m.vv_range(v))
+        if (seen[static_cast<size_t>(w.idx())] != r && (m.point(w) - s.centre).norm() <= s.radius)
+          stack.push_back(w);
+    }
+  }
+  for (size_t i = 0; i < h_.size(); ++i)
+    if (factor[i] < 1) h_[i] = std::max(lo_, h_[i] * factor[i]);
+  grade_and_summarize();
 }
 
 double SizingField::operator()(const Vec3& p) const {

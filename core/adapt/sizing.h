@@ -12,6 +12,7 @@
 /// (gradation - 1) x their distance, relative), queried anywhere near the surface.
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "core/fitting/surface_fitter.h"
@@ -42,10 +43,25 @@ class SizingField {
   double max_size() const { return h_max_; }
   /// Mean of 1/h^2 over the reference's area, the vertex count it predicts (~ 2/sqrt(3) per h^2).
   double predicted_vertices() const { return predicted_; }
+  /// A region whose size must shrink: the reference's vertices within `radius` of `centre`
+  /// (reached through mesh edges from the triangle `centre` lies on).
+  struct Shrink {
+    Vec3 centre;
+    double radius = 0;
+    double factor = 1;  ///< in (0, 1)
+  };
+  /// A posteriori correction: the sizes in every region are multiplied by its factor (the
+  /// smallest one per vertex wins), never below min_edge; then the gradation limit is applied
+  /// again. (A region must cover the element: shrinking only the vertices of the triangles
+  /// under a few points was undone by the gradation within a few of the reference's edges.)
+  void shrink(const std::vector<Shrink>& regions);
 
  private:
+  void grade_and_summarize();
+
   const fitting::SurfaceFitter* ref_;
   std::vector<double> h_;
+  double lo_ = 0, gradation_ = 1.5;
   double h_min_ = 0, h_max_ = 0, predicted_ = 0;
 };
 

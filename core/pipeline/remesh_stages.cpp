@@ -86,6 +86,56 @@ std::vector<EdgeHandle> edges_over_tolerance(const TriMesh& mesh, const fitting:
   return out;
 }
 
+int refine_order(const JobOptions& options) {
+  return options.refine == RefineOrder::quadratic ? 2 : 3;
+}
+
+/// Where the refine stage's extra nodes go: the reconstruction of the job's input
+/// (ReferenceSurface::input, WALF or linear) when the mesh is fold-free, as the other stages'
+/// points do, else the mesh's own: on a coarse sized mesh its own fits are far less accurate
+/// (ellipsoid, --tolerance 1e-3 --refine quadratic: 4.0e-3 off with its own, against the
+/// input's).
+std::unique_ptr<adapt::PointPlacer> refine_placer(const TriMesh& mesh, const StageContext& ctx) {
+  const auto placement = ctx.options.projection == Projection::none
+                             ? adapt::Placement::linear
+                             : placement_of(ctx.options.projection);
+  const auto* in = ctx.measure.input_fitter;
+  const bool on_input = in && ctx.options.surface == ReferenceSurface::input &&
+                        placement != adapt::Placement::walton && quality::count_folded(mesh) == 0 &&
+                        quality::count_folded(in->mesh()) == 0;
+  return on_input ? adapt::reference_placer_factory(
+                        std::shared_ptr<const fitting::SurfaceFitter>(in, [](const auto*) {}),
+                        placement)(mesh)
+                  : adapt::make_placer(mesh, placement, ctx.options.degree);
+}
+
+/// The curved elements that the refine stage would make of `mesh` and are farther than
+/// 0.9 eps from `surface` (at face_samples): a region around each (its corners, with a 20 %
+/// margin) with the factor (0.9 eps / error)^(1 / (p + 1)) that its size needs.
+std::vector<adapt::SizingField::Shrink> curved_excess(const TriMesh& mesh, const StageContext& ctx,
+                                                      const fitting::SurfaceFitter& surface,
+                                                      double eps) {
+  const int order = refine_order(ctx.options);
+  const auto placer = refine_placer(mesh, ctx);
+  const auto ho = refine::refine_uniform(mesh, *placer, order);
+  const auto samples = face_samples(Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1));
+  std::vector<adapt::SizingField::Shrink> out;
+  for (int e = 0; e < static_cast<int>(ho.elements.size()); ++e) {
+    double err = 0;
+    for (const Vec3& l : samples) {
+      const Vec3 x = refine::evaluate_element(ho, e, l).x;
+      err = std::max(err, (x - surface.project_global(x)).norm());
+    }
+    if (!(err > 0.9 * eps)) continue;
+    const Vec3 c = refine::evaluate_element(ho, e, Vec3(1, 1, 1) / 3).x;
+    double r = 0;
+    for (const Vec3& l : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)})
+      r = std::max(r, (refine::evaluate_element(ho, e, l).x - c).norm());
+    out.push_back({c, 1.2 * r, std::pow(0.9 * eps / err, 1.0 / (order + 1))});
+  }
+  return out;
+}
+
 }  // namespace
 
 void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
@@ -222,11 +272,45 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
     const IterationMetrics& m = ctx.report(mesh, "adapt", it);
     if (eligible(m)) best.offer(mesh, m, it);
   }
-  ctx.time_stage("adapt", ctx.elapsed() - t0, n);
   if (best.has()) {
     keep_best(mesh, best, ctx, "adapt", n);
+    // Curved output [ours]: the a priori size C_p k^p h^(p+1) <= eps is asymptotic, and coarse
+    // elements (h k near 1) miss it (unit ellipsoid 1 : 2.1 : 3.3, quadratic, eps 3e-2: 2.5
+    // eps). So the curved elements are made as the refine stage will make them and measured
+    // against the input's reconstruction; where one is over 0.9 eps the size field shrinks
+    // by (0.9 eps / error)^(1/(p+1)) around it and adaptation runs again (up to
+    // kCurvedRounds times; a round that folds or loses the quality floor is undone).
+    // [Splitting the over-tolerance elements instead made adaptation passes fold.]
+    int extra = 0;
+    const auto* in = ctx.measure.input_fitter;
+    if (sizing && ctx.options.refine != RefineOrder::none && in && adapting) {
+      constexpr int kCurvedRounds = 3;
+      for (int round = 1; round <= kCurvedRounds; ++round) {
+        const auto excess = curved_excess(mesh, ctx, *in, tolerance);
+        if (excess.empty()) break;
+        sizing->shrink(excess);
+        ctx.begin_iteration("adapt");
+        const IterationMetrics prev = ctx.result.history.back();
+        TriMesh before = mesh;
+        adapt_and_optimize(mesh, ctx.options, h, 1, reference, static_cast<int64_t>(max_vertices),
+                           &curves, &*sizing, tolerance);
+        optimize::optimize_iteration(mesh, oo);
+        ++extra;
+        const IterationMetrics& m = ctx.report(mesh, "adapt", n + extra);
+        if (!eligible(m) || m.folded > prev.folded) {
+          ctx.result.warnings.push_back("adapt: curved-element size check " + std::to_string(round) +
+                                        " undone (" + std::to_string(m.folded) + " folded, min angle " +
+                                        num(m.min_angle_deg) + " deg)");
+          mesh = std::move(before);
+          ctx.record_again(prev, "adapt", n + extra);
+          break;
+        }
+      }
+    }
+    ctx.time_stage("adapt", ctx.elapsed() - t0, n + extra);
     return;
   }
+  ctx.time_stage("adapt", ctx.elapsed() - t0, n);
   ctx.result.warnings.push_back(
       "adapt: no adapted state kept the input's quality (min angle " + num(angle_floor) +
       " deg, " + std::to_string(entry.folded) + " folded, within " + num(dist_cap) +
@@ -309,23 +393,8 @@ void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
 void run_refine_stage(TriMesh& mesh, StageContext& ctx) {
   if (ctx.options.refine == RefineOrder::none) return;
   const double t0 = ctx.elapsed();
-  const int order = ctx.options.refine == RefineOrder::quadratic ? 2 : 3;
-  const auto placement = ctx.options.projection == Projection::none
-                             ? adapt::Placement::linear
-                             : placement_of(ctx.options.projection);
-  // The extra nodes go on the reconstruction of the job's input (ReferenceSurface::input,
-  // WALF or linear) when the mesh is fold-free, as the other stages' points do, else on the
-  // mesh's own: on a coarse sized mesh its own fits are far less accurate (ellipsoid,
-  // --tolerance 1e-3 --refine quadratic: 4.0e-3 off with its own, against the input's).
-  const auto* in = ctx.measure.input_fitter;
-  const bool on_input = in && ctx.options.surface == ReferenceSurface::input &&
-                        placement != adapt::Placement::walton && quality::count_folded(mesh) == 0 &&
-                        quality::count_folded(in->mesh()) == 0;
-  const auto placer =
-      on_input ? adapt::reference_placer_factory(
-                     std::shared_ptr<const fitting::SurfaceFitter>(in, [](const auto*) {}), placement)(mesh)
-               : adapt::make_placer(mesh, placement, ctx.options.degree);
-  ctx.result.refined = refine::refine_uniform(mesh, *placer, order);
+  const auto placer = refine_placer(mesh, ctx);
+  ctx.result.refined = refine::refine_uniform(mesh, *placer, refine_order(ctx.options));
   if (!(ctx.result.refined->min_jacobian > 0))
     ctx.result.warnings.push_back("refine: non-positive element Jacobian (min scaled " +
                                   std::to_string(ctx.result.refined->min_jacobian) + ")");

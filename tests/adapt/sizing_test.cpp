@@ -87,8 +87,9 @@ TEST(Sizing, MeetsTheToleranceWithFewerVerticesThanUniform) {
 
 TEST(Sizing, CurvedElementsNeedFewerVertices) {
   // `--tolerance 1e-3 --refine quadratic|cubic`: the curved elements (points inside them) are
-  // within 1.1 eps (measured 1.05 and 0.89: the curved sizing has no a-posteriori step) with
-  // positive Jacobians, on over 10x fewer vertices than flat triangles need.
+  // within eps (measured 0.98 and 0.89; 1.05 and 0.89 before the curved size check, which
+  // shrinks the size field where an element is over 0.9 eps and adapts again) with positive
+  // Jacobians, on over 10x fewer vertices than flat triangles need.
   const double eps = 1e-3;
   const auto linear = run(sized(eps));
   for (RefineOrder order : {RefineOrder::quadratic, RefineOrder::cubic}) {
@@ -104,7 +105,7 @@ TEST(Sizing, CurvedElementsNeedFewerVertices) {
                 static_cast<long long>(m.vertices), static_cast<long long>(linear.summary.vertices),
                 m.ref->ref_faceted_dist_max, m.ref->ref_faceted_dist_max / eps,
                 m.faceted_dist_max.value_or(-1), r.refined->min_jacobian);
-    EXPECT_LE(m.ref->ref_faceted_dist_max, 1.1 * eps);
+    EXPECT_LE(m.ref->ref_faceted_dist_max, eps);
     EXPECT_GT(r.refined->min_jacobian, 0);
     EXPECT_LE(10 * m.vertices, linear.summary.vertices);
   }
