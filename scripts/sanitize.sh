@@ -19,7 +19,7 @@
 #                                          (<target>.* and <target>_*), within ASAN_TESTS
 #   TSAN_EXCLUDE=REGEX                     ctest -E for the tsan run (default: the 100 MB mesh
 #                                          end to end, 72 s under TSan, data path only; "" = none)
-#   TSAN_TESTS=REGEX                       default: the service-level tests (service_test,
+#   TSAN_TESTS=REGEX                       default: util_test and the service-level tests (service_test,
 #                                          cli_test, reliability_test, load_soak_short)
 #   TSAN_TARGETS="..."                     build only these targets (default: all)
 # Sanitizer reports fail the run (halt_on_error / abort_on_error); ASan's leak check runs at
@@ -90,7 +90,7 @@ run_tsan() {
   # matched against the suppressions (gRPC threads).
   TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:history_size=7:second_deadlock_stack=1${supp:+:suppressions=$PWD/$supp}} \
     ctest --test-dir build-tsan --output-on-failure -j"$JOBS" \
-      -R "${TSAN_TESTS:-^(service_test\.|cli_test\$|reliability_test\.|load_soak_short\$)}" \
+      -R "${TSAN_TESTS:-^(service_test\.|cli_test\$|reliability_test\.|load_soak_short\$|util_test\.)}" \
       -E "${TSAN_EXCLUDE-MeshOver100MBEndToEnd}" || status=1
   phase "tsan ctest" "$t"
   phase "tsan total" "$t0"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/fitting/local_fit.h"
-#include "core/fitting/parallel.h"
+#include "core/util/parallel.h"
 #include "core/fitting/stencil.h"
 
 namespace remesh::evolve {
@@ -163,7 +163,7 @@ LaplaceBeltramiResult laplace_beltrami(const fitting::SurfaceFitter& fitter,
   std::vector<Row> rows(n);
   std::vector<int> degree(n, 0);
   std::vector<std::unique_ptr<RowContext>> ctx(threads);
-  fitting::parallel_for(n, threads, 256, [&](int begin, int end, int tid) {
+  parallel_chunks(n, threads, 256, [&](int begin, int end, int tid) {
     if (!ctx[tid]) ctx[tid] = std::make_unique<RowContext>(adj);
     RowContext& c = *ctx[tid];
     for (int i = begin; i < end; ++i) {

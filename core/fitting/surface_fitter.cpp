@@ -10,7 +10,7 @@
 #include "core/features/features.h"
 #include "core/fitting/curvature.h"
 #include "core/fitting/local_fit.h"
-#include "core/fitting/parallel.h"
+#include "core/util/parallel.h"
 #include "core/fitting/stencil.h"
 #include "core/fitting/vertex_grid.h"
 #include "core/util/errors.h"
@@ -172,7 +172,7 @@ void SurfaceFitter::Impl::build() {
 void SurfaceFitter::Impl::fit_all(const std::vector<Vec3>& normals,
                                   std::vector<std::unique_ptr<BuildContext>>& ctx,
                                   StencilCache& cache) {
-  parallel_for(adj.num_vertices(), static_cast<int>(ctx.size()), kChunk,
+  parallel_chunks(adj.num_vertices(), static_cast<int>(ctx.size()), kChunk,
                [&](int begin, int end, int tid) {
                  if (!ctx[tid]) ctx[tid] = std::make_unique<BuildContext>(adj);
                  if (!cache.valid) {

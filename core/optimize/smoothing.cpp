@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/optimize/parallel.h"
+#include "core/util/parallel.h"
 #include "core/optimize/variational_step.h"
 #include "core/quality/quality.h"
 
@@ -32,7 +32,7 @@ SmoothingResult smoothing_step(TriMesh& mesh, const optimize::StepSurface& surfa
   std::vector<Vec3> normals;
   if (!surface.normal) normals = optimize::area_weighted_normals(mesh);
   std::vector<Vec3> y(nv);
-  optimize::parallel_for(nv, threads, [&](int64_t b, int64_t e) {
+  parallel_for(nv, threads, [&](int64_t b, int64_t e) {
     for (int64_t i = b; i < e; ++i) {
       const VertexHandle v(static_cast<int>(i));
       y[i] = mesh.point(v);

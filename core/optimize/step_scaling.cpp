@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/optimize/parallel.h"
+#include "core/util/parallel.h"
 
 namespace remesh::optimize {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/optimize/isometry_energy.h"
-#include "core/optimize/parallel.h"
+#include "core/util/parallel.h"
 
 namespace remesh::optimize {
 namespace {

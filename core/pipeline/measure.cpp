@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "core/features/features.h"
-#include "core/optimize/parallel.h"
+#include "core/util/parallel.h"
 #include "core/quality/quality.h"
 
 namespace remesh::pipeline {
@@ -23,7 +23,7 @@ template <class Closest>
 double faceted_distance(const TriMesh& mesh, int threads, const Closest& closest) {
   const int64_t nf = static_cast<int64_t>(mesh.n_faces());
   std::vector<double> d(static_cast<size_t>(nf), 0);
-  optimize::parallel_for(nf, threads, [&](int64_t b, int64_t e) {
+  parallel_for(nf, threads, [&](int64_t b, int64_t e) {
     for (int64_t i = b; i < e; ++i) {
       const FaceHandle f(static_cast<int>(i));
       if (mesh.status(f).deleted()) continue;
@@ -47,7 +47,7 @@ ReferenceMetrics reference_metrics(const TriMesh& mesh, const shapes::ImplicitSu
   // A reference with creases: feature vertices are measured against the exact crease curves;
   // their normals and curvatures (one-sided, undefined on the crease) are not compared.
   const bool creased = reference.feature_distance(Vec3::Zero()).has_value();
-  optimize::parallel_for(nv, fitter.options().threads, [&](int64_t b, int64_t e) {
+  parallel_for(nv, fitter.options().threads, [&](int64_t b, int64_t e) {
     for (int64_t i = b; i < e; ++i) {
       const VertexHandle v(static_cast<int>(i));
       if (mesh.is_isolated(v)) continue;
@@ -101,7 +101,7 @@ IterationMetrics measure(const TriMesh& mesh, const MeasureContext& context,
   if (context.input_fitter) {
     const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
     std::vector<double> d(nv, 0);
-    optimize::parallel_for(nv, context.fit.threads, [&](int64_t b, int64_t e) {
+    parallel_for(nv, context.fit.threads, [&](int64_t b, int64_t e) {
       for (int64_t i = b; i < e; ++i) {
         const Vec3& x = mesh.point(VertexHandle(static_cast<int>(i)));
         const Vec3 p = context.input_fitter->project_global(x);

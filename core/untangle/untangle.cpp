@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "core/optimize/optimize.h"
-#include "core/optimize/parallel.h"
 #include "core/optimize/variational_step.h"
 #include "core/quality/quality.h"
 
