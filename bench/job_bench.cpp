@@ -8,7 +8,7 @@
 //             since the start (the metrics' elapsed_s plus the read time), for --optimize N and
 //             --optimize N --adapt --target-edge-rel 1, on the 100k sphere and the real meshes
 //             of tests/data; with --cgal RUNNER also CGAL's isotropic_remeshing (the
-//             ../shared/tools/peer-cgal runner, built outside the tree) for 1..5 iterations at
+//             peer runner, a separate program built outside the tree) for 1..5 iterations at
 //             the input's mean edge, each a separate timed run.
 //   job_bench CLIENT [scaling] [quality] [--cgal RUNNER] [--work DIR] [--max-size N]
 #include <sys/resource.h>
