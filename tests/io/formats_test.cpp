@@ -219,6 +219,17 @@ TEST(Glb, BadInputIsInvalidInputSayingWhat) {
   std::string junk = bytes.substr(0, 12) + std::string(bytes.size() - 12, '\x5a');
   EXPECT_NE(message(junk).find("glTF"), std::string::npos) << message(junk);
   EXPECT_THROW(decode_mesh(bytes, MeshFormat::glb, {.max_vertices = 10}), LimitExceeded);
+  // A plain GLB whose POSITION accessor claims 3 points: every larger index is refused before
+  // libdraco's decoder, which would read past the positions (ASan, hostile_test mutations).
+  const TriMesh m = testing::uv_sphere(8, 12);
+  std::string plain = encode_mesh(m, MeshFormat::glb, {.glb_draco = false});
+  const std::string count = "\"count\":" + std::to_string(m.n_vertices());
+  const size_t at = plain.find(count);
+  ASSERT_NE(at, std::string::npos);
+  std::string three = "\"count\":3";
+  three.resize(count.size(), ' ');  // same length: the chunk sizes stay right
+  plain.replace(at, count.size(), three);
+  EXPECT_NE(message(plain).find("past the 3 positions"), std::string::npos) << message(plain);
 }
 
 // ---- PLY / OFF / STL through OpenMesh ----
