@@ -52,13 +52,10 @@ struct Json {
   enum Kind { null, boolean, number, string, array, object } kind = null;
   double num = 0;
   std::string str;
-  std::vector<Json> items;                          // array
-  std::vector<std::pair<std::string, Json>> fields;  // object
-  const Json* get(std::string_view key) const {
-    for (const auto& [k, v] : fields)
-      if (k == key) return &v;
-    return nullptr;
-  }
+  struct Field;
+  std::vector<Json> items;    // array
+  std::vector<Field> fields;  // object (a pair<string, Json> would need Json complete)
+  const Json* get(std::string_view key) const;
   const Json* at(double index) const {
     if (kind != array || !(index >= 0) || index >= static_cast<double>(items.size()) ||
         index != std::floor(index))
@@ -70,6 +67,17 @@ struct Json {
     return v && v->kind == number ? v->num : fallback;
   }
 };
+
+struct Json::Field {
+  std::string key;
+  Json value;
+};
+
+const Json* Json::get(std::string_view key) const {
+  for (const Field& f : fields)
+    if (f.key == key) return &f.value;
+  return nullptr;
+}
 
 /// A strict recursive-descent JSON reader (depth-limited); @throws InvalidInput.
 class JsonReader {
@@ -125,7 +133,7 @@ class JsonReader {
       do {
         std::string k = text();
         if (!eat(':')) fail("expected ':'");
-        v.fields.emplace_back(std::move(k), value(depth + 1));
+        v.fields.push_back({std::move(k), value(depth + 1)});
       } while (eat(','));
       if (!eat('}')) fail("expected '}'");
     } else if (c == '[') {
