@@ -5,7 +5,7 @@ target_include_directories(remesh_proto_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(remesh_proto_convert PUBLIC remesh::core remesh::proto PRIVATE remesh::warnings)
 
 # remesh::server_lib — the service class, worker pool, status mapping, server wiring.
-add_library(remesh_server_lib STATIC remesh_service.cc server.cc status.cc worker_pool.cc)
+add_library(remesh_server_lib STATIC remesh_service.cc job_spec.cc server.cc status.cc worker_pool.cc)
 add_library(remesh::server_lib ALIAS remesh_server_lib)
 target_link_libraries(remesh_server_lib
   PUBLIC remesh::proto_convert remesh::proto gRPC::grpc++ gRPC::grpc++_reflection Threads::Threads

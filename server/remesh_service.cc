@@ -12,47 +12,19 @@
 #include "core/io/mesh_io.h"
 #include "core/report/report.h"
 #include "core/util/errors.h"
+#include "core/util/json.h"
+#include "server/job_spec.h"
 #include "server/proto_convert.h"
 #include "server/status.h"
 
-#if __has_include("core/refine/high_order_io.h")
-#include "core/refine/high_order_io.h"
-#define REMESH_HAVE_REFINED_WRITERS 1
-#else
-#define REMESH_HAVE_REFINED_WRITERS 0
-#endif
 
 namespace remesh::server {
 namespace {
-
-constexpr bool kHaveRefinedWriters = REMESH_HAVE_REFINED_WRITERS;
 
 using Clock = std::chrono::steady_clock;
 
 double seconds_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-std::string json_string(std::string_view s) {
-  std::string r = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': r += "\\\""; break;
-      case '\\': r += "\\\\"; break;
-      case '\n': r += "\\n"; break;
-      case '\r': r += "\\r"; break;
-      case '\t': r += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          r += buf;
-        } else {
-          r += c;
-        }
-    }
-  }
-  return r + "\"";
 }
 
 /// Steady-clock time of a system-clock deadline (gRPC deadlines are system_clock).
@@ -148,48 +120,7 @@ class RemesherService::Job final
     have_spec_ = true;
     spec_ = spec;
     const auto& lim = service_->options_;
-    if (spec.total_bytes() == 0)
-      throw InvalidInput("total_bytes: must be > 0 (the exact size of the mesh upload)");
-    if (spec.total_bytes() > lim.max_mesh_bytes)
-      throw LimitExceeded("total_bytes: a mesh of " + std::to_string(spec.total_bytes()) +
-                          " bytes exceeds the server's limit of " +
-                          std::to_string(lim.max_mesh_bytes) + " bytes");
-    const auto in = convert::to_core(spec.input_format());
-    if (!in)
-      throw InvalidInput(std::string("input_format: ") +
-                         (v1::MeshFormat_IsValid(spec.input_format())
-                              ? std::string(convert::format_name(spec.input_format()))
-                              : "unknown enum value " + std::to_string(spec.input_format())) +
-                         " cannot be decoded (expected obj, draco, ply, off, stl or glb)");
-    in_fmt_ = *in;
-    const auto out_proto = spec.output_format() == v1::MESH_FORMAT_UNSPECIFIED
-                               ? spec.input_format()
-                               : spec.output_format();
-    out_proto_ = out_proto;
-    if (out_proto == v1::MESH_FORMAT_GMSH || out_proto == v1::MESH_FORMAT_VTU) {
-      if (!kHaveRefinedWriters)
-        throw InvalidInput(std::string("output_format: ") +
-                           std::string(convert::format_name(out_proto)) +
-                           " (refined-mesh output) is not available in this server build");
-      if (spec.options().refine() == v1::REFINE_ORDER_NONE)
-        throw InvalidInput(std::string("output_format: ") +
-                           std::string(convert::format_name(out_proto)) +
-                           " needs refine (quadratic or cubic)");
-    } else {
-      const auto out = convert::to_core(out_proto);
-      if (!out)
-        throw InvalidInput("output_format: unknown enum value " + std::to_string(out_proto));
-      out_fmt_ = *out;
-    }
-    if (spec.draco_quantization_bits() < 0 || spec.draco_quantization_bits() > 30)
-      throw InvalidInput("draco_quantization_bits: " +
-                         std::to_string(spec.draco_quantization_bits()) +
-                         " is out of range (0 = lossless, or 1..30)");
-    if (!std::isfinite(spec.time_limit_s()) || spec.time_limit_s() < 0)
-      throw InvalidInput("time_limit_s: must be finite and >= 0");
-    options_ = convert::to_core(spec.options());
-    options_.max_iterations = lim.max_iterations;
-    pipeline::validate_options(options_);
+    plan_job(spec, lim.max_mesh_bytes, lim.max_iterations, plan_);
     if (!service_->pool_.has_room()) queue_full();  // refuse before the upload
     input_.reserve(spec.total_bytes());
   }
@@ -216,10 +147,10 @@ class RemesherService::Job final
     // and ended DEADLINE_EXCEEDED in load_soak_short.)
     io::DecodeOptions dopt;
     dopt.max_vertices = service_->options_.max_vertices;
-    dopt.repair = options_.repair;
-    mesh_.emplace(io::decode_mesh(input_, in_fmt_, dopt, &decoded_));
+    dopt.repair = plan_.options.repair;
+    mesh_.emplace(io::decode_mesh(input_, plan_.input, dopt, &decoded_));
     std::string().swap(input_);
-    options_.feature_edges.insert(options_.feature_edges.end(), decoded_.feature_edges.begin(),
+    plan_.options.feature_edges.insert(plan_.options.feature_edges.end(), decoded_.feature_edges.begin(),
                                   decoded_.feature_edges.end());
     vertices_in_ = static_cast<int64_t>(mesh_->n_vertices());
     faces_in_ = static_cast<int64_t>(mesh_->n_faces());
@@ -291,24 +222,24 @@ class RemesherService::Job final
           throw Cancelled("stopped after " + m.stage + " iteration " + std::to_string(m.iteration));
       };
       const JobRunner& runner = service_->options_.runner;
-      pipeline::JobResult result = runner ? runner(std::move(mesh), options_, progress, &token_)
-                                          : pipeline::run_pipeline(std::move(mesh), options_,
+      pipeline::JobResult result = runner ? runner(std::move(mesh), plan_.options, progress, &token_)
+                                          : pipeline::run_pipeline(std::move(mesh), plan_.options,
                                                                    decoded_.repair, progress,
                                                                    &token_);
       result.mesh.garbage_collection();
-      std::string bytes = encode_result(result);
+      std::string bytes = encode_job_result(result, plan_, spec_);
       std::string report;
       if (report_input) {
         report::ReportOptions ro;
         if (!spec_.client_tag().empty()) ro.input_name = spec_.client_tag();
-        ro.output_name = "result." + std::string(convert::format_name(out_proto_));
-        report = report::report_html(*report_input, result, options_, ro);
+        ro.output_name = "result." + std::string(convert::format_name(plan_.output));
+        report = report::report_html(*report_input, result, plan_.options, ro);
         report_input.reset();
       }
 
       v1::RemeshEvent header;
       auto* h = header.mutable_result_header();
-      h->set_format(out_proto_);
+      h->set_format(plan_.output);
       h->set_total_bytes(bytes.size());
       h->set_vertices(static_cast<int64_t>(result.mesh.n_vertices()));
       h->set_faces(static_cast<int64_t>(result.mesh.n_faces()));
@@ -331,22 +262,6 @@ class RemesherService::Job final
       finished_run_ = Clock::now();
       fail(to_status(std::current_exception(), &token_, reason_.load()));
     }
-  }
-
-  std::string encode_result(const pipeline::JobResult& result) const {
-    if (out_proto_ == v1::MESH_FORMAT_GMSH || out_proto_ == v1::MESH_FORMAT_VTU) {
-#if REMESH_HAVE_REFINED_WRITERS
-      if (!result.refined) throw SolverError("refine: the pipeline returned no refined mesh");
-      return out_proto_ == v1::MESH_FORMAT_GMSH ? refine::msh_string(*result.refined)
-                                                : refine::vtu_string(*result.refined);
-#else
-      throw InvalidInput("output_format: refined-mesh output is not available in this build");
-#endif
-    }
-    io::EncodeOptions eopt;
-    eopt.draco_quantization_bits = spec_.draco_quantization_bits();
-    eopt.glb_draco = !spec_.glb_uncompressed();
-    return io::encode_mesh(result.mesh, out_fmt_, eopt);
   }
 
   // -- the write side (any thread) --
@@ -416,18 +331,19 @@ class RemesherService::Job final
       return true;
     }
     if (streaming_result_) {
-      if (result_off_ < result_.size()) {
-        const size_t n = std::min(service_->options_.result_chunk_bytes, result_.size() - result_off_);
+      // The result bytes, then the report's, in chunks of result_chunk_bytes.
+      const auto chunk = [this](const std::string& bytes, size_t& off) -> std::string {
+        const size_t n = std::min(service_->options_.result_chunk_bytes, bytes.size() - off);
         cur_.Clear();
-        cur_.set_result_chunk(result_.substr(result_off_, n));
-        result_off_ += n;
+        off += n;
+        return bytes.substr(off - n, n);
+      };
+      if (result_off_ < result_.size()) {
+        cur_.set_result_chunk(chunk(result_, result_off_));
         return true;
       }
       if (report_off_ < report_.size()) {
-        const size_t n = std::min(service_->options_.result_chunk_bytes, report_.size() - report_off_);
-        cur_.Clear();
-        cur_.set_report_chunk(report_.substr(report_off_, n));
-        report_off_ += n;
+        cur_.set_report_chunk(chunk(report_, report_off_));
         return true;
       }
       streaming_result_ = false;
@@ -456,10 +372,10 @@ class RemesherService::Job final
                         "result not delivered: the client cancelled or disconnected during the "
                         "download");
     std::ostringstream o;
-    o << "{\"event\":\"job\",\"id\":" << json_string(id_) << ",\"peer\":" << json_string(ctx_->peer())
-      << ",\"tag\":" << json_string(spec_.client_tag())
+    o << "{\"event\":\"job\",\"id\":" << json_quote(id_) << ",\"peer\":" << json_quote(ctx_->peer())
+      << ",\"tag\":" << json_quote(spec_.client_tag())
       << ",\"input_format\":\"" << convert::format_name(spec_.input_format()) << "\""
-      << ",\"output_format\":\"" << convert::format_name(out_proto_) << "\""
+      << ",\"output_format\":\"" << convert::format_name(plan_.output) << "\""
       << ",\"input_bytes\":" << spec_.total_bytes() << ",\"output_bytes\":" << output_bytes_
       << ",\"vertices_in\":" << vertices_in_ << ",\"faces_in\":" << faces_in_
       << ",\"vertices_out\":" << vertices_out_ << ",\"faces_out\":" << faces_out_
@@ -473,7 +389,7 @@ class RemesherService::Job final
       o << ",\"run_s\":" << seconds_between(started_, finished_run_);
     o << ",\"duration_s\":" << seconds_between(created_, now)
       << ",\"status\":\"" << code_name(st.error_code()) << "\"";
-    if (!st.ok()) o << ",\"message\":" << json_string(st.error_message());
+    if (!st.ok()) o << ",\"message\":" << json_quote(st.error_message());
     o << "}";
     return o.str();
   }
@@ -492,9 +408,7 @@ class RemesherService::Job final
   bool have_spec_ = false;
   bool retry_after_ = false;
   v1::JobSpec spec_;
-  pipeline::JobOptions options_;
-  io::MeshFormat in_fmt_ = io::MeshFormat::obj, out_fmt_ = io::MeshFormat::obj;
-  v1::MeshFormat out_proto_ = v1::MESH_FORMAT_OBJ;
+  JobPlan plan_;  // the checked JobSpec (formats, options)
   std::string input_;
   std::optional<TriMesh> mesh_;  // decoded at the end of the upload, before admission
   io::DecodeReport decoded_;
@@ -554,7 +468,7 @@ grpc::ServerUnaryReactor* RemesherService::GetServerInfo(grpc::CallbackServerCon
     r->add_input_formats(f);
     r->add_output_formats(f);
   }
-  if (kHaveRefinedWriters) {
+  if (have_refined_writers()) {
     r->add_output_formats("msh");
     r->add_output_formats("vtu");
   }

@@ -160,6 +160,17 @@ TriMesh from_draco_mesh(const draco::Mesh& dm, const DecodeOptions& options, Dec
   return build_mesh(points, triangles, where, 0, report, nullptr, options.repair);
 }
 
+void check_draco_options(const EncodeOptions& options) {
+  const int bits = options.draco_quantization_bits;
+  const int level = options.draco_compression_level;
+  if (bits < 0 || bits > 30)
+    throw InvalidInput("draco_quantization_bits = " + std::to_string(bits) +
+                       ": must be 0 (no quantization) or 1..30");
+  if (level < 0 || level > 10)
+    throw InvalidInput("draco_compression_level = " + std::to_string(level) +
+                       ": must be in 0..10");
+}
+
 std::unique_ptr<draco::Mesh> to_draco_mesh(const TriMesh& mesh, const char* what) {
   require_no_deleted(mesh);
   if (mesh.n_faces() == 0) throw InvalidInput(std::string(what) + ": mesh has no faces");
@@ -237,14 +248,9 @@ TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, Decod
 }
 
 std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options) {
+  check_draco_options(options);
   const int bits = options.draco_quantization_bits;
   const int level = options.draco_compression_level;
-  if (bits < 0 || bits > 30)
-    throw InvalidInput("draco_quantization_bits = " + std::to_string(bits) +
-                       ": must be 0 (no quantization) or 1..30");
-  if (level < 0 || level > 10)
-    throw InvalidInput("draco_compression_level = " + std::to_string(level) +
-                       ": must be in 0..10");
   const std::unique_ptr<draco::Mesh> dm_ptr = to_draco_mesh(mesh, "Draco encode");
   const draco::Mesh& dm = *dm_ptr;
   draco::Encoder encoder;

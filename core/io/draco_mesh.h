@@ -18,6 +18,10 @@ namespace remesh::io::detail {
 TriMesh from_draco_mesh(const draco::Mesh& dm, const DecodeOptions& options, DecodeReport* report,
                         const char* what);
 
+/// @throws InvalidInput naming draco_quantization_bits (0..30) or draco_compression_level
+///         (0..10) when out of range.
+void check_draco_options(const EncodeOptions& options);
+
 /// Positions as float32 (identity mapping), faces in the mesh's order.
 /// @throws InvalidInput on deleted elements, no faces, or a coordinate not finite in float32.
 std::unique_ptr<draco::Mesh> to_draco_mesh(const TriMesh& mesh, const char* what);

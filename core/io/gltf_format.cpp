@@ -264,19 +264,12 @@ TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeR
 }
 
 std::string encode_glb(const TriMesh& mesh, const EncodeOptions& options) {
-  const int bits = options.draco_quantization_bits;
-  const int level = options.draco_compression_level;
-  if (bits < 0 || bits > 30)
-    throw InvalidInput("draco_quantization_bits = " + std::to_string(bits) +
-                       ": must be 0 (no quantization) or 1..30");
-  if (level < 0 || level > 10)
-    throw InvalidInput("draco_compression_level = " + std::to_string(level) +
-                       ": must be in 0..10");
+  check_draco_options(options);
   const std::unique_ptr<draco::Mesh> dm = to_draco_mesh(mesh, "glTF encode");
   if (options.glb_draco) {
     draco::DracoCompressionOptions compression;
-    compression.compression_level = level;
-    compression.quantization_position.SetQuantizationBits(bits);
+    compression.compression_level = options.draco_compression_level;
+    compression.quantization_position.SetQuantizationBits(options.draco_quantization_bits);
     dm->SetCompressionEnabled(true);
     dm->SetCompressionOptions(compression);
   }

@@ -14,6 +14,7 @@
 #include "core/quality/quality.h"
 #include "core/report/assets.h"
 #include "core/util/errors.h"
+#include "core/util/json.h"
 
 namespace remesh::report {
 namespace {
@@ -21,25 +22,7 @@ namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
 /// JSON string literal; `<` as \u003c so that no "</script>" can close the data element.
-std::string quote(std::string_view s) {
-  std::string r = "\"";
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      r += '\\';
-      r += c;
-    } else if (c == '<') {
-      r += "\\u003c";
-    } else if (u < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", u);
-      r += buf;
-    } else {
-      r += c;
-    }
-  }
-  return r + "\"";
-}
+std::string quote(std::string_view s) { return json_quote(s, /*html_safe=*/true); }
 
 std::string number(double v) {
   if (!std::isfinite(v)) return "null";
