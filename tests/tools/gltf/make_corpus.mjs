@@ -6,10 +6,18 @@
 //
 // Deterministic: rerunning it rewrites the same bytes.
 import fs from 'node:fs';
+import crypto from 'node:crypto';
+import os from 'node:os';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 import { Document, NodeIO, Primitive, TextureInfo, VertexLayout, Logger, VERSION } from '@gltf-transform/core';
+import { ALL_EXTENSIONS, KHRMaterialsClearcoat, KHRMaterialsEmissiveStrength,
+  KHRTextureTransform } from '@gltf-transform/extensions';
+import { draco, quantize } from '@gltf-transform/functions';
+import draco3d from 'draco3dgltf';
+import obj2gltf from 'obj2gltf';
+import { validateFile, VALIDATOR_VERSION } from './validator.mjs';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 const OUT = path.resolve(HERE, '../../data/gltf');
@@ -115,6 +123,85 @@ function cylinder(radius, width, segments) {
   return g;
 }
 
+/** A UV sphere as exporters write it: seam and pole vertices repeated, fans at the poles. */
+function sphere(radius, rings, segments, [cx, cy, cz] = [0, 0, 0]) {
+  const g = { positions: [], normals: [], uvs: [], indices: [] };
+  for (let r = 0; r <= rings; r++) {
+    for (let s = 0; s <= segments; s++) {
+      const [theta, phi] = [(Math.PI * r) / rings, (2 * Math.PI * s) / segments];
+      const n = [Math.sin(theta) * Math.cos(phi), Math.cos(theta), -Math.sin(theta) * Math.sin(phi)];
+      g.positions.push(cx + radius * n[0], cy + radius * n[1], cz + radius * n[2]);
+      g.normals.push(...n);
+      g.uvs.push(s / segments, r / rings);
+    }
+  }
+  const at = (r, s) => r * (segments + 1) + s;
+  for (let r = 0; r < rings; r++) {
+    for (let s = 0; s < segments; s++) {
+      if (r > 0) g.indices.push(at(r, s), at(r + 1, s), at(r, s + 1));
+      if (r < rings - 1) g.indices.push(at(r, s + 1), at(r + 1, s), at(r + 1, s + 1));
+    }
+  }
+  return g;
+}
+
+/** A flat n x m grid in the xz plane facing +y, its vertices row by row. */
+function grid(nx, nz, size) {
+  const g = { positions: [], normals: [], uvs: [], indices: [] };
+  for (let j = 0; j <= nz; j++) {
+    for (let i = 0; i <= nx; i++) {
+      g.positions.push(size * (i / nx - 0.5), 0, size * (j / nz - 0.5));
+      g.normals.push(0, 1, 0);
+      g.uvs.push(i / nx, j / nz);
+    }
+  }
+  const at = (i, j) => j * (nx + 1) + i;
+  for (let j = 0; j < nz; j++) {
+    for (let i = 0; i < nx; i++) g.indices.push(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i + 1, j));
+  }
+  return g;
+}
+
+/**
+ * The same grid as one TRIANGLE_STRIP: each row of quads is a strip, rows joined by repeating
+ * the last and the next first index (4 degenerate triangles per join, as stripifiers write).
+ */
+function gridStripIndices(nx, nz) {
+  const at = (i, j) => j * (nx + 1) + i;
+  const strip = [];
+  for (let j = 0; j < nz; j++) {
+    const row = [];
+    for (let i = 0; i <= nx; i++) row.push(at(i, j), at(i, j + 1));
+    if (j > 0) strip.push(strip[strip.length - 1], row[0]);
+    strip.push(...row);
+  }
+  return strip;
+}
+
+/** A disk of `segments` triangles as a TRIANGLE_FAN (centre first, rim closed), facing +y. */
+function diskFan(radius, segments, [cx, cy, cz] = [0, 0, 0]) {
+  const g = { positions: [cx, cy, cz], normals: [0, 1, 0], uvs: [0.5, 0.5] };
+  for (let i = 0; i <= segments; i++) {
+    const t = (-2 * Math.PI * i) / segments;
+    g.positions.push(cx + radius * Math.cos(t), cy, cz + radius * Math.sin(t));
+    g.normals.push(0, 1, 0);
+    g.uvs.push(0.5 + 0.5 * Math.cos(t), 0.5 + 0.5 * Math.sin(t));
+  }
+  g.indices = g.positions.map((_, k) => k).slice(0, g.positions.length / 3);
+  return g;
+}
+
+/** Unrolls indexed geometry into a triangle soup (for non-indexed primitives). */
+function unindexed(g) {
+  const out = { positions: [], normals: [], uvs: [], indices: null };
+  for (const i of g.indices) {
+    out.positions.push(...g.positions.slice(3 * i, 3 * i + 3));
+    out.normals.push(...g.normals.slice(3 * i, 3 * i + 3));
+    out.uvs.push(...g.uvs.slice(2 * i, 2 * i + 2));
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------------------------------------
 // glTF-Transform documents.
 
@@ -160,6 +247,15 @@ function checkerMaterial(doc) {
   return mat;
 }
 
+/** A document of one mesh (the primitives that `prims(doc)` returns) on one node of the default scene. */
+function oneMeshDocument(name, prims) {
+  const doc = newDocument();
+  const mesh = doc.createMesh(name);
+  for (const prim of prims(doc)) mesh.addPrimitive(prim);
+  sceneWith(doc, doc.createNode(name).setMesh(mesh));
+  return doc;
+}
+
 function sceneWith(doc, ...nodes) {
   const scene = doc.createScene('Scene');
   for (const n of nodes) scene.addChild(n);
@@ -175,26 +271,22 @@ const quat = (axis, degrees) => {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Writing. glTF-Transform always writes a node's transform as TRS; `matrixNodes` names nodes
-// whose local transform is written as a `matrix` instead (glTF-Transform's own getMatrix()).
+// Writing. Most files are glTF-Transform's own output, unchanged. A few features glTF-Transform
+// never writes (a node `matrix`, a sparse accessor over a base buffer view, embedded `data:`
+// URIs) are made by an `edit` of the JSON document glTF-Transform wrote, before packing it;
+// the validator then checks the result like any other file.
 
 function makeIO(layout = VertexLayout.SEPARATE) {
-  return new NodeIO().setVertexLayout(layout);
+  return new NodeIO().setVertexLayout(layout).registerExtensions(ALL_EXTENSIONS);
 }
 
-async function writeGLB(doc, file, { layout, matrixNodes = [] } = {}) {
-  const io = makeIO(layout);
+async function writeGLB(doc, file, { layout, edit, io = makeIO(layout) } = {}) {
   let bytes;
-  if (matrixNodes.length === 0) {
+  if (!edit) {
     bytes = await io.writeBinary(doc);
   } else {
     const jsonDoc = await io.writeJSON(doc, { format: 'GLB' });
-    for (const name of matrixNodes) {
-      const node = doc.getRoot().listNodes().find((n) => n.getName() === name);
-      const def = jsonDoc.json.nodes.find((d) => d.name === name);
-      delete def.translation; delete def.rotation; delete def.scale;
-      def.matrix = Array.from(node.getMatrix());
-    }
+    edit(jsonDoc);
     bytes = packGLB(jsonDoc);
   }
   fs.writeFileSync(path.join(OUT, file), bytes);
@@ -219,6 +311,60 @@ function packGLB({ json, resources }) {
   return Buffer.concat([header, ...chunks]);
 }
 
+/** Edit: the named nodes' local transforms written as `matrix` (glTF-Transform's getMatrix()). */
+const asMatrix = (doc, names) => ({ json }) => {
+  for (const name of names) {
+    const node = doc.getRoot().listNodes().find((n) => n.getName() === name);
+    const def = json.nodes.find((d) => d.name === name);
+    delete def.translation; delete def.rotation; delete def.scale;
+    def.matrix = Array.from(node.getMatrix());
+  }
+};
+
+/** Appends bytes to the GLB's buffer as a new buffer view; returns the view's index. */
+function appendBufferView(jsonDoc, bytes) {
+  const key = Object.keys(jsonDoc.resources)[0];
+  const old = Buffer.from(jsonDoc.resources[key]);
+  const byteOffset = old.length + ((4 - (old.length % 4)) % 4);
+  const data = Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  jsonDoc.resources[key] = Buffer.concat([old, Buffer.alloc(byteOffset - old.length), data]);
+  jsonDoc.json.buffers[0].byteLength = jsonDoc.resources[key].length;
+  jsonDoc.json.bufferViews.push({ buffer: 0, byteOffset, byteLength: data.length });
+  return jsonDoc.json.bufferViews.length - 1;
+}
+
+/**
+ * Edit: the accessor named `name` (dense VEC3 floats in its buffer view) gets a sparse block
+ * that replaces the elements `indices` by `values`; min/max become those of the result.
+ */
+const sparseOverBase = (name, base, indices, values) => (jsonDoc) => {
+  const def = jsonDoc.json.accessors.find((a) => a.name === name);
+  def.sparse = {
+    count: indices.length,
+    indices: { bufferView: appendBufferView(jsonDoc, new Uint16Array(indices)), componentType: 5123 },
+    values: { bufferView: appendBufferView(jsonDoc, new Float32Array(values)) },
+  };
+  const result = base.slice();
+  indices.forEach((i, k) => result.splice(3 * i, 3, ...values.slice(3 * k, 3 * k + 3)));
+  const f = (k, pick) => Math.fround(pick(...result.filter((_, j) => j % 3 === k)));
+  def.min = [0, 1, 2].map((k) => f(k, Math.min));
+  def.max = [0, 1, 2].map((k) => f(k, Math.max));
+};
+
+/** A .gltf JSON file whose buffers and images are embedded as base64 `data:` URIs. */
+async function writeEmbeddedGLTF(doc, file) {
+  const { json, resources } = await makeIO().writeJSON(doc, { format: 'GLTF', basename: 'embedded' });
+  const mime = (uri) => (uri.endsWith('.png') ? 'image/png' : 'application/octet-stream');
+  for (const def of [...(json.buffers ?? []), ...(json.images ?? [])]) {
+    if (def.uri) def.uri = `data:${mime(def.uri)};base64,${Buffer.from(resources[def.uri]).toString('base64')}`;
+  }
+  fs.writeFileSync(path.join(OUT, file), `${JSON.stringify(json, null, 2)}\n`);
+}
+
+/** A .gltf JSON file with its buffers and images beside it, as glTF-Transform writes them. */
+async function writeExternalGLTF(doc, file) {
+  await makeIO().write(path.join(OUT, file), doc);
+}
 // ---------------------------------------------------------------------------------------------
 // The corpus. Each entry: file name, what it exercises, and a function writing it.
 
@@ -227,12 +373,7 @@ const add = (file, features, make) => CORPUS.push({ file, features, make });
 
 add('textured_cube.glb',
   'one mesh: POSITION, NORMAL, TEXCOORD_0, u16 indices; material with a baseColorTexture (embedded PNG checkerboard) and a sampler; 24 vertices split at the UV seams, 12 triangles',
-  async (file) => {
-    const doc = newDocument();
-    const mesh = doc.createMesh('cube').addPrimitive(primitive(doc, box([1, 1, 1]), { material: checkerMaterial(doc) }));
-    sceneWith(doc, doc.createNode('cube').setMesh(mesh));
-    await writeGLB(doc, file);
-  });
+  async (file) => writeGLB(oneMeshDocument('cube', (doc) => [primitive(doc, box([1, 1, 1]), { material: checkerMaterial(doc) })]), file));
 
 add('hierarchy_multi_mesh.glb',
   'truck-like node hierarchy: root with TRS, children and grandchildren; one node with a matrix (rotation and non-uniform scale); a mesh with two primitives and two materials; the wheel mesh instanced by four nodes',
@@ -256,20 +397,426 @@ add('hierarchy_multi_mesh.glb',
     const truck = doc.createNode('truck').setTranslation([2, 0.45, -1]).setRotation(quat([0, 1, 0], 90))
       .setScale([0.5, 0.5, 0.5]).addChild(chassis).addChild(front).addChild(rear);
     sceneWith(doc, truck);
-    await writeGLB(doc, file, { matrixNodes: ['axle_front'] });
+    await writeGLB(doc, file, { edit: asMatrix(doc, ['axle_front']) });
   });
 
+add('interleaved.glb',
+  'VertexLayout.INTERLEAVED: POSITION, NORMAL and TEXCOORD_0 of each primitive in one buffer view with byteStride 32; a textured UV sphere (seams, pole fans) and a textured cube',
+  async (file) => {
+    const doc = newDocument();
+    const checker = checkerMaterial(doc);
+    const ball = doc.createMesh('sphere').addPrimitive(primitive(doc, sphere(0.5, 8, 16), { material: checker }));
+    const cube = doc.createMesh('cube').addPrimitive(primitive(doc, box([0.6, 0.6, 0.6]), { material: checker }));
+    sceneWith(doc, doc.createNode('sphere').setMesh(ball).setTranslation([-0.6, 0, 0]),
+      doc.createNode('cube').setMesh(cube).setTranslation([0.6, 0, 0]));
+    await writeGLB(doc, file, { layout: VertexLayout.INTERLEAVED });
+  });
+
+for (const [file, indexArray, what] of [['indices_u8.glb', Uint8Array, 'UNSIGNED_BYTE (5121)'],
+  ['indices_u32.glb', Uint32Array, 'UNSIGNED_INT (5125)']]) {
+  add(file, `a UV sphere (117 vertices) whose indices are ${what}`,
+    async () => writeGLB(oneMeshDocument('sphere', (doc) => [primitive(doc, sphere(1, 8, 12), { indexArray })]), file));
+}
+
+add('non_indexed.glb',
+  'primitives without indices (triangle soups, 3 vertices per triangle): a box and a UV sphere',
+  async (file) => writeGLB(oneMeshDocument('soup', (doc) => [
+    primitive(doc, unindexed(box([1, 2, 1])), { indexArray: null }),
+    primitive(doc, unindexed(sphere(0.5, 6, 10, [0, 1.5, 0])), { indexArray: null })]), file));
+
+add('strip_fan.glb',
+  'TRIANGLE_STRIP (a 4x3 grid as one indexed strip, rows joined by 8 degenerate triangles) and TRIANGLE_FAN (a 12-segment disk, non-indexed, and a 6-segment disk with u8 indices)',
+  async (file) => {
+    const doc = newDocument();
+    const ribbon = { ...grid(4, 3, 1), indices: gridStripIndices(4, 3) };
+    const strip = doc.createMesh('ribbon').addPrimitive(primitive(doc, ribbon, { mode: Primitive.Mode.TRIANGLE_STRIP }));
+    const disk = doc.createMesh('disk')
+      .addPrimitive(primitive(doc, diskFan(0.5, 12, [0, 0.2, 0]), { mode: Primitive.Mode.TRIANGLE_FAN, indexArray: null }))
+      .addPrimitive(primitive(doc, diskFan(0.25, 6, [0, 0.4, 0]), { mode: Primitive.Mode.TRIANGLE_FAN, indexArray: Uint8Array }));
+    sceneWith(doc, doc.createNode('ribbon').setMesh(strip).setTranslation([0, 0.1, 0]),
+      doc.createNode('disk').setMesh(disk).setTranslation([1.2, 0, 0]));
+    await writeGLB(doc, file);
+  });
+
+add('sparse.glb',
+  'sparse accessors: a 6x6 grid whose POSITION has a base buffer view and a sparse block lifting 5 vertices (indices u16), and a cone whose POSITION is sparse with no buffer view (all-zero base; the 12 apex copies at the origin are not stored), as glTF-Transform writes setSparse(true)',
+  async (file) => {
+    const doc = newDocument();
+    const base = grid(6, 6, 2);
+    const lifted = [17, 18, 24, 30, 31];
+    const values = lifted.flatMap((i) => [base.positions[3 * i], 0.25 + 0.05 * (i % 3), base.positions[3 * i + 2]]);
+    const bump = doc.createMesh('bump').addPrimitive(primitive(doc, base, { attributes: ['TEXCOORD_0'] }));
+    bump.listPrimitives()[0].getAttribute('POSITION').setName('grid_base');
+    const cone = { positions: [], indices: [] };
+    for (let i = 0; i < 12; i++) {
+      const t = (2 * Math.PI * i) / 12;
+      cone.positions.push(0, 0, 0, Math.cos(t), -1, -Math.sin(t));
+    }
+    for (let i = 0; i < 12; i++) cone.indices.push(2 * i, 2 * ((i + 1) % 12) + 1, 2 * i + 1);
+    const conePrim = primitive(doc, cone, { attributes: [] });
+    conePrim.getAttribute('POSITION').setSparse(true);
+    const coneMesh = doc.createMesh('cone').addPrimitive(conePrim);
+    sceneWith(doc, doc.createNode('bump').setMesh(bump),
+      doc.createNode('cone').setMesh(coneMesh).setTranslation([2, 1, 0]));
+    await writeGLB(doc, file, { edit: sparseOverBase('grid_base', base.positions, lifted, values) });
+  });
+
+/** A small scene of its own for the encoders: a textured cube, a sphere instanced twice under a parent. */
+function encoderScene() {
+  const doc = newDocument();
+  const checker = checkerMaterial(doc);
+  const cube = doc.createMesh('cube').addPrimitive(primitive(doc, box([2, 1, 1]), { material: checker }));
+  const ball = doc.createMesh('sphere').addPrimitive(primitive(doc, sphere(0.4, 8, 12), { material: checker }));
+  const parent = doc.createNode('group').setTranslation([0, 1, 0]).setRotation(quat([1, 0, 0], 30))
+    .addChild(doc.createNode('ball_a').setMesh(ball).setTranslation([-0.6, 0.9, 0]))
+    .addChild(doc.createNode('ball_b').setMesh(ball).setTranslation([0.6, 0.9, 0]).setScale([1, 2, 1]));
+  sceneWith(doc, doc.createNode('cube').setMesh(cube).setTranslation([5, 0, 0]), parent);
+  return doc;
+}
+
+for (const [file, bits, what] of [['quantized.glb', 14, 'normalized int16 positions'],
+  ['quantized_i8.glb', 8, 'normalized int8 positions']]) {
+  add(file, `KHR_mesh_quantization (required) by glTF-Transform's quantize(): ${what}, int8 normals, ` +
+    'quantized texture coordinates; each mesh node gets the translation and scale that dequantize it (a sphere instanced by two nodes, under a rotated parent)',
+  async () => {
+    const doc = encoderScene();
+    await doc.transform(quantize({ quantizePosition: bits, quantizeNormal: 8, quantizeTexcoord: 12 }));
+    await writeGLB(doc, file);
+  });
+}
+
+add('draco.glb',
+  "KHR_draco_mesh_compression (required) by glTF-Transform's draco() with the draco3dgltf encoder, edgebreaker, positions quantized to 14 bits; a textured cube and a sphere instanced twice",
+  async (file) => {
+    const doc = encoderScene();
+    await doc.transform(draco({ method: 'edgebreaker' }));
+    await writeGLB(doc, file, { io: await dracoIO() });
+  });
+
+/** Points and lines: a box's corners and edges (as POINTS, LINES, LINE_STRIP, LINE_LOOP). */
+function wireframes(doc) {
+  const g = box([1, 1, 1]);
+  const corners = { positions: [-1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1, -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1].map((v) => v * 0.55) };
+  const edges = [0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4, 0, 4, 1, 5, 2, 6, 3, 7];
+  const { POINTS, LINES, LINE_STRIP, LINE_LOOP } = Primitive.Mode;
+  const none = { attributes: [] };
+  return {
+    box: g,
+    points: primitive(doc, { ...corners, indices: null }, { ...none, mode: POINTS, indexArray: null }),
+    lines: primitive(doc, { ...corners, indices: edges }, { ...none, mode: LINES }),
+    strip: primitive(doc, { ...corners, indices: [0, 1, 2, 3, 0, 4, 5, 6, 7, 4] }, { ...none, mode: LINE_STRIP, indexArray: Uint8Array }),
+    loop: primitive(doc, { positions: corners.positions.slice(12), indices: null }, { ...none, mode: LINE_LOOP, indexArray: null }),
+  };
+}
+
+add('points_lines_mixed.glb',
+  'one mesh mixing a TRIANGLES box with POINTS, LINES and LINE_STRIP primitives, and a second node whose mesh is one LINE_LOOP only; the 4 non-triangle primitives are to be skipped with a warning',
+  async (file) => {
+    const doc = newDocument();
+    const w = wireframes(doc);
+    const mixed = doc.createMesh('mixed').addPrimitive(primitive(doc, w.box))
+      .addPrimitive(w.points).addPrimitive(w.lines).addPrimitive(w.strip);
+    const outline = doc.createMesh('outline').addPrimitive(w.loop);
+    sceneWith(doc, doc.createNode('mixed').setMesh(mixed), doc.createNode('outline').setMesh(outline).setTranslation([0, 2, 0]));
+    await writeGLB(doc, file);
+  });
+
+add('points_lines_only.glb',
+  'POINTS, LINES, LINE_STRIP and LINE_LOOP primitives and no triangle at all: to be refused',
+  async (file) => writeGLB(oneMeshDocument('wire', (doc) => {
+    const w = wireframes(doc);
+    return [w.points, w.lines, w.strip, w.loop];
+  }), file));
+
+/** A scene with a textured cube, a nested two-primitive mesh and two buffers (for the .gltf files). */
+function twoBufferScene() {
+  const doc = newDocument();
+  const second = doc.createBuffer('second');
+  const cube = doc.createMesh('cube').addPrimitive(primitive(doc, box([1, 1, 1]), { material: checkerMaterial(doc) }));
+  const pair = doc.createMesh('pair')
+    .addPrimitive(primitive(doc, sphere(0.3, 6, 8, [0, 0, 0])))
+    .addPrimitive(primitive(doc, box([0.4, 0.4, 0.4], [0.8, 0, 0]), { indexArray: Uint32Array }));
+  for (const prim of pair.listPrimitives()) {
+    for (const a of [...prim.listAttributes(), prim.getIndices()]) a.setBuffer(second);
+  }
+  sceneWith(doc, doc.createNode('cube').setMesh(cube)
+    .addChild(doc.createNode('pair').setMesh(pair).setTranslation([0, 1.5, 0]).setRotation(quat([0, 0, 1], 45))));
+  return doc;
+}
+
+add('embedded.gltf',
+  'a .gltf JSON file: two buffers and the PNG image embedded as base64 data: URIs; a textured cube and a child node with a two-primitive mesh (u16 and u32 indices)',
+  async (file) => writeEmbeddedGLTF(twoBufferScene(), file));
+
+add('external.gltf',
+  'a .gltf JSON file with its resources in files beside it (external.bin, second.bin, checker.png); the same scene as embedded.gltf',
+  async (file) => writeExternalGLTF(twoBufferScene(), file));
+
+add('scenes.glb',
+  'two scenes, the default (`scene`) is scene 1 (a sphere under a parent); scene 0 (a box) and a node in no scene (a box) are not to be read',
+  async (file) => {
+    const doc = newDocument();
+    const boxMesh = doc.createMesh('box').addPrimitive(primitive(doc, box([4, 4, 4])));
+    const ball = doc.createMesh('sphere').addPrimitive(primitive(doc, sphere(1, 6, 8)));
+    doc.createScene('not_default').addChild(doc.createNode('box').setMesh(boxMesh).setTranslation([10, 0, 0]));
+    doc.createNode('orphan').setMesh(boxMesh).setTranslation([-10, 0, 0]);
+    sceneWith(doc, doc.createNode('parent').setTranslation([0, 3, 0]).addChild(doc.createNode('sphere').setMesh(ball).setScale([2, 1, 1])));
+    await writeGLB(doc, file);
+  });
+
+add('no_scene.glb',
+  'no `scenes` and no `scene`: every root node (two, one with a child) is to be read',
+  async (file) => {
+    const doc = newDocument();
+    const boxMesh = doc.createMesh('box').addPrimitive(primitive(doc, box([1, 1, 1])));
+    doc.createNode('root_a').setMesh(boxMesh).setTranslation([-2, 0, 0])
+      .addChild(doc.createNode('child').setMesh(boxMesh).setTranslation([0, 0, 3]).setScale([0.5, 0.5, 0.5]));
+    doc.createNode('root_b').setMesh(boxMesh).setTranslation([2, 0, 0]).setRotation(quat([1, 1, 0], 40));
+    await writeGLB(doc, file);
+  });
+
+add('mirrored.glb',
+  'one closed box mesh instanced by two nodes, the second with scale (-1, 1, 1): its world determinant is negative, so by the glTF rules its triangles are clockwise (a reader flips them to keep the outside out; signed_volume counts them flipped)',
+  async (file) => {
+    const doc = newDocument();
+    const boxMesh = doc.createMesh('box').addPrimitive(primitive(doc, box([1, 2, 3], [1, 0, 0])));
+    sceneWith(doc, doc.createNode('box').setMesh(boxMesh),
+      doc.createNode('mirror').setMesh(boxMesh).setScale([-1, 1, 1]).setTranslation([-0.5, 0, 0]));
+    await writeGLB(doc, file);
+  });
+
+/** A textured cube with TANGENT, TEXCOORD_1, COLOR_0 and optional material extensions. */
+function richCube(doc) {
+  const mat = checkerMaterial(doc).setEmissiveFactor([0.2, 0.1, 0]);
+  mat.getBaseColorTextureInfo().setExtension('KHR_texture_transform',
+    doc.createExtension(KHRTextureTransform).createTransform().setScale([2, 2]).setOffset([0.25, 0]));
+  mat.setExtension('KHR_materials_emissive_strength', doc.createExtension(KHRMaterialsEmissiveStrength).createEmissiveStrength().setEmissiveStrength(3));
+  mat.setExtension('KHR_materials_clearcoat', doc.createExtension(KHRMaterialsClearcoat).createClearcoat().setClearcoatFactor(0.5));
+  const g = box([1, 1, 1]);
+  const prim = primitive(doc, g, { material: mat });
+  const n = g.positions.length / 3;
+  prim.setAttribute('TANGENT', accessor(doc, 'VEC4', new Float32Array(Array.from({ length: n }, (_, i) => {
+    const [nx, ny, nz] = g.normals.slice(3 * i, 3 * i + 3); // a unit tangent orthogonal to the normal
+    return Math.abs(ny) > 0.5 ? [1, 0, 0, 1] : [-nz, 0, nx, 1];
+  }).flat())));
+  prim.setAttribute('TEXCOORD_1', accessor(doc, 'VEC2', new Float32Array(g.uvs.map((u) => u * 0.5))));
+  prim.setAttribute('COLOR_0', accessor(doc, 'VEC4', new Uint8Array(Array.from({ length: n },
+    (_, i) => [40 * (i % 6), 255 - 10 * i, 128, 255]).flat())).setNormalized(true));
+  return prim;
+}
+
+add('attributes_extensions.glb',
+  'what real assets carry besides positions: TANGENT, TEXCOORD_1, COLOR_0 (normalized u8 RGBA), optional material extensions (KHR_texture_transform, KHR_materials_emissive_strength, KHR_materials_clearcoat), node extras',
+  async (file) => {
+    const doc = oneMeshDocument('cube', (d) => [richCube(d)]);
+    doc.getRoot().listNodes()[0].setExtras({ exporter_note: 'node extras are ignored' });
+    await writeGLB(doc, file);
+  });
+
+// obj2gltf (Cesium): an OBJ written here and one of the repository's own meshes.
+
+const CUBE_OBJ = `# a unit cube: 8 positions, 14 texture coordinates (a cross layout), 6 normals, two materials
+mtllib cube.mtl
+v -0.5 -0.5 0.5
+v 0.5 -0.5 0.5
+v -0.5 0.5 0.5
+v 0.5 0.5 0.5
+v -0.5 0.5 -0.5
+v 0.5 0.5 -0.5
+v -0.5 -0.5 -0.5
+v 0.5 -0.5 -0.5
+vt 0.375 0.0
+vt 0.625 0.0
+vt 0.375 0.25
+vt 0.625 0.25
+vt 0.375 0.5
+vt 0.625 0.5
+vt 0.375 0.75
+vt 0.625 0.75
+vt 0.375 1.0
+vt 0.625 1.0
+vt 0.875 0.0
+vt 0.875 0.25
+vt 0.125 0.0
+vt 0.125 0.25
+vn 0 0 1
+vn 0 1 0
+vn 0 0 -1
+vn 0 -1 0
+vn 1 0 0
+vn -1 0 0
+usemtl checker
+f 1/1/1 2/2/1 4/4/1 3/3/1
+f 3/3/2 4/4/2 6/6/2 5/5/2
+f 5/5/3 6/6/3 8/8/3 7/7/3
+usemtl plain
+f 7/7/4 8/8/4 2/10/4 1/9/4
+f 2/2/5 8/11/5 6/12/5 4/4/5
+f 7/13/6 1/1/6 3/3/6 5/14/6
+`;
+
+const CUBE_MTL = `newmtl checker
+Kd 1 1 1
+map_Kd checker.png
+newmtl plain
+Kd 0.2 0.6 0.3
+`;
+
+async function writeObj2gltf(objPath, file) {
+  const glb = await obj2gltf(objPath, { binary: true });
+  fs.writeFileSync(path.join(OUT, file), glb);
+}
+
+add('obj2gltf_cube.glb',
+  'obj2gltf conversion of a cube OBJ with v/vt/vn, quads (triangulated by obj2gltf), two materials (one with a map_Kd PNG texture): a mesh of two primitives with vertices split at the UV and normal seams',
+  async (file) => {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'obj2gltf-'));
+    try {
+      fs.writeFileSync(path.join(dir, 'cube.obj'), CUBE_OBJ);
+      fs.writeFileSync(path.join(dir, 'cube.mtl'), CUBE_MTL);
+      fs.writeFileSync(path.join(dir, 'checker.png'), checkerboard(16, 4, [230, 230, 230], [40, 90, 200]));
+      await writeObj2gltf(path.join(dir, 'cube.obj'), file);
+    } finally {
+      fs.rmSync(dir, { recursive: true, force: true });
+    }
+  });
+
+add('obj2gltf_suzanne.glb',
+  "obj2gltf conversion of the repository's tests/data/suzanne.obj (Suzanne, 507 vertices, 500 faces mixing quads and triangles, separate components, open; v//vn only)",
+  async (file) => writeObj2gltf(path.resolve(HERE, '../../data/suzanne.obj'), file));
+
+// Third-party assets, vendored unchanged (their origin, licence and checksum are in README.md).
+
+const WEBXR = '@webxr-input-profiles/assets 1.0.20 (npm), MIT licence, Copyright (c) 2019 Amazon';
+const THIRD_PARTY = [
+  { file: 'webxr_generic_fixed_hand_left.glb', from: 'dist/profiles/generic-fixed-hand/left.glb',
+    sha256: 'f9851355062ca3515455812cc0841bedcc93629da47472aedaf526ca79570e89', features: 'Blender glTF I/O 4.1 export: a hand mesh with TANGENT and TEXCOORD_0, parent nodes without mesh' },
+  { file: 'webxr_pico_neo3_left.glb', from: 'dist/profiles/pico-neo3/left.glb',
+    sha256: '68443598d99f3b7273d4f5c4eeeaa7fa47491d7406b8cb3a98ffb1db9b254022', features: 'Blender glTF I/O 1.7 export: a controller of 7 meshes in a 29-node hierarchy, one embedded texture' },
+  { file: 'webxr_meta_quest_touch_plus_left.glb', from: 'dist/profiles/meta-quest-touch-plus/left.glb',
+    sha256: '41a35b80221398d37029cbfaa9e39084ccd43e0206be72a5e8460f52e7882cb4', features: 'Blender glTF I/O 3.2 export: 6 meshes in a 31-node hierarchy, one texture; its buffer views have no `target` (validator hints) and its PNG carries colour-space information (a validator warning, IMAGE_FEATURES_UNSUPPORTED)' },
+];
+
 // ---------------------------------------------------------------------------------------------
-// Expected values, from the written file read back by glTF-Transform (not by the project's code).
+// Expected values, from the written file read back by glTF-Transform's document API (not by the
+// project's code). What counts: every triangle primitive (TRIANGLES, TRIANGLE_STRIP,
+// TRIANGLE_FAN) of every mesh instance reachable from the default scene (else scene 0, else
+// every root node), positions as glTF-Transform decodes them (dequantized, sparse applied, Draco
+// decoded) under the node's world matrix (glTF-Transform's getWorldMatrix()).
+
+let dracoModules;
+async function dracoIO() {
+  dracoModules ??= {
+    'draco3d.encoder': await draco3d.createEncoderModule(),
+    'draco3d.decoder': await draco3d.createDecoderModule(),
+  };
+  return makeIO().registerDependencies(dracoModules);
+}
+
+/** The triangles of a primitive as vertex-index triples in glTF's winding, or null for points/lines. */
+function triangleList(prim) {
+  const indices = prim.getIndices();
+  const n = indices ? indices.getCount() : prim.getAttribute('POSITION').getCount();
+  const at = (i) => (indices ? indices.getScalar(i) : i);
+  const tris = [];
+  switch (prim.getMode()) {
+    case Primitive.Mode.TRIANGLES:
+      for (let i = 0; i + 2 < n; i += 3) tris.push([at(i), at(i + 1), at(i + 2)]);
+      return tris;
+    case Primitive.Mode.TRIANGLE_STRIP: // glTF 2.0 specification, 3.7.2.1 (topology types)
+      for (let i = 0; i + 2 < n; i++) tris.push([at(i), at(i + 1 + (i % 2)), at(i + 2 - (i % 2))]);
+      return tris;
+    case Primitive.Mode.TRIANGLE_FAN:
+      for (let i = 0; i + 2 < n; i++) tris.push([at(i + 1), at(i + 2), at(0)]);
+      return tris;
+    default:
+      return null;
+  }
+}
+
+function transformPoint(m, [x, y, z]) { // column-major mat4
+  return [0, 1, 2].map((r) => m[r] * x + m[4 + r] * y + m[8 + r] * z + m[12 + r]);
+}
+
+function determinant3(m) {
+  return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[4] * (m[1] * m[10] - m[2] * m[9]) + m[8] * (m[1] * m[6] - m[2] * m[5]);
+}
+
+const round = (x) => Number(x.toPrecision(7)) + 0; // + 0: no -0 in the JSON
+
+async function expectedFromFile(file) {
+  const doc = await (await dracoIO()).read(path.join(OUT, file));
+  const root = doc.getRoot();
+  const scene = root.getDefaultScene() ?? root.listScenes()[0];
+  const roots = scene ? scene.listChildren() : root.listNodes().filter((n) => !n.getParentNode());
+  const s = { triangles: 0, degenerate: 0, pointsLines: 0, volume: 0, min: [Infinity, Infinity, Infinity], max: [-Infinity, -Infinity, -Infinity] };
+  const visit = (node) => {
+    const world = node.getWorldMatrix();
+    const flip = determinant3(world) < 0; // glTF: a negative determinant makes the triangles clockwise
+    for (const prim of node.getMesh()?.listPrimitives() ?? []) {
+      const tris = triangleList(prim);
+      if (!tris) { s.pointsLines++; continue; }
+      const position = prim.getAttribute('POSITION');
+      const p = (i) => transformPoint(world, position.getElement(i, []));
+      for (const [a, b, c] of tris) {
+        s.triangles++;
+        if (a === b || b === c || a === c) s.degenerate++;
+        const [pa, pb, pc] = flip ? [p(a), p(c), p(b)] : [p(a), p(b), p(c)];
+        s.volume += (pa[0] * (pb[1] * pc[2] - pb[2] * pc[1]) - pa[1] * (pb[0] * pc[2] - pb[2] * pc[0])
+          + pa[2] * (pb[0] * pc[1] - pb[1] * pc[0])) / 6;
+        for (const q of [pa, pb, pc]) {
+          for (let k = 0; k < 3; k++) { s.min[k] = Math.min(s.min[k], q[k]); s.max[k] = Math.max(s.max[k], q[k]); }
+        }
+      }
+    }
+    node.listChildren().forEach(visit);
+  };
+  roots.forEach(visit);
+  const entry = { file, triangles: s.triangles, degenerate_triangles: s.degenerate, points_lines_primitives: s.pointsLines };
+  if (s.triangles === 0) return { ...entry, refuse: true };
+  return { ...entry, bbox_min: s.min.map(round), bbox_max: s.max.map(round), signed_volume: round(s.volume) };
+}
+
+function sha256(file) {
+  return crypto.createHash('sha256').update(fs.readFileSync(path.join(OUT, file))).digest('hex');
+}
+
+/** Copies the third-party files from an unpacked `npm pack @webxr-input-profiles/assets@1.0.20`. */
+function vendor(packageDir) {
+  for (const t of THIRD_PARTY) fs.copyFileSync(path.join(packageDir, t.from), path.join(OUT, t.file));
+}
 
 async function main() {
   fs.mkdirSync(OUT, { recursive: true });
-  const only = process.argv.slice(2);
+  const args = process.argv.slice(2);
+  const vendorAt = args.indexOf('--vendor-from');
+  if (vendorAt >= 0) vendor(args.splice(vendorAt, 2)[1]);
   for (const entry of CORPUS) {
-    if (only.length && !only.includes(entry.file)) continue;
     await entry.make(entry.file);
     console.log(`wrote ${entry.file} (${fs.statSync(path.join(OUT, entry.file)).size} bytes)`);
   }
+  const files = [];
+  for (const { file, features } of CORPUS) files.push({ file, features, source: SOURCE });
+  for (const t of THIRD_PARTY) {
+    if (sha256(t.file) !== t.sha256) throw new Error(`${t.file}: not the vendored file (sha256 ${sha256(t.file)})`);
+    files.push({ file: t.file, features: t.features, source: `${WEBXR}: ${t.from}, unchanged (sha256 ${t.sha256})` });
+  }
+  const entries = [];
+  for (const { file, features, source } of files) {
+    const report = await validateFile(path.join(OUT, file));
+    const e = { ...(await expectedFromFile(file)), validator_errors: report.errors, validator_warnings: report.warnings, source, features };
+    console.log(`${file}: ${e.triangles} triangles, ${e.points_lines_primitives} points/lines primitives, validator ${report.errors} errors ${report.warnings} warnings`);
+    entries.push(e);
+  }
+  const expected = {
+    about: 'Expected reading of every file in this folder, computed by make_corpus.mjs with glTF-Transform ' +
+      `${VERSION} (document API) from the files as written; validator counts from the Khronos glTF-Validator ${VALIDATOR_VERSION}. ` +
+      'See README.md for what counts.',
+    files: entries,
+  };
+  // One line per array of numbers, for reading.
+  const text = JSON.stringify(expected, null, 2).replace(/\[\s+([-0-9.e,\s]+?)\s+\]/g, (_, xs) => `[${xs.split(/,\s*/).join(', ')}]`);
+  fs.writeFileSync(path.join(OUT, 'expected.json'), `${text}\n`);
 }
 
 await main();
