@@ -8,4 +8,7 @@ endif()
 if(REMESH_BUILD_SERVICE)
   remesh_add_bench(service_overhead_bench ${CMAKE_CURRENT_LIST_DIR}/service_overhead_bench.cpp)
   target_link_libraries(service_overhead_bench PRIVATE remesh::server_lib remesh::client)
+  target_compile_definitions(service_overhead_bench PRIVATE
+    REMESH_WORKER_BIN="$<TARGET_FILE:remesh-worker>")
+  add_dependencies(service_overhead_bench remesh-worker)
 endif()

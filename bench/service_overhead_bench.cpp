@@ -15,7 +15,13 @@
 // input's format). Throughput: a server whose runner returns the mesh unchanged;
 // (upload + download bytes) / (submit wall - total_seconds), for several upload chunk sizes.
 //
+// Worker isolation: the same small job (the cow, 2,930 vertices, 3 optimize iterations, OBJ)
+// submitted to a server that runs it on its pool thread and to one that runs it in a
+// remesh-worker process of its own (remesh-server's default); the difference is the cost of
+// the isolation (process start, the job and its events over the socket pair).
+//
 // Run: build/bin/service_overhead_bench [grid_side=1001] [reps=3] [optimize_iterations=1]
+//                                       [isolation_reps=9]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,7 +30,10 @@
 #include <ctime>
 #include <memory>
 #include <random>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include "client/remesh_client.h"
 #include "core/io/mesh_io.h"
@@ -62,8 +71,9 @@ TriMesh make_grid(int n) {
   return m;
 }
 
-std::unique_ptr<server::Server> start_server(bool passthrough) {
+std::unique_ptr<server::Server> start_server(bool passthrough, std::string worker_binary = {}) {
   server::ServerConfig cfg;
+  cfg.service.worker_binary = std::move(worker_binary);
   cfg.listen = "127.0.0.1:0";
   cfg.service.workers = 1;
   cfg.service.max_mesh_bytes = 1ull << 30;
@@ -95,12 +105,60 @@ double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 double mb(size_t bytes) { return static_cast<double>(bytes) / 1e6; }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// The small job on a pool thread and in a worker process, alternating, `reps` times each.
+void isolation_overhead(int reps) {
+  std::ifstream in(std::string(REMESH_REAL_DATA) + "/spot.obj", std::ios::binary);
+  const std::string obj((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto thread_srv = start_server(false);
+  auto process_srv = start_server(false, REMESH_WORKER_BIN);
+  client::Job job;
+  job.mesh = obj;
+  job.options.optimize_iterations = 3;
+  std::vector<double> t_thread, t_process;
+  std::string bytes_thread, bytes_process;
+  auto once = [&](server::Server& s, std::vector<double>& times, std::string& bytes) {
+    client::RemeshClient c(client_options(s, 256u << 10));
+    const auto t0 = Clock::now();
+    bytes = c.submit(job).result;
+    times.push_back(seconds_since(t0));
+  };
+  for (int r = 0; r < reps; ++r) {
+    if (r % 2 == 0) {
+      once(*thread_srv, t_thread, bytes_thread);
+      once(*process_srv, t_process, bytes_process);
+    } else {
+      once(*process_srv, t_process, bytes_process);
+      once(*thread_srv, t_thread, bytes_thread);
+    }
+  }
+  const double a = median(t_thread), b = median(t_process);
+  std::printf("worker isolation: spot.obj (%zu bytes), 3 optimize iterations, %d rep(s) each\n",
+              obj.size(), reps);
+  std::printf("%-10s %9s %9s %9s\n", "jobs_on", "median_s", "best_s", "worst_s");
+  std::printf("%-10s %9.3f %9.3f %9.3f\n", "thread", a,
+              *std::min_element(t_thread.begin(), t_thread.end()),
+              *std::max_element(t_thread.begin(), t_thread.end()));
+  std::printf("%-10s %9.3f %9.3f %9.3f\n", "process", b,
+              *std::min_element(t_process.begin(), t_process.end()),
+              *std::max_element(t_process.begin(), t_process.end()));
+  std::printf("overhead of the worker process: %.3f s = %.1f %% of the job (median); results %s\n\n",
+              b - a, 100 * (b - a) / a, bytes_thread == bytes_process ? "byte-identical" : "DIFFER");
+  thread_srv->shutdown(std::chrono::milliseconds(100), std::chrono::milliseconds(100));
+  process_srv->shutdown(std::chrono::milliseconds(100), std::chrono::milliseconds(100));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int side = argc > 1 ? std::atoi(argv[1]) : 1001;
   const int reps = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
   const int iterations = argc > 3 ? std::atoi(argv[3]) : 1;
+  isolation_overhead(argc > 4 ? std::max(1, std::atoi(argv[4])) : 9);
   const TriMesh mesh = make_grid(side);
   std::printf("mesh: %zu vertices, %zu triangles; job: %d optimize iteration(s); %d rep(s)\n",
               mesh.n_vertices(), mesh.n_faces(), iterations, reps);

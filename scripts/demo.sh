@@ -10,7 +10,7 @@ ROOT=$PWD
 # DEMO_BIN=DIR uses binaries built elsewhere (skips deps and build).
 if [[ -z ${DEMO_BIN:-} ]]; then
   scripts/deps.sh
-  scripts/build.sh --target remesh-server remesh-client
+  scripts/build.sh --target remesh-server remesh-worker remesh-client
 fi
 BIN=${DEMO_BIN:-$ROOT/build/bin}
 OUT=${DEMO_OUT:-$ROOT/build/demo}

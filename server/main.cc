@@ -10,8 +10,10 @@
 #include <CLI/CLI.hpp>
 #include <OpenMesh/Core/System/omstream.hh>
 #include <pthread.h>
+#include <unistd.h>
 
 #include "server/server.h"
+#include "server/worker_process.h"
 
 namespace {
 
@@ -71,6 +73,21 @@ int main(int argc, char** argv) {
   app.add_option("--tls-key", tls_key, "PEM private key (TLS)")->check(CLI::ExistingFile);
   app.add_option("--auth-token-file", token_file, "require 'authorization: Bearer <token>'")
       ->check(CLI::ExistingFile);
+  double memory_limit_mib = 0;
+  app.add_option("--job-memory-limit", memory_limit_mib,
+                 "per-job memory limit, MiB: the address space of the job's worker process "
+                 "(0 = none); a job past it fails with RESOURCE_EXHAUSTED")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e9));
+  svc.worker_binary = remesh::server::default_worker_binary();
+  app.add_option("--worker-binary", svc.worker_binary,
+                 "the remesh-worker executable each job runs in")
+      ->capture_default_str();
+  bool in_process = false;
+  app.add_flag("--in-process-jobs", in_process,
+               "run jobs on the server's own threads (no worker processes: a crashing job "
+               "takes the server down; for debugging)");
+  app.add_flag("--enable-test-faults", svc.test_fault_hooks,
+               "honour the test-only fault tags fault:segv|abort|hang|alloc (tests only)");
   double max_age_s = 0;
   app.add_option("--max-connection-age", max_age_s,
                  "send GOAWAY after a connection is this old, s (0 = never; for load balancing)")
@@ -81,6 +98,14 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   cfg.max_connection_age_ms = static_cast<int>(max_age_s * 1000);
+  svc.job_memory_limit_bytes = static_cast<uint64_t>(memory_limit_mib * 1024 * 1024);
+  if (in_process) svc.worker_binary.clear();
+  if (!svc.worker_binary.empty() && ::access(svc.worker_binary.c_str(), X_OK) != 0) {
+    std::cerr << "remesh-server: error: --worker-binary " << svc.worker_binary
+              << " is not an executable (build remesh-worker, or pass --in-process-jobs)"
+              << std::endl;
+    return 1;
+  }
 
   // Block the stop signals in every thread (gRPC and the pool inherit this); main waits.
   sigset_t stop_signals;
@@ -103,7 +128,8 @@ int main(int argc, char** argv) {
     if (!port_file.empty()) write_port_file(port_file, server.port());
     std::cerr << "{\"event\":\"serving\",\"port\":" << server.port();
     if (server.health_port() > 0) std::cerr << ",\"health_port\":" << server.health_port();
-    std::cerr << ",\"workers\":" << server.service().options().workers << "}" << std::endl;
+    std::cerr << ",\"workers\":" << server.service().options().workers << ",\"isolation\":\""
+              << (server.service().options().worker_binary.empty() ? "thread" : "process") << "\"}" << std::endl;
     int sig = 0;
     sigwait(&stop_signals, &sig);
     std::cerr << "{\"event\":\"shutdown\",\"signal\":" << sig << "}" << std::endl;

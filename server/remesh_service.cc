@@ -10,12 +10,12 @@
 #include <vector>
 
 #include "core/io/mesh_io.h"
-#include "core/report/report.h"
 #include "core/util/errors.h"
 #include "core/util/json.h"
 #include "server/job_spec.h"
 #include "server/proto_convert.h"
 #include "server/status.h"
+#include "server/worker_process.h"
 
 
 namespace remesh::server {
@@ -141,19 +141,8 @@ class RemesherService::Job final
                          std::to_string(spec_.total_bytes()));
     if (service_->draining_)
       throw RpcError(grpc::StatusCode::UNAVAILABLE, "server is shutting down; retry elsewhere");
-    // Decoded before the job takes a queue slot: a mesh over max_vertices, or one that cannot
-    // be read, is refused at once (RESOURCE_EXHAUSTED / INVALID_ARGUMENT) instead of waiting
-    // for a worker. (Under TSan with 32 clients an over-limit job queued until its deadline
-    // and ended DEADLINE_EXCEEDED in load_soak_short.)
-    io::DecodeOptions dopt;
-    dopt.max_vertices = service_->options_.max_vertices;
-    dopt.repair = plan_.options.repair;
-    mesh_.emplace(io::decode_mesh(input_, plan_.input, dopt, &decoded_));
-    std::string().swap(input_);
-    plan_.options.feature_edges.insert(plan_.options.feature_edges.end(), decoded_.feature_edges.begin(),
-                                  decoded_.feature_edges.end());
-    vertices_in_ = static_cast<int64_t>(mesh_->n_vertices());
-    faces_in_ = static_cast<int64_t>(mesh_->n_faces());
+    // The upload is decoded by the job itself (in its worker process), not here: a reaction
+    // must stay fast, and a decoder that crashes must not take the server with it.
     admitted_ = Clock::now();
     refs_.fetch_add(1);  // the worker's reference
     std::optional<int> position;
@@ -207,63 +196,60 @@ class RemesherService::Job final
         deadline = c;
       if (deadline) token_.set_deadline(*deadline);
 
-      TriMesh mesh = std::move(*mesh_);
-      mesh_.reset();  // OpenMesh's move may copy: free the job's own copy now
-      std::optional<TriMesh> report_input;  // the report shows the input beside the result
-      if (spec_.report()) report_input = mesh;
-
-      const pipeline::ProgressCallback progress = [this](const pipeline::IterationMetrics& m) {
-        v1::RemeshEvent ev;
-        *ev.mutable_metrics() = convert::to_proto(m);
-        emit(std::move(ev));
-        if (stages_.empty() || stages_.back().first != m.stage) stages_.emplace_back(m.stage, 0);
-        ++stages_.back().second;
-        if (token_.is_cancelled())
-          throw Cancelled("stopped after " + m.stage + " iteration " + std::to_string(m.iteration));
-      };
-      const JobRunner& runner = service_->options_.runner;
-      pipeline::JobResult result = runner ? runner(std::move(mesh), plan_.options, progress, &token_)
-                                          : pipeline::run_pipeline(std::move(mesh), plan_.options,
-                                                                   decoded_.repair, progress,
-                                                                   &token_);
-      result.mesh.garbage_collection();
-      std::string bytes = encode_job_result(result, plan_, spec_);
-      std::string report;
-      if (report_input) {
-        report::ReportOptions ro;
-        if (!spec_.client_tag().empty()) ro.input_name = spec_.client_tag();
-        ro.output_name = "result." + std::string(convert::format_name(plan_.output));
-        report = report::report_html(*report_input, result, plan_.options, ro);
-        report_input.reset();
-      }
-
-      v1::RemeshEvent header;
-      auto* h = header.mutable_result_header();
-      h->set_format(plan_.output);
-      h->set_total_bytes(bytes.size());
-      h->set_vertices(static_cast<int64_t>(result.mesh.n_vertices()));
-      h->set_faces(static_cast<int64_t>(result.mesh.n_faces()));
-
-      v1::RemeshEvent summary;
-      auto* s = summary.mutable_summary();
-      s->set_status("ok");
-      *s->mutable_metrics() = convert::to_proto(result.summary);
-      for (const auto& t : result.timings) *s->add_timings() = convert::to_proto(t);
-      for (const auto& w : result.warnings) s->add_warnings(w);
-      s->set_queue_seconds(seconds_between(admitted_, started_));
-      s->set_total_seconds(seconds_between(admitted_, Clock::now()));
-
-      vertices_out_ = h->vertices();
-      faces_out_ = h->faces();
-      output_bytes_ = bytes.size();
+      JobOutput out = execute();
+      out.summary.mutable_summary()->set_queue_seconds(seconds_between(admitted_, started_));
+      out.summary.mutable_summary()->set_total_seconds(seconds_between(admitted_, Clock::now()));
+      const auto& h = out.header.result_header();
+      vertices_out_ = h.vertices();
+      faces_out_ = h.faces();
+      output_bytes_ = out.result.size();
       finished_run_ = Clock::now();
-      succeed(std::move(bytes), std::move(report), std::move(header), std::move(summary));
+      succeed(std::move(out.result), std::move(out.report), std::move(out.header),
+              std::move(out.summary));
     } catch (...) {
       finished_run_ = Clock::now();
       fail(to_status(std::current_exception(), &token_, reason_.load()));
     }
   }
 
+  /// The job proper: in a worker process (ServiceOptions::worker_binary), else on this thread.
+  JobOutput execute() {
+    const auto& o = service_->options_;
+    auto count_stage = [this](const std::string& stage) {
+      if (stages_.empty() || stages_.back().first != stage) stages_.emplace_back(stage, 0);
+      ++stages_.back().second;
+    };
+    auto decoded = [this](int64_t vertices, int64_t faces) {
+      vertices_in_ = vertices;
+      faces_in_ = faces;
+    };
+    if (!o.worker_binary.empty()) {
+      WorkerLaunch launch;
+      launch.binary = o.worker_binary;
+      launch.max_vertices = o.max_vertices;
+      launch.max_iterations = o.max_iterations;
+      launch.max_mesh_bytes = o.max_mesh_bytes;
+      launch.memory_limit_bytes = o.job_memory_limit_bytes;
+      launch.fault_hooks = o.test_fault_hooks;
+      auto relay = [&](v1::RemeshEvent ev) {
+        count_stage(ev.metrics().stage());
+        emit(std::move(ev));
+      };
+      return run_in_worker(launch, spec_, std::move(input_), relay, decoded, token_);
+    }
+    JobHooks hooks;
+    hooks.decoded = decoded;
+    hooks.runner = o.runner;
+    hooks.progress = [&](const pipeline::IterationMetrics& m) {
+      v1::RemeshEvent ev;
+      *ev.mutable_metrics() = convert::to_proto(m);
+      emit(std::move(ev));
+      count_stage(m.stage);
+      if (token_.is_cancelled())
+        throw Cancelled("stopped after " + m.stage + " iteration " + std::to_string(m.iteration));
+    };
+    return execute_job(spec_, plan_, std::move(input_), o.max_vertices, hooks, &token_);
+  }
   // -- the write side (any thread) --
 
   void emit(v1::RemeshEvent ev) {
@@ -409,9 +395,7 @@ class RemesherService::Job final
   bool retry_after_ = false;
   v1::JobSpec spec_;
   JobPlan plan_;  // the checked JobSpec (formats, options)
-  std::string input_;
-  std::optional<TriMesh> mesh_;  // decoded at the end of the upload, before admission
-  io::DecodeReport decoded_;
+  std::string input_;  // the upload, handed to the job (decoded there)
 
   // Statistics for the log line (written by the worker before succeed/fail, read under mu_).
   Clock::time_point admitted_{}, started_{}, finished_run_{};

@@ -1,9 +1,12 @@
 #pragma once
 /// @file remesh_service.h
 /// The remesh.v1.Remesher service (callback API): one ServerBidiReactor per job stream, jobs
-/// run on our own WorkerPool. Constructible without main (tests register the same object).
-/// The service layer holds no geometry: proto -> core (proto_convert), run_pipeline, core ->
-/// proto, exceptions -> status (status.h).
+/// run on our own WorkerPool. Each pool thread supervises one job; with
+/// ServiceOptions::worker_binary set (remesh-server's default) the job itself runs in a worker
+/// process of its own (worker_process.h), so that a crash, runaway allocation or hang fails
+/// only that job. Constructible without main (tests register the same object).
+/// The service layer holds no geometry: proto -> core (proto_convert), execute_job (decode,
+/// run_pipeline, encode), exceptions -> status (status.h).
 
 #include <atomic>
 #include <chrono>
@@ -17,14 +20,10 @@
 
 #include "core/pipeline/pipeline.h"
 #include "remesh/v1/remesh.grpc.pb.h"
+#include "server/job_exec.h"
 #include "server/worker_pool.h"
 
 namespace remesh::server {
-
-/// What runs a job: run_pipeline by default; tests inject slow or failing runners.
-using JobRunner = std::function<pipeline::JobResult(TriMesh, const pipeline::JobOptions&,
-                                                    const pipeline::ProgressCallback&,
-                                                    const CancelToken*)>;
 
 struct ServiceOptions {
   int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -39,7 +38,12 @@ struct ServiceOptions {
   uint32_t max_message_bytes = 4u << 20;      ///< reported by GetServerInfo only
   int retry_after_ms = 1000;                  ///< trailing metadata on a full queue
   size_t result_chunk_bytes = 256u << 10;     ///< size of result_chunk events
-  JobRunner runner;                           ///< empty = pipeline::run_pipeline
+  /// remesh-worker's path: each job runs in a process of its own. Empty = jobs run on the
+  /// pool threads themselves (library use and tests that inject a runner).
+  std::string worker_binary;
+  uint64_t job_memory_limit_bytes = 0;        ///< worker address-space limit (0 = none)
+  bool test_fault_hooks = false;              ///< workers honour "fault:*" tags (tests only)
+  JobRunner runner;                           ///< in-process jobs only; empty = run_pipeline
   /// One structured line per job; empty = write to stderr.
   std::function<void(const std::string&)> log;
 };

@@ -21,6 +21,14 @@ class CancelToken {
     const auto d = deadline_ns_.load(std::memory_order_relaxed);
     return d != 0 && std::chrono::steady_clock::now().time_since_epoch().count() >= d;
   }
+  /// The deadline, when one is set.
+  std::optional<std::chrono::steady_clock::time_point> deadline() const {
+    const auto d = deadline_ns_.load(std::memory_order_relaxed);
+    if (d == 0) return std::nullopt;
+    return std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(d));
+  }
+  /// True once cancel() was called (the deadline aside).
+  bool cancel_requested() const { return cancelled_.load(std::memory_order_relaxed); }
   /// True when the deadline (not an explicit cancel) is what stopped the job.
   bool deadline_passed() const {
     const auto d = deadline_ns_.load(std::memory_order_relaxed);

@@ -7,11 +7,12 @@ if(REMESH_BUILD_SERVICE)
   target_include_directories(reliability_peer PRIVATE ${PROJECT_SOURCE_DIR})
 
   remesh_add_test(reliability_test ${CMAKE_CURRENT_LIST_DIR}/reliability_test.cpp
-                  ${CMAKE_CURRENT_LIST_DIR}/reliability_faults_test.cpp)
+                  ${CMAKE_CURRENT_LIST_DIR}/reliability_faults_test.cpp
+                  ${CMAKE_CURRENT_LIST_DIR}/isolation_test.cpp)
   target_link_libraries(reliability_test PRIVATE remesh::client remesh::proto gRPC::grpc++)
   target_compile_definitions(reliability_test PRIVATE
     REMESH_SERVER_BIN="$<TARGET_FILE:remesh-server>"
     REMESH_CLIENT_BIN="$<TARGET_FILE:remesh-client>"
     REMESH_PEER_BIN="$<TARGET_FILE:reliability_peer>")
-  add_dependencies(reliability_test remesh-server remesh-client reliability_peer)
+  add_dependencies(reliability_test remesh-server remesh-worker remesh-client reliability_peer)
 endif()
