@@ -105,9 +105,10 @@ void drop_degenerate_and_duplicates(const std::vector<Vec3>& points, std::vector
 /// Pairs the half-edges (3 f + k: corner k -> k+1 of face f) of each undirected edge:
 /// two faces pair; more than two are sorted around the edge and each face that runs lo -> hi
 /// pairs with its predecessor when that one runs hi -> lo (the wedge between them is the
-/// solid side of both), so the edge is cut into manifold sheets. @return mate per half-edge.
+/// solid side of both), so the edge is cut into manifold sheets. @return mate per half-edge;
+/// `crowded` marks the half-edges of the edges with more than two faces.
 std::vector<int> pair_half_edges(const std::vector<Vec3>& points, const std::vector<Tri>& faces,
-                                 RepairReport& r) {
+                                 std::vector<char>& crowded, RepairReport& r) {
   struct Entry {
     int lo, hi, h;
   };
@@ -121,6 +122,7 @@ std::vector<int> pair_half_edges(const std::vector<Vec3>& points, const std::vec
     return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.h < y.h;
   });
   std::vector<int> mate(nh, -1);
+  crowded.assign(nh, 0);
   std::vector<std::pair<double, int>> around;
   for (size_t i = 0; i < nh;) {
     size_t j = i;
@@ -131,6 +133,7 @@ std::vector<int> pair_half_edges(const std::vector<Vec3>& points, const std::vec
       mate[static_cast<size_t>(e[i + 1].h)] = e[i].h;
     } else if (k > 2) {
       ++r.non_manifold_edges_split;
+      for (size_t m = i; m < j; ++m) crowded[static_cast<size_t>(e[m].h)] = 1;
       const Vec3& pa = points[static_cast<size_t>(e[i].lo)];
       const Vec3 axis = (points[static_cast<size_t>(e[i].hi)] - pa).normalized();
       auto off_axis = [&](int h) {
@@ -223,6 +226,122 @@ std::vector<char> orient(const std::vector<Vec3>& points, const std::vector<Tri>
   return flip;
 }
 
+/// The fans: corners (3 f + k) of one vertex joined across paired edges. @return the vertex
+/// of each corner's fan: the first fan of a vertex (in corner order) keeps its index, every
+/// further fan gets a new index from n_points on.
+std::vector<int> fan_vertices(const std::vector<Tri>& faces, const std::vector<int>& mate,
+                              size_t n_points) {
+  DisjointSets fans(3 * faces.size());
+  const auto corner_of = [&](size_t face, int v) {
+    const Tri& t = faces[face];
+    return static_cast<int>(3 * face + static_cast<size_t>(t[0] == v ? 0 : t[1] == v ? 1 : 2));
+  };
+  for (size_t h = 0; h < mate.size(); ++h) {
+    const int m = mate[h];
+    if (m < 0 || static_cast<size_t>(m) < h) continue;
+    const size_t f = h / 3, k = h % 3, g = static_cast<size_t>(m / 3);
+    const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+    fans.unite(static_cast<int>(3 * f + k), corner_of(g, a));
+    fans.unite(static_cast<int>(3 * f + (k + 1) % 3), corner_of(g, b));
+  }
+  std::vector<int> fan_vertex(3 * faces.size(), -1), corner_vertex(3 * faces.size());
+  std::vector<char> taken(n_points, 0);
+  int next = static_cast<int>(n_points);
+  for (size_t c = 0; c < 3 * faces.size(); ++c) {
+    const auto root = static_cast<size_t>(fans.find(static_cast<int>(c)));
+    if (fan_vertex[root] < 0) {
+      const int v = faces[c / 3][c % 3];
+      fan_vertex[root] = taken[static_cast<size_t>(v)] ? next++ : v;
+      taken[static_cast<size_t>(v)] = 1;
+    }
+    corner_vertex[c] = fan_vertex[root];
+  }
+  return corner_vertex;
+}
+
+/// Splitting every vertex into its fans can leave an edge of more faces than its pair: where
+/// pair_half_edges, going by the wedges around a non-manifold edge, paired a face of one sheet
+/// with a face of another while the faces of the first sheet also meet around both ends of
+/// the edge (a flap hanging from an edge of an open sheet, a fin inside the wedge of a closed
+/// surface), the split gives those faces the same two vertices again, and they cannot be one
+/// 2-manifold (mesh_from_repaired_soup would have to detach one, opening the fans of its
+/// corners). @return the half-edges of each such edge (corner_vertex: the vertex of every
+/// corner's fan, from fan_vertices).
+std::vector<std::vector<size_t>> shared_edges(const std::vector<int>& mate,
+                                              const std::vector<char>& crowded,
+                                              const std::vector<int>& corner_vertex) {
+  const size_t nh = mate.size();
+  std::vector<std::vector<size_t>> out;
+  // Only an unpaired half-edge or one of a crowded edge can share its edge with another pair.
+  std::vector<size_t> candidates;
+  for (size_t h = 0; h < nh; ++h)
+    if (mate[h] < 0 || crowded[h]) candidates.push_back(h);
+  if (candidates.empty()) return out;
+  const auto to = [&](size_t h) { return corner_vertex[3 * (h / 3) + (h % 3 + 1) % 3]; };
+  // Corners by vertex.
+  const size_t nv =
+      static_cast<size_t>(*std::max_element(corner_vertex.begin(), corner_vertex.end())) + 1;
+  std::vector<size_t> start(nv + 1, 0), corners(nh);
+  for (size_t c = 0; c < nh; ++c) ++start[static_cast<size_t>(corner_vertex[c]) + 1];
+  for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  {
+    std::vector<size_t> fill(start.begin(), start.end() - 1);
+    for (size_t c = 0; c < nh; ++c) corners[fill[static_cast<size_t>(corner_vertex[c])]++] = c;
+  }
+  std::vector<char> seen(nh, 0);
+  std::vector<size_t> group;
+  for (const size_t h : candidates) {
+    if (seen[h]) continue;
+    const int lo = std::min(corner_vertex[h], to(h)), hi = std::max(corner_vertex[h], to(h));
+    // The half-edges between lo and hi: at each corner of lo, the one leaving and the one
+    // entering it.
+    group.clear();
+    for (size_t i = start[static_cast<size_t>(lo)]; i < start[static_cast<size_t>(lo) + 1]; ++i) {
+      const size_t c = corners[i];
+      const size_t in = 3 * (c / 3) + (c % 3 + 2) % 3;
+      if (to(c) == hi) group.push_back(c);
+      if (corner_vertex[in] == hi) group.push_back(in);
+    }
+    for (const size_t x : group) seen[x] = 1;
+    if (group.size() > 2 || (group.size() == 2 && mate[group[0]] != static_cast<int>(group[1])))
+      out.push_back(group);
+  }
+  return out;
+}
+
+/// Pairs the faces of each shared edge again: its pairings are undone and two faces that
+/// traverse it in opposite directions (after `flip`) pair where they meet around both of its
+/// ends anyway (a closed surface with a fin inside its wedge stays closed, the fin separates).
+void pair_again(const std::vector<Tri>& faces, size_t n_points, const std::vector<char>& flip,
+                const std::vector<std::vector<size_t>>& shared, std::vector<int>& mate) {
+  for (const auto& group : shared)
+    for (const size_t x : group)
+      if (mate[x] >= 0) {
+        mate[static_cast<size_t>(mate[x])] = -1;
+        mate[x] = -1;
+      }
+  const std::vector<int> cv = fan_vertices(faces, mate, n_points);
+  const auto ends = [&](size_t h) {
+    const int a = cv[h], b = cv[3 * (h / 3) + (h % 3 + 1) % 3];
+    return std::pair(std::min(a, b), std::max(a, b));
+  };
+  const auto forward = [&](size_t h) {
+    const Tri& t = faces[h / 3];
+    return (t[h % 3] < t[(h % 3 + 1) % 3]) != (flip[h / 3] != 0);
+  };
+  for (const auto& group : shared)
+    for (size_t i = 0; i < group.size(); ++i) {
+      const size_t x = group[i];
+      for (size_t j = i + 1; j < group.size() && mate[x] < 0; ++j) {
+        const size_t y = group[j];
+        if (mate[y] < 0 && forward(x) != forward(y) && ends(x) == ends(y)) {
+          mate[x] = static_cast<int>(y);
+          mate[y] = static_cast<int>(x);
+        }
+      }
+    }
+}
+
 }  // namespace
 
 int64_t RepairReport::actions() const {
@@ -271,44 +390,37 @@ RepairReport repair_soup(std::vector<Vec3>& points, std::vector<Tri>& faces,
   RepairReport r;
   if (options.weld) r.vertices_welded = weld(points, faces);
   drop_degenerate_and_duplicates(points, faces, r);
-  std::vector<int> mate = pair_half_edges(points, faces, r);
+  std::vector<char> crowded;
+  std::vector<int> mate = pair_half_edges(points, faces, crowded, r);
   const std::vector<char> flip = orient(points, faces, mate, options, r);
 
-  // Corners (3 f + k) of one vertex joined across paired edges form its fans.
-  DisjointSets fans(3 * faces.size());
-  for (size_t h = 0; h < mate.size(); ++h) {
-    const int m = mate[h];
-    if (m < 0 || static_cast<size_t>(m) < h) continue;
-    const size_t f = h / 3, k = h % 3, g = static_cast<size_t>(m / 3);
-    const auto corner_of = [&](size_t face, int v) {
-      const Tri& t = faces[face];
-      return static_cast<int>(3 * face + static_cast<size_t>(t[0] == v ? 0 : t[1] == v ? 1 : 2));
-    };
-    const int a = faces[f][k], b = faces[f][(k + 1) % 3];
-    fans.unite(static_cast<int>(3 * f + k), corner_of(g, a));
-    fans.unite(static_cast<int>(3 * f + (k + 1) % 3), corner_of(g, b));
+  // One vertex per fan. Where that leaves faces of a non-manifold edge on the same two
+  // vertices again, they are paired anew among themselves (pair_again); then every vertex is
+  // one fan and every edge of the result has at most its one pair: faces on one edge and in
+  // one fan at its end are the two ends of that fan (a face has two edges there, each with at
+  // most one mate), and a consistently oriented fan traverses the edge both ways.
+  std::vector<int> corner_vertex = fan_vertices(faces, mate, points.size());
+  if (const auto shared = shared_edges(mate, crowded, corner_vertex); !shared.empty()) {
+    pair_again(faces, points.size(), flip, shared, mate);
+    corner_vertex = fan_vertices(faces, mate, points.size());
   }
-  std::vector<int> fan_vertex(3 * faces.size(), -1), first_fan(points.size(), -1);
-  std::vector<char> pinched(points.size(), 0);
-  for (size_t c = 0; c < 3 * faces.size(); ++c) {
+  const size_t n_old = points.size();
+  std::vector<char> pinched(n_old, 0);
+  for (size_t c = 0; c < corner_vertex.size(); ++c) {
+    const auto w = static_cast<size_t>(corner_vertex[c]);
+    if (w < n_old) continue;
     const int v = faces[c / 3][c % 3];
-    const auto root = static_cast<size_t>(fans.find(static_cast<int>(c)));
-    if (fan_vertex[root] < 0) {
-      if (first_fan[static_cast<size_t>(v)] < 0) {
-        first_fan[static_cast<size_t>(v)] = static_cast<int>(root);
-        fan_vertex[root] = v;
-      } else {
-        fan_vertex[root] = static_cast<int>(points.size());
-        points.push_back(points[static_cast<size_t>(v)]);
-        ++r.vertices_added;
-        if (!pinched[static_cast<size_t>(v)]) ++r.pinched_vertices_split;
-        pinched[static_cast<size_t>(v)] = 1;
-      }
+    if (w >= points.size()) {  // copies are numbered in corner order
+      points.resize(w + 1);
+      points[w] = points[static_cast<size_t>(v)];
+      ++r.vertices_added;
     }
+    if (!pinched[static_cast<size_t>(v)]) ++r.pinched_vertices_split;
+    pinched[static_cast<size_t>(v)] = 1;
   }
   for (size_t f = 0; f < faces.size(); ++f) {
     Tri t;
-    for (size_t k = 0; k < 3; ++k) t[k] = fan_vertex[static_cast<size_t>(fans.find(static_cast<int>(3 * f + k)))];
+    for (size_t k = 0; k < 3; ++k) t[k] = corner_vertex[3 * f + k];
     if (flip[f]) {
       std::swap(t[1], t[2]);
       ++r.faces_reoriented;

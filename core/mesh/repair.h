@@ -46,14 +46,15 @@ struct RepairReport {
 
 /// Repairs a triangle soup in place (indices must be in range; the caller checks them) so
 /// that every edge has at most two faces traversing it in opposite directions and every
-/// vertex is one fan. Vertices keep their order where they survive; split copies are appended.
-/// In rare configurations (a face folded back onto a fan it also belongs to) the result can
-/// still not be one 2-manifold; mesh_from_repaired_soup detaches those faces.
+/// vertex is one fan (also where the sheets of a non-manifold edge meet again around its ends,
+/// as a flap does that hangs from an edge of an open sheet).
+/// Vertices keep their order where they survive; split copies are appended.
 RepairReport repair_soup(std::vector<Vec3>& points, std::vector<std::array<int, 3>>& faces,
                          const RepairOptions& options = {});
 
 /// Builds a TriMesh from a repaired soup with add_face; a face that still cannot be added gets
-/// its own copies of its vertices (counted in report.faces_detached).
+/// its own copies of its vertices (counted in report.faces_detached; a last resort that a soup
+/// from repair_soup does not need: a detached face leaves the fans of its corners open).
 TriMesh mesh_from_repaired_soup(const std::vector<Vec3>& points,
                                 const std::vector<std::array<int, 3>>& faces,
                                 RepairReport& report);

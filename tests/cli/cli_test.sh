@@ -80,6 +80,23 @@ tail -n1 tol.jsonl | grep -q '"faceted_dist_max"' || fail "run_tolerance: no fac
 tail -n1 tol.jsonl | grep -q '"ref_faceted_dist_max"' || fail "run_tolerance: no ref_faceted_dist_max"
 expect_error run_tolerance_and_target 1 "tolerance" "$CLIENT" run harmonic.obj x.obj --quiet --tolerance 1e-3 --adapt --target-edge-rel 1
 
+# Repair: a strip with a flap hanging from one of its inner edges (three faces on the edge,
+# both ends inside the strip). The flap's two vertices on the edge are split off and the job
+# runs; it was refused ("non-manifold input refused: vertex 12: its faces form several
+# separate fans").
+{
+  for j in 0 1 2; do for i in 0 1 2 3 4; do echo "v $i $j 0"; done; done
+  echo "v 1.5 1.3 -0.8"; echo "v 2.2 1.5 -1"
+  echo "f 7 8 16"; echo "f 8 17 16"
+  for j in 0 1; do for i in 0 1 2 3; do
+    a=$((5 * j + i + 1)); echo "f $a $((a + 1)) $((a + 6))"; echo "f $a $((a + 6)) $((a + 5))"
+  done; done
+} >flap.obj
+expect_ok run_flap "$CLIENT" run flap.obj flap_out.obj --optimize 3 --metrics flap.jsonl
+grep -q 'repair: 2 pinched vertices split into one vertex per fan (+2 vertices)' run_flap.err || fail "run_flap: no pinched-vertex warning: $(cat run_flap.err)"
+[[ $(grep -c '^f ' flap_out.obj) -eq 18 ]] || fail "run_flap: not 18 faces out"
+grep -q '"repaired":3' flap.jsonl || fail "run_flap: input record without repaired 3: $(head -n1 flap.jsonl)"
+
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n' >bad.obj
 expect_error run_missing 1 "nope.obj" "$CLIENT" run nope.obj x.obj --quiet
 expect_error run_bad_obj 1 "line 4" "$CLIENT" run bad.obj x.obj --quiet

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/io/mesh_io.h"
+#include "core/mesh/validate.h"
 #include "core/util/errors.h"
 #include "tests/io/io_test_util.h"
 
@@ -86,6 +87,51 @@ TEST(ObjWriter, RoundTripsDoublesExactly) {
     ASSERT_EQ(a, b);
   }
   EXPECT_EQ(encode_mesh(back, MeshFormat::obj), bytes);
+}
+
+// ---- the repair on decode (DecodeOptions::repair, on in remesh-client's jobs) ----
+
+// A 4 x 2 strip of unit squares in z = 0 (vertex 5 j + i + 1 at (i, j, 0)) with a flap of two
+// triangles hanging below its middle edge (7, 8), first or last in the file. The edge has three
+// faces and both of its ends are interior vertices of the strip.
+std::string strip_with_flap_obj(bool flap_first) {
+  std::string s;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 5; ++i) s += "v " + std::to_string(i) + " " + std::to_string(j) + " 0\n";
+  s += "v 1.5 1.3 -0.8\nv 2.2 1.5 -1\n";
+  const std::string flap = "f 7 8 16\nf 8 17 16\n";
+  if (flap_first) s += flap;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 4; ++i) {
+      const int a = 5 * j + i + 1;
+      s += "f " + std::to_string(a) + " " + std::to_string(a + 1) + " " + std::to_string(a + 6) +
+           "\nf " + std::to_string(a) + " " + std::to_string(a + 6) + " " + std::to_string(a + 5) +
+           "\n";
+    }
+  if (!flap_first) s += flap;
+  return s;
+}
+
+TEST(ObjReader, RepairSplitsTheEndsOfAFlapIntoOneVertexPerFan) {
+  for (bool flap_first : {false, true}) {
+    SCOPED_TRACE(flap_first ? "flap first" : "flap last");
+    DecodeReport r;
+    const TriMesh m = read_obj(strip_with_flap_obj(flap_first), &r, {.repair = true});
+    EXPECT_EQ(m.n_faces(), 18u);
+    EXPECT_EQ(m.n_vertices(), 19u);
+    EXPECT_EQ(r.repair.non_manifold_edges_split, 1);
+    EXPECT_EQ(r.repair.pinched_vertices_split, 2);  // vertices 7 and 8: the strip's, the flap's
+    EXPECT_EQ(r.repair.vertices_added, 2);
+    EXPECT_EQ(r.repair.faces_detached, 0);
+    // The pipeline's input check refuses any non-manifold vertex ("its faces form several
+    // separate fans"), as it did here when a detached face had left two of them.
+    const ValidationReport v = validate(m);
+    EXPECT_TRUE(v.ok()) << v.summary();
+    EXPECT_EQ(v.n_components, 2);
+    EXPECT_EQ(v.n_boundary_loops, 2);
+  }
+  // Without repair the file is refused at the flap's face on the edge.
+  EXPECT_THROW(read_obj(strip_with_flap_obj(false)), TopologyError);
 }
 
 // ---- malformed inputs: error type and message (line number and what is wrong) ----

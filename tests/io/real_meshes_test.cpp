@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/io/mesh_io.h"
+#include "core/mesh/validate.h"
 #include "core/util/errors.h"
 
 namespace remesh::io {
@@ -60,6 +61,22 @@ INSTANTIATE_TEST_SUITE_P(
         if (ch == '-') ch = '_';
       return s;
     });
+
+TEST(RealMeshes, TeapotIsRepairedOnDecodeAsJobsReadIt) {
+  // As given, 38 vertices of the teapot have several fans (its unwelded seams); welding the
+  // 403 coincident vertices closes the seams and leaves one vertex pinched, which is split.
+  DecodeReport r;
+  const TriMesh m = read_mesh_file(std::string(REMESH_REAL_DATA) + "/teapot.obj", {.repair = true},
+                                   &r);
+  EXPECT_EQ(m.n_faces(), 6320u);
+  EXPECT_EQ(r.repair.vertices_welded, 403);
+  EXPECT_EQ(r.repair.pinched_vertices_split, 1);
+  EXPECT_EQ(r.repair.vertices_added, 1);
+  EXPECT_EQ(r.repair.faces_detached, 0);
+  const ValidationReport v = validate(m);
+  EXPECT_TRUE(v.ok()) << v.summary();
+  EXPECT_EQ(v.count(IssueKind::kNonManifoldVertex), 0u);
+}
 
 /// Half-edge invariants plus equality with the add_face construction (mesh_from_arrays).
 ::testing::AssertionResult same_as_add_face(const TriMesh& m) {
