@@ -8,6 +8,8 @@
 /// OBJ: `v` and `f` (forms `v`, `v/vt`, `v//vn`, `v/vt/vn`, negative = relative indices) are
 /// read; polygons are fan-triangulated (counted in DecodeReport); `vt vn vp o g s l p usemtl
 /// mtllib` and unknown statements are ignored; CRLF and a missing final newline are accepted.
+/// A line ending with a backslash continues its statement on the next line (a long `f` or
+/// `v` wrapped); messages name the line the statement starts on.
 /// Vertices are kept in file order, also unreferenced ones (counted as isolated_vertices).
 /// Written OBJ uses the shortest decimal that reads back as the same double (exact round trip).
 ///

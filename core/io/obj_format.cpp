@@ -40,12 +40,37 @@ std::string snippet(const char* p, const char* end) {
   return s;
 }
 
-/// Lines of the buffer: [begin, end) without the '\n' and a trailing '\r'.
+/// Statements of the buffer, one a line: [begin, end) without the '\n' and a trailing '\r'.
+/// A line that ends with a backslash (spaces or tabs may follow it; not inside a '#' comment)
+/// continues on the next one, as the OBJ format allows for long statements: such a statement
+/// is joined into a buffer of the cursor (valid until the next call), the backslash and the
+/// line break becoming one space. line() is the number of the statement's first line.
 class LineCursor {
  public:
   explicit LineCursor(std::string_view s) : p_(s.data()), end_(s.data() + s.size()) {}
   bool next(const char*& b, const char*& e) {
     if (p_ >= end_) return false;
+    physical(b, e);
+    first_ = line_;
+    const char* cont = continuation(b, e);
+    if (!cont) return true;
+    joined_.assign(b, cont);
+    while (cont) {
+      joined_ += ' ';
+      if (p_ >= end_) break;  // a backslash on the last line continues into nothing
+      physical(b, e);
+      cont = continuation(b, e);
+      joined_.append(b, cont ? cont : e);
+    }
+    b = joined_.data();
+    e = b + joined_.size();
+    return true;
+  }
+  int64_t line() const { return first_; }
+
+ private:
+  // The next line as it stands in the buffer.
+  void physical(const char*& b, const char*& e) {
     const void* nl = std::memchr(p_, '\n', static_cast<size_t>(end_ - p_));
     const char* eol = nl ? static_cast<const char*>(nl) : end_;
     b = p_;
@@ -53,14 +78,20 @@ class LineCursor {
     if (e > b && e[-1] == '\r') --e;
     p_ = nl ? eol + 1 : end_;
     ++line_;
-    return true;
   }
-  int64_t line() const { return line_; }
+  // The backslash that continues line [b, e) on the next one, or nullptr.
+  static const char* continuation(const char* b, const char* e) {
+    while (e > b && (e[-1] == ' ' || e[-1] == '\t')) --e;
+    if (e == b || e[-1] != '\\') return nullptr;
+    if (std::memchr(b, '#', static_cast<size_t>(e - b))) return nullptr;  // part of a comment
+    return e - 1;
+  }
 
- private:
   const char* p_;
   const char* end_;
-  int64_t line_ = 0;
+  int64_t line_ = 0;   // lines read
+  int64_t first_ = 0;  // first line of the current statement
+  std::string joined_;
 };
 
 /// 'v', 'f' or 'l' when the line is a vertex, face or polyline statement, else 0. b is moved

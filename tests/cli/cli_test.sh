@@ -100,6 +100,10 @@ grep -q '"repaired":3' flap.jsonl || fail "run_flap: input record without repair
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n' >bad.obj
 expect_error run_missing 1 "nope.obj" "$CLIENT" run nope.obj x.obj --quiet
 expect_error run_bad_obj 1 "line 4" "$CLIENT" run bad.obj x.obj --quiet
+# A face continued over three lines with trailing backslashes is read; the error in the next
+# one names the line that statement starts on.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 \\\n 2 \\\n 3\nf 1 2 \\\n x\n' >wrapped.obj
+expect_error run_wrapped_obj 1 "wrapped.obj: OBJ line 7: bad vertex index 'x'" "$CLIENT" run wrapped.obj x.obj --quiet
 expect_error run_bad_ext 1 "x.xyz" "$CLIENT" run in.obj x.xyz --quiet
 expect_error run_bad_degree 1 "degree" "$CLIENT" run in.obj x.obj --quiet --degree 9
 # --degree 0 is refused by run and submit alike (the wire's 0 = default must not leak in).

@@ -54,6 +54,35 @@ TEST(ObjReader, AcceptsCrlfTabsPlusSignAndNoFinalNewline) {
   EXPECT_EQ(m.point(VertexHandle(2)), Vec3(0, 0, -1.5e-3));
 }
 
+TEST(ObjReader, JoinsStatementsContinuedWithABackslash) {
+  // Long statements wrapped as other tools write them: `\` at the end of a line (also before
+  // CRLF, and with spaces after it) continues the statement on the next line.
+  const std::string wrapped =
+      "g part \\\n  second_name\n"
+      "v 0 0 0\nv 1 0 \\\n0\nv 1 1 0\r\nv 0 \\\r\n1 0\r\nv 2 0 0\nv 2 1 0\n"
+      "vt 0 \\\n0\n"
+      "f 1 2 \\\n  3 \\ \t\n  4\n"
+      "f 2/1 5/1 \\\r\n 6/1 3/1\n"
+      "l 1 \\\n 2 \\\n 5\n";
+  const std::string plain =
+      "g part second_name\n"
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nvt 0 0\n"
+      "f 1 2 3 4\nf 2/1 5/1 6/1 3/1\nl 1 2 5\n";
+  DecodeReport r, rp;
+  const TriMesh m = read_obj(wrapped, &r), p = read_obj(plain, &rp);
+  ASSERT_EQ(m.n_vertices(), 6u);
+  ASSERT_EQ(m.n_faces(), 4u);
+  EXPECT_EQ(r.polygons_triangulated, 2);
+  for (auto v : m.vertices()) EXPECT_EQ(m.point(v), p.point(v)) << v.idx();
+  EXPECT_EQ(encode_mesh(m, MeshFormat::obj), encode_mesh(p, MeshFormat::obj));
+  EXPECT_EQ(r.feature_edges, rp.feature_edges);
+  EXPECT_EQ(r.feature_edges.size(), 2u);
+  // A backslash at the end of a comment is part of the comment: the next line is a statement.
+  EXPECT_EQ(read_obj("# exported from C:\\models\\\n" + plain).n_faces(), 4u);
+  // The last line may end with one.
+  EXPECT_EQ(read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 \\").n_faces(), 1u);
+}
+
 TEST(ObjReader, KeepsUnreferencedVerticesAndReportsThem) {
   DecodeReport r;
   TriMesh m = read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 9 9 9\nf 1 2 3\n", &r);
@@ -183,6 +212,18 @@ std::vector<Bad> bad_inputs() {
       {"duplicate_face", kTri + "f 1 2 3\nf 1 2 3\n", Err::topology, {"line 5:"}},
       {"topology_in_polygon", kTri + "v 1 1 0\nv 2 2 0\nf 1 2 3\nf 4 5 2 3\n", Err::topology,
        {"line 7:"}},
+      // Statements continued with a backslash: errors name the line the statement starts on,
+      // and the lines after it keep their numbers.
+      {"continued_face_bad_index", kTri + "f 1 \\\n 2 \\\n x\n", Err::invalid,
+       {"line 4:", "bad vertex index", "'x'"}},
+      {"continued_crlf_bad_index", "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 \\\r\n2 \\\r\n9\r\n",
+       Err::invalid, {"line 4:", "index 9"}},
+      {"after_continued_vertex", "v 0 0 \\\n0\nv 1 0 \\\n 0\nv 0 1 0\nf 1 2 3\nf 1 2 0\n",
+       Err::invalid, {"line 7:", "index 0"}},
+      {"continued_vertex_too_few", kTri + "v 1 \\\n 2\nf 1 2 3\n", Err::invalid,
+       {"line 4:", "3 coordinates"}},
+      {"continued_topology", kTri + "v 0 0 1\nv 0 0 -1\nf 1 2 3\nf 2 1 \\\n 4\nf 1 \\\n 2 5\n",
+       Err::topology, {"line 9:", "vertices 1 2 5"}},
   };
 }
 
