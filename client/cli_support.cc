@@ -41,6 +41,7 @@ OutputTarget output_target(const std::string& path, const pipeline::JobOptions& 
       throw InvalidInput(path + ": .msh/.vtu output needs --refine quadratic|cubic");
     return {ext.substr(1), std::nullopt};
   }
+  if (ext == ".gltf") throw InvalidInput(path + ": glTF output is binary only: write a .glb file");
   const auto f = io::format_from_path(path);
   return {std::string(io::format_name(f)), f};
 }

@@ -154,6 +154,8 @@ int cmd_run(const std::string& in, const std::string& out, const JobArgs& a) {
                                            progress(m);
                                            metrics.iteration(m);
                                          });
+    result.warnings.insert(result.warnings.begin(), decoded.warnings.begin(),
+                           decoded.warnings.end());
     progress.done();
     cli::print_warnings(result.warnings, a.quiet);
     result.mesh.garbage_collection();
@@ -271,7 +273,7 @@ int main(int argc, char** argv) {
   std::string run_in, run_out, sub_in, sub_out;
 
   auto* run = app.add_subcommand("run", "remesh IN into OUT in-process (no server needed)");
-  run->add_option("IN", run_in, "input mesh (.obj .drc .ply .off .stl .glb)")->required();
+  run->add_option("IN", run_in, "input mesh (.obj .drc .ply .off .stl .glb .gltf)")->required();
   run->add_option("OUT", run_out, "output mesh (.obj .drc .ply .off .stl .glb; .msh .vtu refined)")
       ->required();
   add_job_options(run, run_args);

@@ -5,7 +5,8 @@ target_include_directories(remesh_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(remesh_core PUBLIC cxx_std_20)
 target_link_libraries(remesh_core
   PUBLIC OpenMeshCore Eigen3::Eigen Threads::Threads
-  PRIVATE remesh::warnings draco::draco)
+  PRIVATE remesh::warnings draco::draco nlohmann_json::nlohmann_json)
+target_include_directories(remesh_core SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 # OpenMesh's Eigen traits need this to pick vector helpers for Eigen types.
 target_compile_definitions(remesh_core PUBLIC _USE_MATH_DEFINES)
 

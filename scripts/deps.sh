@@ -8,7 +8,7 @@
 set -euo pipefail
 PKGS=(g++ cmake make pkg-config
       libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
-      libeigen3-dev libopenmesh-dev libdraco-dev libtinygltf-dev draco
+      libeigen3-dev libopenmesh-dev libdraco-dev libtinygltf-dev nlohmann-json3-dev draco
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev python3-yaml libjs-three
       python3-grpcio python3-grpc-tools python3-numpy python3-pip python3-setuptools python3-venv)
 [[ ${1:-} == --test ]] && PKGS+=(chromium)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzing (STYLE.md §4 item 15): configures build-fuzz (clang, libFuzzer, ASan+UBSan), builds
 # the fuzz targets, writes seed corpora (fuzz_seed: generated meshes + trimmed real meshes in
-# every format) and runs each target for FUZZ_SECONDS (default 30) with -max_total_time.
+# every format, and the glTF corpus tests/data/gltf) and runs each target for FUZZ_SECONDS (default 30) with -max_total_time.
 # Prints executions and crashes per target; exits non-zero if any target crashed (the
 # reproducers of this run are left in build-fuzz/fuzz-artifacts/<target>/).
 #   FUZZ_SECONDS=30          seconds per target
@@ -14,7 +14,7 @@
 #   FUZZ_NO_BUILD=1          skip configure/build (targets already in $FUZZ_BUILD/bin)
 #   FUZZ_KEEP_GOING=1        libFuzzer fork mode (-fork=1 -ignore_crashes/timeouts/ooms): keep
 #                            fuzzing after a crash, so one known defect does not hide others
-#   FUZZ_SERVICE=0           configure without the service (no gRPC/protobuf): the five core
+#   FUZZ_SERVICE=0           configure without the service (no gRPC/protobuf): the six core
 #                            targets only; default 1 adds job_spec_fuzz (wire bytes -> job spec)
 # clang++ and libFuzzer come from Debian's clang and libclang-rt-14-dev; when they are missing
 # and this runs as root, they are installed with apt-get.
@@ -26,7 +26,7 @@ JOBS=${FUZZ_JOBS:-2}
 MAX_LEN=${FUZZ_MAX_LEN:-65536}
 BUILD=${FUZZ_BUILD:-build-fuzz}
 SERVICE=${FUZZ_SERVICE:-1}
-ALL_TARGETS="obj_fuzz draco_fuzz openmesh_fuzz job_options_fuzz pipeline_fuzz"
+ALL_TARGETS="obj_fuzz draco_fuzz glb_fuzz openmesh_fuzz job_options_fuzz pipeline_fuzz"
 [ "$SERVICE" = 1 ] && ALL_TARGETS="$ALL_TARGETS job_spec_fuzz"
 CXX_BIN=${FUZZ_CXX:-clang++}
 if ! command -v "$CXX_BIN" >/dev/null && [ "$(id -u)" -eq 0 ] && [ -z "${FUZZ_CXX:-}" ]; then
@@ -62,7 +62,7 @@ printf '\n%-18s %12s %8s  %s\n' target executions crashes result
 summary=""
 for t in $TARGETS; do
   case $t in
-    obj_fuzz) seed=obj ;; draco_fuzz) seed=draco ;; openmesh_fuzz) seed=openmesh ;;
+    obj_fuzz) seed=obj ;; draco_fuzz) seed=draco ;; glb_fuzz) seed=glb ;; openmesh_fuzz) seed=openmesh ;;
     job_options_fuzz) seed=job_options ;; pipeline_fuzz) seed=pipeline ;;
     job_spec_fuzz) seed=job_spec ;; *) seed=$t ;;
   esac

@@ -122,19 +122,23 @@ class DracoHeader {
 
 }  // namespace
 
+void check_position_attribute(const draco::PointAttribute& pos, const std::string& what) {
+  if (pos.num_components() < 3)
+    throw InvalidInput(what + ": POSITION attribute has " + std::to_string(pos.num_components()) +
+                       " components, need 3");
+  // Numeric positions only: libdraco converts a bool attribute by loading its bytes as bool,
+  // undefined behaviour for any byte other than 0 and 1 (found by draco_fuzz).
+  const draco::DataType dt = pos.data_type();
+  if (dt == draco::DT_BOOL || dt <= draco::DT_INVALID || dt >= draco::DT_TYPES_COUNT)
+    throw InvalidInput(what + ": POSITION attribute has data type " + std::to_string(dt) +
+                       (dt == draco::DT_BOOL ? " (bool)" : "") + ", need a numeric type");
+}
+
 TriMesh from_draco_mesh(const draco::Mesh& dm, const DecodeOptions& options, DecodeReport* report,
                         const char* what) {
   const draco::PointAttribute* pos = dm.GetNamedAttribute(draco::GeometryAttribute::POSITION);
   if (pos == nullptr) throw InvalidInput(std::string(what) + ": mesh has no POSITION attribute");
-  if (pos->num_components() < 3)
-    throw InvalidInput(std::string(what) + ": POSITION attribute has " + std::to_string(pos->num_components()) +
-                       " components, need 3");
-  // Numeric positions only: libdraco converts a bool attribute by loading its bytes as bool,
-  // undefined behaviour for any byte other than 0 and 1 (found by draco_fuzz).
-  const draco::DataType dt = pos->data_type();
-  if (dt == draco::DT_BOOL || dt <= draco::DT_INVALID || dt >= draco::DT_TYPES_COUNT)
-    throw InvalidInput(std::string(what) + ": POSITION attribute has data type " + std::to_string(dt) +
-                       (dt == draco::DT_BOOL ? " (bool)" : "") + ", need a numeric type");
+  check_position_attribute(*pos, what);
   // Vertices are the unique position values: points split only by other attributes
   // (normals, texture seams) map to one vertex.
   const int64_t nv = static_cast<int64_t>(pos->size());
@@ -204,16 +208,17 @@ std::unique_ptr<draco::Mesh> to_draco_mesh(const TriMesh& mesh, const char* what
   return dm_ptr;
 }
 
-TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, DecodeReport* report) {
-  if (bytes.empty()) throw InvalidInput("Draco: empty input");
+std::unique_ptr<draco::Mesh> decode_draco_mesh(std::string_view bytes, const DecodeOptions& options,
+                                               const std::string& what) {
+  if (bytes.empty()) throw InvalidInput(what + ": empty input");
   draco::DecoderBuffer buffer;
   buffer.Init(bytes.data(), bytes.size());
   const auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
-  if (!type.ok()) throw InvalidInput("Draco: " + type.status().error_msg_string());
+  if (!type.ok()) throw InvalidInput(what + ": " + type.status().error_msg_string());
   if (type.value() == draco::POINT_CLOUD)
-    throw InvalidInput("Draco point cloud, not a triangle mesh");
+    throw InvalidInput(what + " point cloud, not a triangle mesh");
   if (type.value() != draco::TRIANGULAR_MESH)
-    throw InvalidInput("Draco: unsupported geometry type, not a triangle mesh");
+    throw InvalidInput(what + ": unsupported geometry type, not a triangle mesh");
   // Claimed counts before libdraco allocates for them: the explicit limits, and a bound from
   // the input size (edgebreaker takes ~1-2 bits per face on regular meshes; 1000 faces per
   // byte, at least 1e6, is far beyond what a real file reaches).
@@ -223,7 +228,7 @@ TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, Decod
   uint64_t claimed_faces = 0, claimed_points = 0;
   if (!DracoHeader(bytes).parse(claimed_faces, claimed_points)) {
     const auto byte = [&](size_t i) { return i < bytes.size() ? static_cast<uint8_t>(bytes[i]) : 0; };
-    throw InvalidInput("Draco: header of bitstream " + std::to_string(byte(5)) + "." +
+    throw InvalidInput(what + ": header of bitstream " + std::to_string(byte(5)) + "." +
                        std::to_string(byte(6)) +
                        ((byte(9) | (byte(10) << 8)) & 0x8000 ? " with metadata" : "") +
                        " is truncated or not supported (re-encode with draco 1.4 or later)");
@@ -232,26 +237,31 @@ TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, Decod
     constexpr uint64_t kMaxClaim = uint64_t{1} << 40;
     // Only the face limit here: encoded points may exceed the unique positions that the
     // vertex limit counts (checked after decoding).
-    check_limits(0, static_cast<int64_t>(std::min(claimed_faces, kMaxClaim)), options, "Draco");
+    check_limits(0, static_cast<int64_t>(std::min(claimed_faces, kMaxClaim)), options, what);
     const uint64_t bound = std::max<uint64_t>(1'000'000, 1000 * uint64_t{bytes.size()});
     if (claimed_faces > bound || claimed_points > bound)
-      throw LimitExceeded("Draco: header claims " + std::to_string(claimed_faces) + " faces and " +
-                          std::to_string(claimed_points) + " vertices in " +
+      throw LimitExceeded(what + ": header claims " + std::to_string(claimed_faces) +
+                          " faces and " + std::to_string(claimed_points) + " vertices in " +
                           std::to_string(bytes.size()) + " bytes (more than " +
                           std::to_string(bound) + ", 1000 per input byte)");
   }
   draco::Decoder decoder;
   auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
-  if (!decoded.ok()) throw InvalidInput("Draco: " + decoded.status().error_msg_string());
-  const std::unique_ptr<draco::Mesh> dm = std::move(decoded).value();
+  if (!decoded.ok()) throw InvalidInput(what + ": " + decoded.status().error_msg_string());
+  return std::move(decoded).value();
+}
+
+TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, DecodeReport* report) {
+  const std::unique_ptr<draco::Mesh> dm = decode_draco_mesh(bytes, options, "Draco");
   return from_draco_mesh(*dm, options, report, "Draco");
 }
 
-std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options) {
+std::string encode_draco_bytes(const TriMesh& mesh, const EncodeOptions& options,
+                               const char* what) {
   check_draco_options(options);
   const int bits = options.draco_quantization_bits;
   const int level = options.draco_compression_level;
-  const std::unique_ptr<draco::Mesh> dm_ptr = to_draco_mesh(mesh, "Draco encode");
+  const std::unique_ptr<draco::Mesh> dm_ptr = to_draco_mesh(mesh, what);
   const draco::Mesh& dm = *dm_ptr;
   draco::Encoder encoder;
   if (bits > 0) encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, bits);
@@ -259,8 +269,12 @@ std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options) {
   encoder.SetSpeedOptions(speed, speed);
   draco::EncoderBuffer out;
   const draco::Status status = encoder.EncodeMeshToBuffer(dm, &out);
-  if (!status.ok()) throw InvalidInput("Draco encode: " + status.error_msg_string());
+  if (!status.ok()) throw InvalidInput(std::string(what) + ": " + status.error_msg_string());
   return std::string(out.data(), out.size());
+}
+
+std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options) {
+  return encode_draco_bytes(mesh, options, "Draco encode");
 }
 
 }  // namespace remesh::io::detail

@@ -1,27 +1,35 @@
-// Binary glTF 2.0 (.glb) through libdraco's glTF support (tinygltf inside): one mesh, positions
-// only, with KHR_draco_mesh_compression or plain accessors.
-#include <draco/compression/draco_compression_options.h>
+// glTF 2.0 in and out. Reading (.glb, or .gltf with embedded buffers): gltf::parse (tinygltf)
+// gives the document; the scene's node instances (gltf_scene) place each triangle primitive's
+// positions (gltf_accessors, or KHR_draco_mesh_compression through libdraco's core decoder)
+// in world space, where equal positions become one vertex, and build_mesh builds the mesh.
+// Writing: one mesh, plain float32 positions and unsigned indices, or its Draco bitstream
+// under KHR_draco_mesh_compression, serialized by tinygltf's writer.
+#include <draco/compression/decode.h>
 #include <draco/core/decoder_buffer.h>
-#include <draco/core/encoder_buffer.h>
-#include <draco/io/gltf_decoder.h>
-#include <draco/io/gltf_encoder.h>
 
-#include <cstdint>
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <cstring>
+#include <map>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "core/io/draco_mesh.h"
+#include "core/io/gltf_accessors.h"
+#include "core/io/gltf_document.h"
+#include "core/io/gltf_scene.h"
 #include "core/io/mesh_builder.h"
 #include "core/util/errors.h"
 
 namespace remesh::io::detail {
 namespace {
+
+using namespace gltf;
 
 uint32_t le32(std::string_view s, size_t at) {
   uint32_t v = 0;
@@ -29,16 +37,21 @@ uint32_t le32(std::string_view s, size_t at) {
   return v;
 }
 
+/// A JSON glTF (.gltf): the first character after an optional UTF-8 byte order mark and
+/// whitespace is '{'.
+bool is_json(std::string_view bytes) {
+  if (bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
+  const size_t at = bytes.find_first_not_of(" \t\r\n");
+  return at != std::string_view::npos && bytes[at] == '{';
+}
+
 /// The 12-byte GLB header: magic "glTF", version 2, total length = the input's size.
 void check_glb_header(std::string_view bytes) {
-  if (bytes.empty()) throw InvalidInput("glTF: empty input");
   if (bytes.size() < 20)
     throw InvalidInput("glTF: " + std::to_string(bytes.size()) +
                        " bytes, too short for a binary glTF (.glb) header");
   if (bytes.substr(0, 4) != "glTF")
-    throw InvalidInput(
-        "glTF: not a binary glTF file (no 'glTF' magic; JSON .gltf files are not supported, "
-        "convert them to .glb)");
+    throw InvalidInput("glTF: not a binary glTF file (no 'glTF' magic) nor a JSON glTF (.gltf)");
   const uint32_t version = le32(bytes, 4), length = le32(bytes, 8);
   if (version != 2)
     throw InvalidInput("glTF: container version " + std::to_string(version) + ", need 2");
@@ -47,237 +60,377 @@ void check_glb_header(std::string_view bytes) {
                        std::to_string(bytes.size()) + " (truncated?)");
 }
 
-/// A JSON value, enough of one for the glTF checks below.
-struct Json {
-  enum Kind { null, boolean, number, string, array, object } kind = null;
-  double num = 0;
-  std::string str;
-  struct Field;
-  std::vector<Json> items;    // array
-  std::vector<Field> fields;  // object (a pair<string, Json> would need Json complete)
-  const Json* get(std::string_view key) const;
-  const Json* at(double index) const {
-    if (kind != array || !(index >= 0) || index >= static_cast<double>(items.size()) ||
-        index != std::floor(index))
-      return nullptr;
-    return &items[static_cast<size_t>(index)];
+/// Required extensions must be ones whose absence cannot change the geometry we read (the
+/// materials and textures are not read).
+void check_required_extensions(const Document& doc) {
+  for (const std::string& e : doc.extensions_required) {
+    const bool ok = e == "KHR_draco_mesh_compression" || e == "KHR_mesh_quantization" ||
+                    e.rfind("KHR_materials_", 0) == 0 || e.rfind("KHR_texture_", 0) == 0 ||
+                    e == "EXT_texture_webp" || e == "EXT_texture_avif" ||
+                    e == "KHR_lights_punctual";
+    if (!ok)
+      throw InvalidInput(
+          "glTF: the file requires the extension " + e +
+          ", which this reader does not support (supported: KHR_draco_mesh_compression, "
+          "KHR_mesh_quantization; material and texture extensions are ignored)");
   }
-  double number_or(std::string_view key, double fallback) const {
-    const Json* v = get(key);
-    return v && v->kind == number ? v->num : fallback;
-  }
-};
-
-struct Json::Field {
-  std::string key;
-  Json value;
-};
-
-const Json* Json::get(std::string_view key) const {
-  for (const Field& f : fields)
-    if (f.key == key) return &f.value;
-  return nullptr;
 }
 
-/// A strict recursive-descent JSON reader (depth-limited); @throws InvalidInput.
-class JsonReader {
- public:
-  explicit JsonReader(std::string_view s) : s_(s) {}
-  Json parse() {
-    Json v = value(0);
-    ws();
-    if (pos_ != s_.size()) fail("text after the value");
-    return v;
-  }
+bool is_triangles(int mode) {
+  return mode == kTriangles || mode == kTriangleStrip || mode == kTriangleFan;
+}
 
- private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InvalidInput("glTF: JSON chunk, byte " + std::to_string(pos_) + ": " + what);
+const char* mode_name(int mode) {
+  static const char* const names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+  return mode >= 0 && mode < 4 ? names[mode] : "?";
+}
+
+/// Triangles of a TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN sequence of n vertex indices,
+/// in the order the glTF specification defines (strips: odd triangles reversed; fans:
+/// (v[i+1], v[i+2], v[0])).
+template <class Index>
+void assemble(int mode, uint64_t n, const Index& v, Triangles& out) {
+  if (mode == kTriangles) {
+    for (uint64_t i = 0; i + 2 < n; i += 3) out.push_back({v(i), v(i + 1), v(i + 2)});
+  } else if (mode == kTriangleStrip) {
+    for (uint64_t i = 0; i + 2 < n; ++i)
+      out.push_back(i % 2 ? std::array<int, 3>{v(i), v(i + 2), v(i + 1)}
+                          : std::array<int, 3>{v(i), v(i + 1), v(i + 2)});
+  } else {
+    for (uint64_t i = 1; i + 1 < n; ++i) out.push_back({v(i), v(i + 1), v(0)});
   }
-  void ws() {
-    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\n' || s_[pos_] == '\r' || s_[pos_] == '\t'))
-      ++pos_;
-  }
-  bool eat(char c) {
-    ws();
-    if (pos_ < s_.size() && s_[pos_] == c) return ++pos_, true;
-    return false;
-  }
-  std::string text() {
-    if (!eat('"')) fail("expected a string");
-    std::string r;
-    while (pos_ < s_.size() && s_[pos_] != '"') {
-      if (s_[pos_] == '\\') {
-        if (++pos_ >= s_.size()) break;
-        if (s_[pos_] == 'u') pos_ += 4;  // kept as is: keys and names only need ASCII
-        else r += s_[pos_];
-        ++pos_;
-      } else {
-        r += s_[pos_++];
-      }
-    }
-    if (pos_ >= s_.size()) fail("unterminated string");
-    ++pos_;
-    return r;
-  }
-  Json value(int depth) {
-    if (depth > 64) fail("nested too deeply");
-    ws();
-    if (pos_ >= s_.size()) fail("unexpected end");
-    Json v;
-    const char c = s_[pos_];
-    if (c == '{') {
-      ++pos_;
-      v.kind = Json::object;
-      if (eat('}')) return v;
-      do {
-        std::string k = text();
-        if (!eat(':')) fail("expected ':'");
-        v.fields.push_back({std::move(k), value(depth + 1)});
-      } while (eat(','));
-      if (!eat('}')) fail("expected '}'");
-    } else if (c == '[') {
-      ++pos_;
-      v.kind = Json::array;
-      if (eat(']')) return v;
-      do v.items.push_back(value(depth + 1));
-      while (eat(','));
-      if (!eat(']')) fail("expected ']'");
-    } else if (c == '"') {
-      v.kind = Json::string;
-      v.str = text();
-    } else if (s_.substr(pos_, 4) == "true" || s_.substr(pos_, 4) == "null") {
-      v.kind = s_[pos_] == 't' ? Json::boolean : Json::null;
-      pos_ += 4;
-    } else if (s_.substr(pos_, 5) == "false") {
-      v.kind = Json::boolean;
-      pos_ += 5;
-    } else {
-      const char* begin = s_.data() + pos_;
-      char* end = nullptr;
-      const std::string tmp(begin, std::min<size_t>(s_.size() - pos_, 64));
-      v.num = std::strtod(tmp.c_str(), &end);
-      const size_t used = static_cast<size_t>(end - tmp.c_str());
-      if (used == 0) fail("unexpected character");
-      v.kind = Json::number;
-      pos_ += used;
-    }
-    return v;
-  }
-  std::string_view s_;
-  size_t pos_ = 0;
+}
+
+/// Triangles the primitive claims (from its accessors' counts, before reading anything).
+uint64_t claimed_triangles(const Document& doc, const Primitive& p, const std::string& where) {
+  const int counted = p.indices >= 0 ? p.indices : p.position;
+  const uint64_t n = counted >= 0 ? accessor_at(doc, counted, where).count : 0;
+  if (p.mode == kTriangles || p.draco) return n / 3;
+  return n >= 3 ? n - 2 : 0;
+}
+
+/// A primitive before placement: positions in its mesh's space and triangles indexing them.
+struct LocalPrimitive {
+  std::vector<Vec3> positions;
+  Triangles triangles;
 };
 
-/// libdraco's glTF decoder trusts the index values of plain (not Draco-compressed) primitives:
-/// an index past the POSITION accessor made it read beyond the attribute's buffer (found by
-/// hostile_test's mutations under ASan). So every plain primitive's index accessor is read here
-/// first and each index checked against the POSITION count, after its byte range is checked
-/// against its buffer view and the binary chunk.
-void check_plain_primitives(std::string_view bytes) {
-  // Chunks: JSON first, then an optional BIN.
-  const uint32_t json_len = le32(bytes, 12), json_type = le32(bytes, 16);
-  if (json_type != 0x4E4F534Au || json_len > bytes.size() - 20)
-    throw InvalidInput("glTF: the first chunk is not a JSON chunk that fits in the file");
-  const Json gltf = JsonReader(bytes.substr(20, json_len)).parse();
-  std::string_view bin;
-  const size_t bin_at = 20 + size_t{json_len};
-  if (bin_at + 8 <= bytes.size() && le32(bytes, bin_at + 4) == 0x004E4942u) {
-    const uint32_t n = le32(bytes, bin_at);
-    if (n > bytes.size() - bin_at - 8) throw InvalidInput("glTF: the BIN chunk is truncated");
-    bin = bytes.substr(bin_at + 8, n);
+LocalPrimitive read_plain(const Document& doc, const Primitive& p, const std::string& where,
+                          uint64_t& budget) {
+  LocalPrimitive r;
+  r.positions = read_positions(doc, p.position, where + " POSITION", budget);
+  const uint64_t nv = r.positions.size();
+  if (p.indices < 0) {
+    if (p.mode == kTriangles && nv % 3)
+      throw InvalidInput(where + ": " + std::to_string(nv) +
+                         " vertices without indices, not a multiple of 3");
+    assemble(
+        p.mode, nv, [](uint64_t i) { return static_cast<int>(i); }, r.triangles);
+    return r;
   }
-  const Json* meshes = gltf.get("meshes");
-  const Json* accessors = gltf.get("accessors");
-  const Json* views = gltf.get("bufferViews");
-  if (!meshes || meshes->kind != Json::array) return;  // no mesh: the decoder says so
-  for (size_t mi = 0; mi < meshes->items.size(); ++mi) {
-    const Json* prims = meshes->items[mi].get("primitives");
-    if (!prims || prims->kind != Json::array) continue;
-    for (size_t pi = 0; pi < prims->items.size(); ++pi) {
-      const Json& prim = prims->items[pi];
-      const std::string where = "glTF: mesh " + std::to_string(mi) + " primitive " + std::to_string(pi);
-      const Json* ext = prim.get("extensions");
-      if (ext && ext->get("KHR_draco_mesh_compression")) continue;  // Draco's decoder checks
-      const Json* attrs = prim.get("attributes");
-      const Json* pos_id = attrs ? attrs->get("POSITION") : nullptr;
-      const Json* pos = pos_id && accessors ? accessors->at(pos_id->num) : nullptr;
-      if (!pos) throw InvalidInput(where + ": no valid POSITION accessor");
-      const double n_points = pos->number_or("count", -1);
-      {  // the positions themselves: float VEC3 inside their view and the BIN chunk
-        const Json* view = views ? views->at(pos->number_or("bufferView", -1)) : nullptr;
-        const Json* type = pos->get("type");
-        if (!view || !(n_points >= 0) || pos->number_or("componentType", 0) != 5126 || !type ||
-            type->str != "VEC3")
-          throw InvalidInput(where + ": POSITION must be a float VEC3 accessor with a buffer view");
-        const double stride = view->number_or("byteStride", 12);
-        const double start = view->number_or("byteOffset", 0) + pos->number_or("byteOffset", 0);
-        const double view_end = view->number_or("byteOffset", 0) + view->number_or("byteLength", -1);
-        if (view->number_or("buffer", 0) != 0 || !(stride >= 12) || !(start >= 0) ||
-            (n_points > 0 && (start + (n_points - 1) * stride + 12 > view_end ||
-                              view_end > static_cast<double>(bin.size()))))
-          throw InvalidInput(where + ": the positions lie outside their buffer view or the BIN chunk");
+  const std::vector<uint32_t> idx = read_indices(doc, p.indices, where, budget);
+  if (p.mode == kTriangles && idx.size() % 3)
+    throw InvalidInput(where + ": " + std::to_string(idx.size()) + " indices, not a multiple of 3");
+  for (size_t i = 0; i < idx.size(); ++i)
+    if (idx[i] >= nv)
+      throw InvalidInput(where + " indices accessor " + std::to_string(p.indices) + ": index " +
+                         std::to_string(i) + " is " + std::to_string(idx[i]) + ", past the " +
+                         std::to_string(nv) + " positions");
+  assemble(
+      p.mode, idx.size(), [&](uint64_t i) { return static_cast<int>(idx[i]); }, r.triangles);
+  return r;
+}
+
+/// KHR_draco_mesh_compression: the buffer view's bitstream decoded by libdraco (header checked
+/// first), POSITION from the extension's attribute id (dequantized as its accessor says),
+/// triangles from the decoded faces.
+LocalPrimitive read_draco(const Document& doc, const Primitive& p, const std::string& where,
+                          const DecodeOptions& options) {
+  if (!p.draco_error.empty()) throw InvalidInput(where + ": " + p.draco_error);
+  const DracoExtension& d = *p.draco;
+  if (d.buffer_view < 0 || static_cast<size_t>(d.buffer_view) >= doc.buffer_views.size())
+    throw InvalidInput(where + ": KHR_draco_mesh_compression bufferView " +
+                       std::to_string(d.buffer_view) + " does not exist (" +
+                       std::to_string(doc.buffer_views.size()) + " buffer views)");
+  const BufferView& v = doc.buffer_views[static_cast<size_t>(d.buffer_view)];
+  const auto& buffer = doc.buffers.at(static_cast<size_t>(v.buffer));  // parse() checked the range
+  const std::string_view bytes(reinterpret_cast<const char*>(buffer.data()) + v.byte_offset,
+                               static_cast<size_t>(v.byte_length));
+  const std::string what = where + ": Draco";
+  const std::unique_ptr<draco::Mesh> dm = decode_draco_mesh(bytes, options, what);
+  const draco::PointAttribute* pos =
+      dm->GetAttributeByUniqueId(static_cast<uint32_t>(std::max(d.position_id, 0)));
+  if (d.position_id < 0 || pos == nullptr)
+    throw InvalidInput(what + ": no attribute with the id " + std::to_string(d.position_id) +
+                       " that KHR_draco_mesh_compression gives for POSITION");
+  check_position_attribute(*pos, what);
+  const Accessor* acc =
+      p.position >= 0 ? &accessor_at(doc, p.position, where + " POSITION") : nullptr;
+  LocalPrimitive r;
+  r.positions.resize(pos->size());
+  for (size_t i = 0; i < r.positions.size(); ++i) {
+    double x[3] = {0, 0, 0};
+    if (!pos->ConvertValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)), 3, x))
+      throw InvalidInput(what + ": cannot read position " + std::to_string(i));
+    for (int k = 0; k < 3; ++k)
+      r.positions[i][k] = acc ? dequantize(x[k], acc->component_type, acc->normalized) : x[k];
+    if (!r.positions[i].allFinite())
+      throw InvalidInput(what + ": position " + std::to_string(i) + " is not finite");
+  }
+  r.triangles.resize(dm->num_faces());
+  for (uint32_t f = 0; f < dm->num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t value = pos->mapped_index(dm->face(draco::FaceIndex(f))[k]).value();
+      if (value >= r.positions.size())
+        throw InvalidInput(what + ": face " + std::to_string(f) + " maps to position " +
+                           std::to_string(value) + ", past the " +
+                           std::to_string(r.positions.size()));
+      r.triangles[f][k] = static_cast<int>(value);
+    }
+  return r;
+}
+
+/// The scene as one triangle soup: world positions welded (equal positions are one vertex),
+/// each instance's triangles appended (reversed for mirrored instances, which glTF defines
+/// as clockwise).
+class SceneSoup {
+ public:
+  explicit SceneSoup(const DecodeOptions& options) : options_(options) {}
+
+  void add(const Instance& inst, int prim, const LocalPrimitive& local) {
+    segments_.push_back({triangles.size(), inst.node, inst.mesh, prim});
+    std::vector<int> vertex(local.positions.size(), -1);  // local index -> welded vertex
+    for (const auto& t : local.triangles) {
+      std::array<int, 3> w{};
+      for (int k = 0; k < 3; ++k) {
+        int& v = vertex[static_cast<size_t>(t[static_cast<size_t>(k)])];
+        if (v < 0)
+          v = weld(inst, prim, local.positions[static_cast<size_t>(t[static_cast<size_t>(k)])]);
+        w[static_cast<size_t>(k)] = v;
       }
-      const Json* idx_id = prim.get("indices");
-      if (!idx_id) continue;
-      const Json* idx = accessors ? accessors->at(idx_id->num) : nullptr;
-      if (!idx) throw InvalidInput(where + ": indices name no accessor");
-      const double count = idx->number_or("count", -1);
-      const int type = static_cast<int>(idx->number_or("componentType", 0));
-      const size_t size = type == 5121 ? 1 : type == 5123 ? 2 : type == 5125 ? 4 : 0;
-      const Json* view = views ? views->at(idx->number_or("bufferView", -1)) : nullptr;
-      if (!size || !view || !(count >= 0) || !(n_points >= 0))
-        throw InvalidInput(where + ": indices accessor without a valid count, type or buffer view");
-      const double stride = view->number_or("byteStride", static_cast<double>(size));
-      const double start = view->number_or("byteOffset", 0) + idx->number_or("byteOffset", 0);
-      const double view_end = view->number_or("byteOffset", 0) + view->number_or("byteLength", -1);
-      const double last = start + (count - 1) * stride + static_cast<double>(size);
-      if (view->number_or("buffer", 0) != 0 || !(stride >= static_cast<double>(size)) ||
-          !(start >= 0) || (count > 0 && (last > view_end || view_end > static_cast<double>(bin.size()))))
-        throw InvalidInput(where + ": the indices lie outside their buffer view or the BIN chunk");
-      for (size_t i = 0; i < static_cast<size_t>(count); ++i) {
-        const size_t at = static_cast<size_t>(start) + i * static_cast<size_t>(stride);
-        uint32_t v = 0;
-        std::memcpy(&v, bin.data() + at, size);  // little-endian, zero-extended
-        if (v >= n_points)
-          throw InvalidInput(where + ": index " + std::to_string(i) + " is " + std::to_string(v) +
-                             ", past the " + std::to_string(static_cast<uint64_t>(n_points)) +
-                             " positions");
-      }
+      if (inst.mirrored) std::swap(w[1], w[2]);
+      triangles.push_back(w);
     }
   }
+
+  /// "glTF node 3 (mesh 1 primitive 0) triangle 5" for triangle t of the soup.
+  std::string where(size_t t) const {
+    auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
+                               [](size_t x, const Segment& s) { return x < s.first; });
+    const Segment& s = *(it - 1);
+    return "glTF node " + std::to_string(s.node) + " (mesh " + std::to_string(s.mesh) +
+           " primitive " + std::to_string(s.prim) + ") triangle " + std::to_string(t - s.first);
+  }
+
+  std::vector<Vec3> points;
+  Triangles triangles;
+  int64_t corners_welded = 0;  ///< instance vertices merged into an equal earlier position
+
+ private:
+  struct Segment {
+    size_t first;
+    int node, mesh, prim;
+  };
+  struct KeyHash {
+    size_t operator()(const std::array<double, 3>& k) const {
+      uint64_t h = 0x9E3779B97F4A7C15ull;
+      for (double x : k) {  // splitmix64 steps over the bit patterns
+        uint64_t b;
+        std::memcpy(&b, &x, 8);
+        h = (h ^ b) * 0xBF58476D1CE4E5B9ull;
+        h ^= h >> 31;
+      }
+      return static_cast<size_t>(h);
+    }
+  };
+
+  int weld(const Instance& inst, int prim, const Vec3& p) {
+    const Vec3 w = (inst.world * p.homogeneous()).head<3>();
+    if (!w.allFinite())
+      throw InvalidInput("glTF: node " + std::to_string(inst.node) + " (mesh " +
+                         std::to_string(inst.mesh) + " primitive " + std::to_string(prim) +
+                         "): a world position is not finite");
+    const std::array<double, 3> key{w[0] + 0.0, w[1] + 0.0, w[2] + 0.0};  // -0 == +0
+    const auto [it, inserted] = index_.try_emplace(key, static_cast<int>(points.size()));
+    if (!inserted) {
+      ++corners_welded;
+      return it->second;
+    }
+    if (options_.max_vertices > 0 && static_cast<int64_t>(points.size()) >= options_.max_vertices)
+      throw LimitExceeded(
+          "glTF: more than max_vertices = " + std::to_string(options_.max_vertices) +
+          " vertices (at node " + std::to_string(inst.node) + ")");
+    points.push_back(w);
+    return it->second;
+  }
+
+  const DecodeOptions& options_;
+  std::vector<Segment> segments_;
+  std::unordered_map<std::array<double, 3>, int, KeyHash> index_;
+};
+
+std::string primitive_name(int mesh, int prim) {
+  return "glTF: mesh " + std::to_string(mesh) + " primitive " + std::to_string(prim);
 }
 
 }  // namespace
 
 TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeReport* report) {
-  check_glb_header(bytes);
-  check_plain_primitives(bytes);
-  draco::DecoderBuffer buffer;
-  buffer.Init(bytes.data(), bytes.size());
-  draco::GltfDecoder decoder;
-  auto decoded = decoder.DecodeFromBuffer(&buffer);
-  if (!decoded.ok()) throw InvalidInput("glTF: " + decoded.status().error_msg_string());
-  const std::unique_ptr<draco::Mesh> dm = std::move(decoded).value();
-  // The decoder joins all primitives and applies the node transforms; points split by
-  // normals or texture seams share a position value and so one vertex.
-  return from_draco_mesh(*dm, options, report, "glTF");
+  if (bytes.empty()) throw InvalidInput("glTF: empty input");
+  const bool json = is_json(bytes);
+  if (!json) check_glb_header(bytes);
+  const Document doc = parse(bytes, !json);
+  check_required_extensions(doc);
+  const std::vector<Instance> instances = scene_instances(doc);
+
+  // Counts first: the triangles every instance claims, against the limits, before reading.
+  const uint64_t bound = std::max<uint64_t>(1'000'000, 1000 * uint64_t{bytes.size()});
+  uint64_t claimed = 0;
+  std::vector<std::string> skipped;
+  std::map<std::pair<int, int>, bool> seen;
+  for (const Instance& inst : instances) {
+    const auto& prims = doc.meshes[static_cast<size_t>(inst.mesh)].primitives;
+    for (size_t pi = 0; pi < prims.size(); ++pi) {
+      const Primitive& p = prims[pi];
+      const std::string where = primitive_name(inst.mesh, static_cast<int>(pi));
+      if (p.mode < kPoints || p.mode > kTriangleFan)
+        throw InvalidInput(where + ": mode " + std::to_string(p.mode) +
+                           " is not a glTF primitive mode");
+      if (!is_triangles(p.mode)) {
+        if (!seen[{inst.mesh, static_cast<int>(pi)}])
+          skipped.push_back("mesh " + std::to_string(inst.mesh) + " primitive " +
+                            std::to_string(pi) + " (" + mode_name(p.mode) + ")");
+        seen[{inst.mesh, static_cast<int>(pi)}] = true;
+        continue;
+      }
+      if (p.position < 0) throw InvalidInput(where + ": no POSITION attribute");
+      claimed += claimed_triangles(doc, p, where);
+      if (claimed > bound)
+        throw LimitExceeded("glTF: the scene claims more than " + std::to_string(bound) +
+                            " triangles (1000 per input byte) at node " +
+                            std::to_string(inst.node));
+    }
+  }
+  check_limits(0, static_cast<int64_t>(claimed), options, "glTF");
+
+  // Each primitive read once, placed once per instance.
+  uint64_t budget = std::max<uint64_t>(1'000'000, 64 * uint64_t{bytes.size()});
+  std::map<std::pair<int, int>, LocalPrimitive> local;
+  SceneSoup soup(options);
+  for (const Instance& inst : instances) {
+    const auto& prims = doc.meshes[static_cast<size_t>(inst.mesh)].primitives;
+    for (size_t pi = 0; pi < prims.size(); ++pi) {
+      const Primitive& p = prims[pi];
+      if (!is_triangles(p.mode)) continue;
+      const std::pair<int, int> key{inst.mesh, static_cast<int>(pi)};
+      auto it = local.find(key);
+      if (it == local.end()) {
+        const std::string where = primitive_name(inst.mesh, static_cast<int>(pi));
+        it = local
+                 .emplace(key, p.draco ? read_draco(doc, p, where, options)
+                                       : read_plain(doc, p, where, budget))
+                 .first;
+      }
+      soup.add(inst, static_cast<int>(pi), it->second);
+    }
+  }
+  check_limits(static_cast<int64_t>(soup.points.size()),
+               static_cast<int64_t>(soup.triangles.size()), options, "glTF");
+  if (soup.triangles.empty())
+    throw InvalidInput(skipped.empty()
+                           ? "glTF: no triangles in the scene (" +
+                                 std::to_string(instances.size()) + " mesh instances)"
+                           : "glTF: no triangles in the scene, only points and lines (" +
+                                 std::to_string(skipped.size()) + " primitives)");
+  TriMesh mesh = build_mesh(
+      soup.points, soup.triangles, [&](size_t t) { return soup.where(t); }, 0, report, nullptr,
+      options.repair);
+  if (report) {
+    report->vertices_welded = soup.corners_welded;
+    report->warnings = doc.warnings;
+    if (!skipped.empty()) {
+      std::string list;
+      for (size_t i = 0; i < skipped.size() && i < 8; ++i) list += (i ? ", " : "") + skipped[i];
+      if (skipped.size() > 8) list += ", ...";
+      report->warnings.push_back(
+          "glTF: " + std::to_string(skipped.size()) +
+          " point or line primitives skipped (only triangles are read): " + list);
+    }
+  }
+  return mesh;
 }
 
 std::string encode_glb(const TriMesh& mesh, const EncodeOptions& options) {
   check_draco_options(options);
-  const std::unique_ptr<draco::Mesh> dm = to_draco_mesh(mesh, "glTF encode");
+  require_no_deleted(mesh);
+  if (mesh.n_faces() == 0) throw InvalidInput("glTF encode: mesh has no faces");
+  GlbContent c;
+  Accessor position{-1, 0, kFloat, "VEC3", false, 0, {}, {}, std::nullopt};
+  Accessor indices{-1, 0,  kUnsignedInt, "SCALAR", false, 3 * uint64_t{mesh.n_faces()},
+                   {}, {}, std::nullopt};
+  const auto extend = [&](const float x[3]) {
+    if (position.min.empty()) position.min = position.max = {x[0], x[1], x[2]};
+    for (int k = 0; k < 3; ++k) {
+      position.min[k] = std::min<double>(position.min[k], x[k]);
+      position.max[k] = std::max<double>(position.max[k], x[k]);
+    }
+  };
   if (options.glb_draco) {
-    draco::DracoCompressionOptions compression;
-    compression.compression_level = options.draco_compression_level;
-    compression.quantization_position.SetQuantizationBits(options.draco_quantization_bits);
-    dm->SetCompressionEnabled(true);
-    dm->SetCompressionOptions(compression);
+    const std::string drc = encode_draco_bytes(mesh, options, "glTF encode");
+    // The accessors describe the decoded data (counts, min/max after quantization): decode it.
+    draco::DecoderBuffer in;
+    in.Init(drc.data(), drc.size());
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&in);
+    if (!decoded.ok())
+      throw InvalidInput("glTF encode: Draco: " + decoded.status().error_msg_string());
+    const std::unique_ptr<draco::Mesh> dm = std::move(decoded).value();
+    const draco::PointAttribute* pos = dm->GetNamedAttribute(draco::GeometryAttribute::POSITION);
+    for (uint32_t i = 0; i < pos->size(); ++i) {
+      float x[3];
+      pos->ConvertValue(draco::AttributeValueIndex(i), 3, x);
+      extend(x);
+    }
+    position.count = dm->num_points();
+    indices.count = 3 * uint64_t{dm->num_faces()};
+    indices.component_type = dm->num_points() <= 65535 ? kUnsignedShort : kUnsignedInt;
+    c.bin.assign(drc.begin(), drc.end());
+    c.buffer_views.push_back({0, 0, drc.size(), 0, 0});
+    c.draco = DracoExtension{0, static_cast<int>(pos->unique_id())};
+  } else {
+    const size_t nv = mesh.n_vertices();
+    const bool u16 = nv <= 65535;
+    indices.component_type = u16 ? kUnsignedShort : kUnsignedInt;
+    position.count = nv;
+    position.buffer_view = 0;
+    indices.buffer_view = 1;
+    c.bin.resize(12 * nv);
+    for (auto v : mesh.vertices()) {
+      const Vec3& p = mesh.point(v);
+      const float x[3] = {static_cast<float>(p[0]), static_cast<float>(p[1]),
+                          static_cast<float>(p[2])};
+      if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+        throw InvalidInput("glTF encode: vertex " + std::to_string(v.idx()) +
+                           ": coordinate not finite in float32");
+      std::memcpy(c.bin.data() + 12 * static_cast<size_t>(v.idx()), x, 12);
+      extend(x);
+    }
+    const size_t at = c.bin.size(), isize = u16 ? 2 : 4;
+    c.bin.resize(at + isize * indices.count);
+    size_t k = 0;
+    for (auto f : mesh.faces())
+      for (auto v : mesh.fv_range(f)) {
+        const auto i = static_cast<uint32_t>(v.idx());
+        const auto s = static_cast<uint16_t>(i);
+        std::memcpy(c.bin.data() + at + isize * k++, u16 ? static_cast<const void*>(&s) : &i,
+                    isize);
+      }
+    c.bin.resize((c.bin.size() + 3) / 4 * 4, 0);
+    c.buffer_views.push_back({0, 0, at, 0, 34962});                      // ARRAY_BUFFER
+    c.buffer_views.push_back({0, at, isize * indices.count, 0, 34963});  // ELEMENT_ARRAY_BUFFER
   }
-  draco::GltfEncoder encoder;
-  draco::EncoderBuffer out;
-  const draco::Status status = encoder.EncodeToBuffer(*dm, &out);
-  if (!status.ok()) throw InvalidInput("glTF encode: " + status.error_msg_string());
-  return std::string(out.data(), out.size());
+  c.accessors = {position, indices};
+  return write_glb(c);
 }
 
 }  // namespace remesh::io::detail

@@ -69,7 +69,7 @@ std::string encode_obj(const TriMesh& mesh);
 TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, DecodeReport* report);
 std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options);
 
-/// Binary glTF 2.0 (.glb) through libdraco's glTF support.
+/// glTF 2.0: .glb or .gltf in (gltf_format.cpp, through gltf_tinygltf.cpp), .glb out.
 TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeReport* report);
 std::string encode_glb(const TriMesh& mesh, const EncodeOptions& options);
 

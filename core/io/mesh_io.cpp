@@ -43,10 +43,11 @@ MeshFormat format_from_path(std::string_view path) {
     if (ext == "ply") return MeshFormat::ply;
     if (ext == "off") return MeshFormat::off;
     if (ext == "stl") return MeshFormat::stl;
-    if (ext == "glb") return MeshFormat::glb;
+    if (ext == "glb" || ext == "gltf") return MeshFormat::glb;
   }
-  throw InvalidInput(std::string(path) +
-                     ": unknown mesh file extension (expected .obj .drc .ply .off .stl .glb)");
+  throw InvalidInput(
+      std::string(path) +
+      ": unknown mesh file extension (expected .obj .drc .ply .off .stl .glb .gltf)");
 }
 
 std::string_view format_name(MeshFormat f) {
@@ -138,6 +139,8 @@ TriMesh read_mesh_file(const std::string& path, const DecodeOptions& options,
 
 void write_mesh_file(const TriMesh& mesh, const std::string& path, const EncodeOptions& options) {
   const MeshFormat format = format_from_path(path);
+  if (lower(path).ends_with(".gltf"))
+    throw InvalidInput(path + ": glTF output is binary only: write a .glb file");
   std::string bytes;
   try {
     bytes = encode_mesh(mesh, format, options);

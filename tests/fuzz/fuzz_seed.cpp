@@ -1,11 +1,13 @@
 // Writes the seed corpora of the fuzz targets: small generated meshes and trimmed real meshes
 // in every format, plus a few hand-written edge cases. Usage: fuzz_seed OUT_DIR [REAL_DIR]
-// Creates OUT_DIR/{obj,draco,openmesh,job_options,pipeline}/ (openmesh seeds carry the format
-// selector byte of openmesh_fuzz: 0 = PLY, 1 = OFF, 2 = STL), and OUT_DIR/job_spec/ (serialized
-// RemeshRequest/RemeshEvent messages) when built with the protos (REMESH_FUZZ_PROTO).
+// Creates OUT_DIR/{obj,draco,glb,openmesh,job_options,pipeline}/ (openmesh seeds carry the format
+// selector byte of openmesh_fuzz: 0 = PLY, 1 = OFF, 2 = STL; glb holds our GLBs and the files
+// of REAL_DIR/gltf), and OUT_DIR/job_spec/ (serialized RemeshRequest/RemeshEvent messages) when
+// built with the protos (REMESH_FUZZ_PROTO).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -54,6 +56,11 @@ void all_formats(const fs::path& out, const std::string& name, const TriMesh& m)
   put(out / "draco", name + "_fast.drc",
       io::encode_mesh(m, io::MeshFormat::draco,
                       {.draco_quantization_bits = 14, .draco_compression_level = 0}));
+  put(out / "glb", name + "_draco.glb", io::encode_mesh(m, io::MeshFormat::glb));
+  put(out / "glb", name + "_q11.glb",
+      io::encode_mesh(m, io::MeshFormat::glb, {.draco_quantization_bits = 11}));
+  put(out / "glb", name + "_plain.glb",
+      io::encode_mesh(m, io::MeshFormat::glb, {.glb_draco = false}));
   const auto om = [&](char sel, io::MeshFormat f, bool binary, const std::string& suffix) {
     put(out / "openmesh", name + suffix, std::string(1, sel) + io::encode_mesh(m, f, {.binary = binary}));
   };
@@ -88,6 +95,16 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         std::cerr << entry.path() << ": " << e.what() << "\n";
       }
+    }
+  }
+  // The glTF corpus (files other tools wrote), as they are.
+  if (argc > 2 && fs::is_directory(fs::path(argv[2]) / "gltf")) {
+    for (const auto& entry : fs::directory_iterator(fs::path(argv[2]) / "gltf")) {
+      const auto ext = entry.path().extension();
+      if ((ext != ".glb" && ext != ".gltf") || entry.file_size() > (size_t{1} << 20)) continue;
+      std::ifstream in(entry.path(), std::ios::binary);
+      put(out / "glb", entry.path().filename().string(),
+          std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
     }
   }
   // Hand-written OBJ edge cases: polygons, v/vt/vn forms, relative indices, CRLF, comments.

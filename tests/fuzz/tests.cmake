@@ -38,6 +38,7 @@ if(REMESH_FUZZ)
 
   remesh_add_fuzzer(obj_fuzz obj ${CMAKE_CURRENT_LIST_DIR}/obj_fuzz.cpp)
   remesh_add_fuzzer(draco_fuzz draco ${CMAKE_CURRENT_LIST_DIR}/draco_fuzz.cpp)
+  remesh_add_fuzzer(glb_fuzz glb ${CMAKE_CURRENT_LIST_DIR}/glb_fuzz.cpp)
   remesh_add_fuzzer(openmesh_fuzz openmesh ${CMAKE_CURRENT_LIST_DIR}/openmesh_fuzz.cpp)
   remesh_add_fuzzer(job_options_fuzz job_options ${CMAKE_CURRENT_LIST_DIR}/job_options_fuzz.cpp)
   remesh_add_fuzzer(pipeline_fuzz pipeline ${CMAKE_CURRENT_LIST_DIR}/pipeline_fuzz.cpp)

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/io/mesh_io.h"
+#include "core/mesh/validate.h"
 #include "core/util/errors.h"
 #include "tests/io/io_test_util.h"
 
@@ -80,7 +81,7 @@ TEST(Formats, NamesAndExtensions) {
   EXPECT_EQ(format_from_path("x.Off"), MeshFormat::off);
   EXPECT_EQ(format_from_path("x.stl"), MeshFormat::stl);
   EXPECT_EQ(format_from_path("x.GLB"), MeshFormat::glb);
-  EXPECT_THROW(format_from_path("x.gltf"), InvalidInput);  // JSON glTF: not supported
+  EXPECT_EQ(format_from_path("x.gltf"), MeshFormat::glb);  // the glTF reader takes both containers
   EXPECT_THROW(format_from_path("dir.obj/file"), InvalidInput);
   try {
     format_from_path("some/mesh.xyz");
@@ -208,8 +209,10 @@ TEST(Glb, BadInputIsInvalidInputSayingWhat) {
   };
   EXPECT_NE(message("").find("empty"), std::string::npos) << message("");
   EXPECT_NE(message("glTF").find("too short"), std::string::npos) << message("glTF");
-  EXPECT_NE(message("{\"asset\":{\"version\":\"2.0\"}}   ").find("not a binary glTF"),
-            std::string::npos);
+  // JSON is read as a .gltf: without meshes it has no triangles; other bytes are no glTF.
+  EXPECT_NE(message("{\"asset\":{\"version\":\"2.0\"}}   ").find("no triangles"), std::string::npos)
+      << message("{\"asset\":{\"version\":\"2.0\"}}");
+  EXPECT_NE(message("solid ascii stl, not glTF").find("not a binary glTF"), std::string::npos);
   const std::string bytes = encode_mesh(testing::uv_sphere(8, 12), MeshFormat::glb);
   EXPECT_NE(message(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
   std::string v1 = bytes;
@@ -305,6 +308,71 @@ TEST(OpenMeshFormats, GarbageIsInvalidInput) {
         << format_name(f);
   }
   EXPECT_THROW(decode_mesh("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", MeshFormat::off), InvalidInput);
+}
+
+// A unit cube as OFF: 8 vertices (each line "x y z" and then `extra`), 6 quads.
+std::string off_cube(const std::string& header, const std::string& extra = "") {
+  std::string s = header;
+  for (int i = 0; i < 8; ++i)
+    s += std::to_string(i & 1) + " " + std::to_string((i >> 1) & 1) + " " +
+         std::to_string((i >> 2) & 1) + extra + "\n";
+  return s + "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+}
+
+TEST(OpenMeshFormats, OffCountsOnTheKeywordsLine) {
+  // As other tools write OFF headers: the counts on the keyword's line, also run together with
+  // it; COFF / NOFF / STOFF / CNOFF with their extra vertex columns; comments and blank lines.
+  struct Case {
+    const char* header;
+    const char* extra;
+  };
+  const Case cases[] = {
+      {"OFF\n8 6 12\n", ""},
+      {"OFF 8 6 12\n", ""},
+      {"OFF8 6 12\n", ""},
+      {"OFF8 6 12 # vertices faces edges\n", ""},
+      {"OFF8 6\n", ""},
+      {"OFF\r\n8 6 12\r\n", ""},
+      {"# written by a tool\n\nOFF\n# counts follow\n\n8 6 12\n", ""},
+      {"\n# comment\nOFF 8 6 0\n", ""},
+      {"COFF8 6 12\n", " 0.5 0.5 0.5 1"},
+      {"COFF 8 6 12\n", " 255 0 0 255"},
+      {"NOFF8 6 12\n", " 0 0 1"},
+      {"STOFF 8 6 12\n", " 0.25 0.75"},
+      {"CNOFF8 6 12\n", " 0 0 1 1 0 0 1"},
+  };
+  const TriMesh ref = decode_mesh(off_cube("OFF\n8 6 12\n"), MeshFormat::off);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.header);
+    DecodeReport r;
+    // With the defaults of remesh-client's jobs (repair on), as `remesh-client run x.off` reads.
+    const TriMesh m = decode_mesh(off_cube(c.header, c.extra), MeshFormat::off, {.repair = true}, &r);
+    EXPECT_EQ(m.n_vertices(), 8u);
+    EXPECT_EQ(m.n_faces(), 12u);
+    EXPECT_EQ(r.polygons_triangulated, 6);
+    EXPECT_EQ(r.repair.actions(), 0);
+    EXPECT_TRUE(validate(m).closed);
+    for (auto v : m.vertices()) EXPECT_EQ(m.point(v), ref.point(v)) << v.idx();
+  }
+  const auto message = [](const std::string& bytes) {
+    try {
+      decode_mesh(bytes, MeshFormat::off, {.repair = true});
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(off_cube("OFFX 8 6 12\n")).find("line 1: unknown OFF keyword 'OFFX'"),
+            std::string::npos);
+  EXPECT_NE(message(off_cube("4OFF8 6 12\n")).find("only 3-dimensional"), std::string::npos);
+  EXPECT_NE(message(off_cube("OFF8\n")).find("got 1 number(s)"), std::string::npos);
+  EXPECT_NE(message(off_cube("OFF8 x 12\n")).find("face count 'x'"), std::string::npos);
+  EXPECT_NE(message(off_cube("OFF9 6 12\n")).find("input ends"), std::string::npos);
+  // Lines after such a header keep their numbers.
+  std::string bad = off_cube("# c\nOFF8 6 12\n");
+  bad.replace(bad.find("1 1 0"), 5, "1 y 0");
+  EXPECT_NE(message(bad).find("OFF line 6: vertex 3: bad number 'y'"), std::string::npos)
+      << message(bad);
 }
 
 // ---- files and external tools ----

@@ -49,4 +49,17 @@ inline Eigen::AlignedBox3d bbox(const TriMesh& m) {
   return b;
 }
 
+/// Sum over the faces of det(p0, p1, p2) / 6: the enclosed volume of a closed mesh, positive
+/// when its faces are counter-clockwise seen from outside.
+inline double signed_volume(const TriMesh& m) {
+  double v = 0;
+  for (auto f : m.faces()) {
+    Vec3 p[3];
+    int k = 0;
+    for (auto u : m.fv_range(f)) p[k++] = m.point(u);
+    v += p[0].dot(p[1].cross(p[2])) / 6;
+  }
+  return v;
+}
+
 }  // namespace remesh::io::testing

@@ -1,7 +1,11 @@
 remesh_add_test(io_test
   ${CMAKE_CURRENT_LIST_DIR}/obj_reader_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/formats_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/real_meshes_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/real_meshes_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/gltf_reader_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/gltf_corpus_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mesh_peek_test.cpp)
+target_link_libraries(io_test PRIVATE nlohmann_json::nlohmann_json)
 
 # GLB written by remesh-client, read by independent readers (a glTF parser from the
 # specification, Debian's draco_decoder for the Draco payload); Python standard library only.
@@ -9,3 +13,19 @@ add_test(NAME glb_interop_test
   COMMAND python3 ${CMAKE_CURRENT_LIST_DIR}/glb_interop_test.py $<TARGET_FILE:remesh-client>
           ${PROJECT_SOURCE_DIR}/tests/data/fandisk.obj ${CMAKE_CURRENT_BINARY_DIR}/glb_interop)
 set_tests_properties(glb_interop_test PROPERTIES TIMEOUT 120 LABELS "io;cli")
+
+# glTF: every GLB we write (plain and Draco) through the Khronos glTF-Validator (node and
+# tests/tools/gltf, installed by scripts/deps.sh --test; the test fails without them), jobs on
+# corpus files through remesh-client, and the symbol isolation of tinygltf from libdraco's copy.
+add_test(NAME glb_validator_test
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/glb_validator_test.sh $<TARGET_FILE:remesh-client>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/glb_validator)
+set_tests_properties(glb_validator_test PROPERTIES TIMEOUT 300 LABELS "io;cli")
+add_test(NAME gltf_corpus_cli_test
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/gltf_corpus_cli_test.sh $<TARGET_FILE:remesh-client>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gltf_corpus_cli)
+set_tests_properties(gltf_corpus_cli_test PROPERTIES TIMEOUT 300 LABELS "io;cli")
+add_test(NAME gltf_symbols_test
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/gltf_symbols_test.sh $<TARGET_FILE:remesh-client>
+          $<TARGET_FILE:io_test>)
+set_tests_properties(gltf_symbols_test PROPERTIES TIMEOUT 60 LABELS "io")

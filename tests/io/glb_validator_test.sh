@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Every GLB we write passes the Khronos glTF-Validator with 0 errors: plain (--glb-plain) and
+# Draco-compressed (the default, lossless and quantized) GLBs of generated meshes, a real mesh
+# and a mesh read from the glTF corpus, all written by `remesh-client run`, then checked by
+# tests/tools/gltf/validate.mjs. Fails when node or the validator is missing
+# (scripts/deps.sh --test installs both).
+# Usage: glb_validator_test.sh REMESH_CLIENT SOURCE_DIR WORK_DIR
+set -uo pipefail
+CLIENT=$1
+SRC=$(cd "$2" && pwd)
+WORK=$3
+rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
+command -v node >/dev/null || { echo "FAIL: node not found (scripts/deps.sh --test installs it)"; exit 1; }
+
+run() {
+  "$CLIENT" run "$@" --quiet || { echo "FAIL: remesh-client run $*"; exit 1; }
+}
+"$CLIENT" generate icosphere ico.obj --n 3 || exit 1
+"$CLIENT" generate latlong-harmonic harmonic.obj --n 20 || exit 1
+files=()
+for m in ico.obj harmonic.obj "$SRC/tests/data/fandisk.obj" "$SRC/tests/data/gltf/hierarchy_multi_mesh.glb"; do
+  name=$(basename "${m%.*}")
+  run "$m" "$name.draco.glb"
+  run "$m" "$name.draco14.glb" --draco-bits 14
+  run "$m" "$name.plain.glb" --glb-plain
+  files+=("$name.draco.glb" "$name.draco14.glb" "$name.plain.glb")
+done
+run fandisk.plain.glb fandisk.optimized.glb --optimize 2  # a job's result, read from our own GLB
+files+=(fandisk.optimized.glb)
+
+node "$SRC/tests/tools/gltf/validate.mjs" "${files[@]}"
+rc=$?
+case $rc in
+  0) echo "ok: ${#files[@]} GLBs without validator errors" ;;
+  3) echo "FAIL: the glTF-Validator is not installed (tests/tools/gltf/install.sh, run by scripts/deps.sh --test)" ;;
+  *) echo "FAIL: validator errors (exit $rc)" ;;
+esac
+exit $((rc != 0))
