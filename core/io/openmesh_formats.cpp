@@ -36,21 +36,30 @@ Soup read_off(std::string_view bytes, const DecodeOptions& options) {
   };
   if (!lines.next(t)) throw InvalidInput("OFF: no header (expected 'OFF')");
   // Keyword [ST][C][N][4][n]OFF; 4OFF / nOFF (other dimensions) and binary OFF are refused.
+  // The counts may follow on the keyword's line, also run together with it ("OFF8 6 12",
+  // as some tools write it).
+  size_t first = 1;
   {
-    std::string_view k = t[0];
-    if (k.size() < 3 || k.substr(k.size() - 3) != "OFF")
+    const std::string_view k = t[0];
+    const size_t at = k.find("OFF");
+    if (at == std::string_view::npos)
       fail("expected the keyword OFF (or COFF, NOFF, STOFF, ...), got " + quoted(k));
-    std::string_view pre = k.substr(0, k.size() - 3);
+    std::string_view pre = k.substr(0, at);
+    const std::string_view rest = k.substr(at + 3);
     if (pre.substr(0, 2) == "ST") pre.remove_prefix(2);
     if (!pre.empty() && pre[0] == 'C') pre.remove_prefix(1);
     if (!pre.empty() && pre[0] == 'N') pre.remove_prefix(1);
     if (!pre.empty() && (pre[0] == '4' || pre[0] == 'n'))
       fail("only 3-dimensional OFF is supported, got " + quoted(k));
-    if (!pre.empty()) fail("unknown OFF keyword " + quoted(k));
+    if (!pre.empty() || (!rest.empty() && (rest[0] < '0' || rest[0] > '9')))
+      fail("unknown OFF keyword " + quoted(k));
+    if (!rest.empty()) {  // the vertex count, run together with the keyword
+      t[0] = rest;
+      first = 0;
+    }
   }
-  size_t first = 1;
   if (t.size() > 1 && t[1] == "BINARY") fail("binary OFF is not supported");
-  if (t.size() == 1) {
+  if (t.size() == 1 && first == 1) {
     if (!lines.next(t)) fail("missing vertex/face counts after the keyword");
     first = 0;
   }
