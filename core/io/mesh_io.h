@@ -2,8 +2,9 @@
 /// @file mesh_io.h
 /// Mesh encoding and decoding, in memory (bytes <-> TriMesh) and on files.
 /// Formats: OBJ (own fast reader/writer), Draco (libdraco), PLY/OFF/STL (OpenMesh IO,
-/// with our own checks). Every decoder rejects what a 2-manifold half-edge mesh cannot
-/// represent with InvalidInput/TopologyError naming the element (OBJ: the line number).
+/// with our own checks), glTF 2.0 (tinygltf; see below). Every decoder rejects what a 2-manifold
+/// half-edge mesh cannot represent with InvalidInput/TopologyError naming the element (OBJ: the
+/// line number).
 ///
 /// OBJ: `v` and `f` (forms `v`, `v/vt`, `v//vn`, `v/vt/vn`, negative = relative indices) are
 /// read; polygons are fan-triangulated (counted in DecodeReport); `vt vn vp o g s l p usemtl
@@ -25,8 +26,19 @@
 /// counts after the keyword on its line (`OFF 8 6 12`, also `OFF8 6 12`) or on the next; STL
 /// binary (84 + 50 n bytes exactly) and ascii; float32 positions for STL) into a polygon soup,
 /// header counts checked against the limits and the input size before anything is allocated,
-/// and then built with the same checks as OBJ. OpenMesh writes them. STL has no shared vertices: exact duplicate
-/// positions are welded (counted in DecodeReport::vertices_welded).
+/// and then built with the same checks as OBJ. OpenMesh writes them. STL has no shared vertices:
+/// exact duplicate positions are welded (counted in DecodeReport::vertices_welded).
+///
+/// glTF (MeshFormat::glb): binary .glb, or JSON .gltf whose buffers are embedded data: URIs
+/// (a buffer in an external file is refused: a job is the bytes of one file). Every triangle
+/// primitive (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN; indexed by u8/u16/u32 or not;
+/// interleaved, sparse, KHR_mesh_quantization or KHR_draco_mesh_compression positions) of every
+/// mesh instance of the default scene (else scene 0, else every root node) is placed by its
+/// node's world transform; mirrored instances have their triangles reversed; vertices are the
+/// unique world positions (points split by UV or normal seams become one vertex). POINTS and
+/// LINES primitives are skipped with a warning (DecodeReport::warnings); materials, textures
+/// and images are ignored. Writing: one mesh, float32 positions (with min/max) and u16/u32
+/// indices, or (EncodeOptions::glb_draco) its Draco bitstream under KHR_draco_mesh_compression.
 ///
 /// OpenMesh's log/error streams (omlog, omout, omerr) are disabled on first use of this module.
 
@@ -43,7 +55,8 @@ namespace remesh::io {
 
 enum class MeshFormat { obj, draco, ply, off, stl, glb };
 
-/// Format from a file name's extension (.obj .drc .ply .off .stl .glb, case-insensitive).
+/// Format from a file name's extension (.obj .drc .ply .off .stl .glb, case-insensitive;
+/// .gltf is MeshFormat::glb too, whose decoder reads both glTF containers).
 /// @throws InvalidInput naming the path when the extension is unknown.
 MeshFormat format_from_path(std::string_view path);
 /// "obj", "draco", ...; and back (@throws InvalidInput on an unknown name; "drc" is accepted).
@@ -68,11 +81,14 @@ struct DecodeReport {
   int64_t faces_read = 0;             ///< triangles after triangulation
   int64_t vertices_read = 0;          ///< vertices of the mesh (after STL welding)
   int64_t isolated_vertices = 0;      ///< vertices no face references (kept in the mesh)
-  int64_t vertices_welded = 0;        ///< STL: corners merged into an equal earlier position
+  int64_t vertices_welded = 0;        ///< STL, glTF: corners merged into an equal earlier position
   RepairReport repair;                ///< with DecodeOptions::repair: what the repair did
   /// OBJ `l` polylines: consecutive vertex pairs (0-based indices of the file), the job's
   /// explicit feature edges (pipeline::JobOptions::feature_edges).
   std::vector<std::pair<int, int>> feature_edges;
+  /// What the decoder read past, one line each (glTF: point and line primitives skipped,
+  /// images in external files); the job reports them among its warnings.
+  std::vector<std::string> warnings;
 };
 
 struct EncodeOptions {
@@ -97,8 +113,9 @@ TriMesh decode_mesh(std::string_view bytes, MeshFormat format, const DecodeOptio
 /// @throws InvalidInput on bad options (the parameter named) or a mesh with deleted elements.
 std::string encode_mesh(const TriMesh& mesh, MeshFormat format, const EncodeOptions& options = {});
 
-/// File wrappers: format from the extension. @throws InvalidInput (path named) on I/O errors;
-/// decode errors are rethrown with the path prefixed (same exception type).
+/// File wrappers: format from the extension. @throws InvalidInput (path named) on I/O errors
+/// and for writing .gltf (glTF is written as .glb only); decode errors are rethrown with the
+/// path prefixed (same exception type).
 TriMesh read_mesh_file(const std::string& path, const DecodeOptions& options = {},
                        DecodeReport* report = nullptr);
 void write_mesh_file(const TriMesh& mesh, const std::string& path,

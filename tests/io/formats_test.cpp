@@ -81,7 +81,7 @@ TEST(Formats, NamesAndExtensions) {
   EXPECT_EQ(format_from_path("x.Off"), MeshFormat::off);
   EXPECT_EQ(format_from_path("x.stl"), MeshFormat::stl);
   EXPECT_EQ(format_from_path("x.GLB"), MeshFormat::glb);
-  EXPECT_THROW(format_from_path("x.gltf"), InvalidInput);  // JSON glTF: not supported
+  EXPECT_EQ(format_from_path("x.gltf"), MeshFormat::glb);  // the glTF reader takes both containers
   EXPECT_THROW(format_from_path("dir.obj/file"), InvalidInput);
   try {
     format_from_path("some/mesh.xyz");
@@ -209,8 +209,10 @@ TEST(Glb, BadInputIsInvalidInputSayingWhat) {
   };
   EXPECT_NE(message("").find("empty"), std::string::npos) << message("");
   EXPECT_NE(message("glTF").find("too short"), std::string::npos) << message("glTF");
-  EXPECT_NE(message("{\"asset\":{\"version\":\"2.0\"}}   ").find("not a binary glTF"),
-            std::string::npos);
+  // JSON is read as a .gltf: without meshes it has no triangles; other bytes are no glTF.
+  EXPECT_NE(message("{\"asset\":{\"version\":\"2.0\"}}   ").find("no triangles"), std::string::npos)
+      << message("{\"asset\":{\"version\":\"2.0\"}}");
+  EXPECT_NE(message("solid ascii stl, not glTF").find("not a binary glTF"), std::string::npos);
   const std::string bytes = encode_mesh(testing::uv_sphere(8, 12), MeshFormat::glb);
   EXPECT_NE(message(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
   std::string v1 = bytes;
