@@ -33,6 +33,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "client/remesh_client.h"
@@ -122,6 +123,9 @@ void isolation_overhead(int reps) {
   std::vector<double> t_thread, t_process;
   std::string bytes_thread, bytes_process;
   auto once = [&](server::Server& s, std::vector<double>& times, std::string& bytes) {
+    // A pause before each job, as between the jobs of a server that is not saturated: the
+    // worker for the next job has started and warmed up by then.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     client::RemeshClient c(client_options(s, 256u << 10));
     const auto t0 = Clock::now();
     bytes = c.submit(job).result;

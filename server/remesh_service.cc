@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/io/mesh_io.h"
+#include "core/io/mesh_peek.h"
 #include "core/util/errors.h"
 #include "core/util/json.h"
 #include "server/job_spec.h"
@@ -142,7 +143,12 @@ class RemesherService::Job final
     if (service_->draining_)
       throw RpcError(grpc::StatusCode::UNAVAILABLE, "server is shutting down; retry elsewhere");
     // The upload is decoded by the job itself (in its worker process), not here: a reaction
-    // must stay fast, and a decoder that crashes must not take the server with it.
+    // must stay fast, and a decoder that crashes must not take the server with it. Only the
+    // vertex count an OBJ or PLY declares is scanned, so that a mesh over max_vertices is
+    // refused at once instead of after waiting for a worker.
+    io::DecodeOptions limits;
+    limits.max_vertices = service_->options_.max_vertices;
+    io::check_declared_size(input_, plan_.input, limits);
     admitted_ = Clock::now();
     refs_.fetch_add(1);  // the worker's reference
     std::optional<int> position;
@@ -223,19 +229,12 @@ class RemesherService::Job final
       vertices_in_ = vertices;
       faces_in_ = faces;
     };
-    if (!o.worker_binary.empty()) {
-      WorkerLaunch launch;
-      launch.binary = o.worker_binary;
-      launch.max_vertices = o.max_vertices;
-      launch.max_iterations = o.max_iterations;
-      launch.max_mesh_bytes = o.max_mesh_bytes;
-      launch.memory_limit_bytes = o.job_memory_limit_bytes;
-      launch.fault_hooks = o.test_fault_hooks;
+    if (service_->starter_) {
       auto relay = [&](v1::RemeshEvent ev) {
         count_stage(ev.metrics().stage());
         emit(std::move(ev));
       };
-      return run_in_worker(launch, spec_, std::move(input_), relay, decoded, token_);
+      return run_in_worker(*service_->starter_, spec_, std::move(input_), relay, decoded, token_);
     }
     JobHooks hooks;
     hooks.decoded = decoded;
@@ -422,6 +421,16 @@ class RemesherService::Job final
 RemesherService::RemesherService(ServiceOptions options)
     : options_(std::move(options)), pool_(options_.workers, options_.max_queue) {
   options_.workers = pool_.workers();
+  if (!options_.worker_binary.empty()) {
+    WorkerLaunch launch;
+    launch.binary = options_.worker_binary;
+    launch.max_vertices = options_.max_vertices;
+    launch.max_iterations = options_.max_iterations;
+    launch.max_mesh_bytes = options_.max_mesh_bytes;
+    launch.memory_limit_bytes = options_.job_memory_limit_bytes;
+    launch.fault_hooks = options_.test_fault_hooks;
+    starter_ = std::make_unique<WorkerStarter>(std::move(launch), options_.workers);
+  }
 }
 
 RemesherService::~RemesherService() { pool_.stop(); }

@@ -22,6 +22,7 @@
 #include "remesh/v1/remesh.grpc.pb.h"
 #include "server/job_exec.h"
 #include "server/worker_pool.h"
+#include "server/worker_process.h"
 
 namespace remesh::server {
 
@@ -81,6 +82,7 @@ class RemesherService final : public v1::Remesher::CallbackService {
 
   ServiceOptions options_;
   WorkerPool pool_;
+  std::unique_ptr<WorkerStarter> starter_;  // worker processes (null: jobs on pool threads)
   std::atomic<bool> draining_{false};
   std::atomic<uint64_t> next_job_{1};
   mutable std::mutex jobs_mu_;

@@ -40,7 +40,6 @@ struct Args {
   int max_iterations = 1000;
   uint64_t max_mesh_bytes = 0;
   uint64_t memory_limit = 0;
-  int64_t deadline_ms = 0;
   bool fault_hooks = false;
 };
 
@@ -58,7 +57,6 @@ Args parse_args(int argc, char** argv) {
     else if (k == "--max-iterations") a.max_iterations = std::stoi(v);
     else if (k == "--max-mesh-bytes") a.max_mesh_bytes = std::stoull(v);
     else if (k == "--memory-limit") a.memory_limit = std::stoull(v);
-    else if (k == "--deadline-ms") a.deadline_ms = std::stoll(v);
     else throw std::invalid_argument("unknown flag " + k);
   }
   return a;
@@ -124,16 +122,22 @@ int main(int argc, char** argv) {
   omout().disable();
   omerr().disable();
 
+  // Loaded and waiting: the job arrives when a pool thread takes this worker.
+  auto deadline_frame = remesh::server::worker_wire::read_frame(kChannel);
+  if (!deadline_frame) return 0;  // the server stopped without using this worker
   remesh::CancelToken token;
-  if (args.deadline_ms > 0)
-    token.set_deadline(std::chrono::steady_clock::now() + std::chrono::milliseconds(args.deadline_ms));
   try {
     auto spec_frame = remesh::server::worker_wire::read_frame(kChannel);
     auto mesh_frame = remesh::server::worker_wire::read_frame(kChannel);
-    if (!spec_frame || spec_frame->type != 'J' || !mesh_frame || mesh_frame->type != 'M') {
+    if (deadline_frame->type != 'T' || deadline_frame->payload.size() != 8 || !spec_frame ||
+        spec_frame->type != 'J' || !mesh_frame || mesh_frame->type != 'M') {
       std::cerr << "remesh-worker: no job on descriptor 3" << std::endl;
       return 2;
     }
+    int64_t deadline_ms = 0;
+    std::memcpy(&deadline_ms, deadline_frame->payload.data(), 8);
+    if (deadline_ms > 0)
+      token.set_deadline(std::chrono::steady_clock::now() + std::chrono::milliseconds(deadline_ms));
     remesh::v1::JobSpec spec;
     if (!spec.ParseFromString(spec_frame->payload)) throw remesh::InvalidInput("JobSpec: unreadable");
     std::string().swap(spec_frame->payload);

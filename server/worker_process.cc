@@ -71,7 +71,7 @@ int high_fd(int fd) {
   return moved;
 }
 
-/// The spawned worker: killed and reaped on every path out of run_in_worker.
+/// A spawned worker: killed and reaped when destroyed (unless it already exited).
 class Child {
  public:
   Child(const std::vector<std::string>& argv, int channel, int err) {
@@ -92,7 +92,14 @@ class Child {
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
-    const int rc = posix_spawn(&pid_, argv[0].c_str(), &fa, &attr, args.data(), environ);
+    // Every symbol bound at start, while the worker waits for its job, not during it.
+    std::vector<char*> env;
+    std::string bind_now = "LD_BIND_NOW=1";
+    for (char** e = environ; *e; ++e)
+      if (std::strncmp(*e, "LD_BIND_NOW=", 12) != 0) env.push_back(*e);
+    env.push_back(bind_now.data());
+    env.push_back(nullptr);
+    const int rc = posix_spawn(&pid_, argv[0].c_str(), &fa, &attr, args.data(), env.data());
     posix_spawn_file_actions_destroy(&fa);
     posix_spawnattr_destroy(&attr);
     if (rc != 0)
@@ -141,6 +148,40 @@ class Child {
   bool reaped_ = false, killed_ = false;
   int status_ = 0;
 };
+
+}  // namespace
+
+/// A started worker and the server's ends of its channel and stderr.
+struct StartedWorker {
+  Fd channel, err;
+  std::unique_ptr<Child> child;
+};
+
+namespace {
+
+std::unique_ptr<StartedWorker> spawn_worker(const WorkerLaunch& launch) {
+  std::vector<std::string> argv{launch.binary,
+                                "--max-vertices", std::to_string(launch.max_vertices),
+                                "--max-iterations", std::to_string(launch.max_iterations),
+                                "--max-mesh-bytes", std::to_string(launch.max_mesh_bytes),
+                                "--memory-limit", std::to_string(launch.memory_limit_bytes)};
+  if (launch.fault_hooks) argv.emplace_back("--fault-hooks");
+  int sv[2], ep[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
+    throw RpcError(grpc::StatusCode::INTERNAL,
+                   std::string("worker: cannot make its channel: ") + std::strerror(errno));
+  auto w = std::make_unique<StartedWorker>();
+  w->channel.fd = sv[0];
+  Fd theirs(high_fd(sv[1]));
+  if (::pipe2(ep, O_CLOEXEC) != 0)
+    throw RpcError(grpc::StatusCode::INTERNAL,
+                   std::string("worker: cannot make its stderr pipe: ") + std::strerror(errno));
+  w->err.fd = ep[0];
+  Fd err_write(high_fd(ep[1]));
+  w->child = std::make_unique<Child>(argv, theirs.fd, err_write.fd);
+  ::fcntl(w->err.fd, F_SETFL, O_NONBLOCK);
+  return w;
+}
 
 /// The server's side of one worker: writes the job, reads frames, keeps the stderr tail.
 class Supervisor {
@@ -307,36 +348,68 @@ std::string default_worker_binary() {
   return (self.parent_path() / "remesh-worker").string();
 }
 
-JobOutput run_in_worker(const WorkerLaunch& launch, const v1::JobSpec& spec, std::string input,
+WorkerStarter::WorkerStarter(WorkerLaunch launch, int warm)
+    : launch_(std::move(launch)), warm_(std::max(0, warm)) {
+  std::lock_guard lock(mu_);
+  while (static_cast<int>(waiting_.size()) < warm_) waiting_.push_back(spawn_worker(launch_));
+}
+
+WorkerStarter::~WorkerStarter() = default;
+
+std::unique_ptr<StartedWorker> WorkerStarter::take() {
+  std::unique_ptr<StartedWorker> w;
+  {
+    std::lock_guard lock(mu_);
+    // A waiting worker that has exited (killed while idle) is replaced, not used.
+    while (!waiting_.empty() && !w) {
+      w = std::move(waiting_.back());
+      waiting_.pop_back();
+      if (w->child->try_wait()) w.reset();
+    }
+  }
+  return w ? std::move(w) : spawn_worker(launch_);
+}
+
+void WorkerStarter::replenish() {
+  {
+    std::lock_guard lock(mu_);
+    if (static_cast<int>(waiting_.size()) >= warm_) return;
+  }
+  std::unique_ptr<StartedWorker> next = spawn_worker(launch_);
+  std::lock_guard lock(mu_);
+  if (static_cast<int>(waiting_.size()) < warm_) waiting_.push_back(std::move(next));
+}
+
+JobOutput run_in_worker(WorkerStarter& starter, const v1::JobSpec& spec, std::string input,
                         const std::function<void(v1::RemeshEvent)>& on_metrics,
                         const std::function<void(int64_t, int64_t)>& on_decoded,
                         const CancelToken& cancel) {
-  std::vector<std::string> argv{launch.binary,
-                                "--max-vertices", std::to_string(launch.max_vertices),
-                                "--max-iterations", std::to_string(launch.max_iterations),
-                                "--max-mesh-bytes", std::to_string(launch.max_mesh_bytes),
-                                "--memory-limit", std::to_string(launch.memory_limit_bytes)};
-  if (const auto d = cancel.deadline()) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(*d - Clock::now());
-    argv.insert(argv.end(), {"--deadline-ms", std::to_string(std::max<int64_t>(1, left.count()))});
-  }
-  if (launch.fault_hooks) argv.emplace_back("--fault-hooks");
+  const std::unique_ptr<StartedWorker> worker = starter.take();
+  // The next job's worker starts once this one is done, so that its start-up does not take
+  // CPU from this job.
+  struct Replenish {
+    WorkerStarter& s;
+    ~Replenish() {
+      try {
+        s.replenish();
+      } catch (...) {  // no process now: the next job starts its own (and reports why not)
+      }
+    }
+  } replenish{starter};
+  Child& child = *worker->child;
+  Supervisor sup(child, worker->channel.fd, worker->err.fd, cancel);
 
-  int sv[2], ep[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0 || ::pipe2(ep, O_CLOEXEC) != 0)
-    throw RpcError(grpc::StatusCode::INTERNAL,
-                   std::string("worker: cannot make its channel: ") + std::strerror(errno));
-  Fd ours(sv[0]), theirs(high_fd(sv[1])), err_read(ep[0]), err_write(high_fd(ep[1]));
-  Child child(argv, theirs.fd, err_write.fd);
-  theirs.reset();
-  err_write.reset();
-  ::fcntl(err_read.fd, F_SETFL, O_NONBLOCK);
-  Supervisor sup(child, ours.fd, err_read.fd, cancel);
-
+  int64_t deadline_ms = 0;
+  if (const auto d = cancel.deadline())
+    deadline_ms = std::max<int64_t>(
+        1, std::chrono::duration_cast<std::chrono::milliseconds>(*d - Clock::now()).count());
+  std::string deadline(8, '\0');
+  std::memcpy(deadline.data(), &deadline_ms, 8);
   std::string spec_bytes;
   spec.SerializeToString(&spec_bytes);
-  const std::string h1 = frame_header('J', spec_bytes.size()), h2 = frame_header('M', input.size());
-  sup.send({h1, spec_bytes, h2, input});
+  const std::string h0 = frame_header('T', 8), h1 = frame_header('J', spec_bytes.size()),
+                    h2 = frame_header('M', input.size());
+  sup.send({h0, deadline, h1, spec_bytes, h2, input});
   std::string().swap(input);
 
   JobOutput out;

@@ -6,6 +6,7 @@
 // client_tag "fault:segv|abort|alloc|hang", honoured by remesh-worker).
 #include <sys/wait.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "tests/reliability/reliability_support.h"
@@ -100,6 +101,35 @@ TEST_F(IsolationTest, CrashesOomAndHangsFailOnlyTheirOwnJob) {
     std::string any;
     return !(children >> any);
   }, kSlow * 5000ms)) << "worker processes left behind";
+}
+
+TEST_F(IsolationTest, EveryCorpusGltfEndsWithItsOwnStatusAndTheServerStays) {
+  // The glTF files that independent tools wrote (tests/data/gltf): each is remeshed, or refused
+  // with INVALID_ARGUMENT (the file without triangles; the .gltf whose buffers are other files),
+  // and the server serves on.
+  start({"--workers", "2"});
+  auto c = client();
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(REMESH_REAL_DATA) + "/gltf")) {
+    const std::string name = entry.path().filename().string();
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".glb" && ext != ".gltf") continue;
+    ++files;
+    client::Job j;
+    j.mesh = test_support::slurp(entry.path());
+    j.input_format = "glb";
+    j.output_format = "obj";
+    j.options.optimize_iterations = 1;
+    const auto r = outcome(c, j);
+    const bool refuse = name == "points_lines_only.glb" || name == "external.gltf";
+    EXPECT_EQ(r.first, refuse ? Code::INVALID_ARGUMENT : Code::OK)
+        << name << ": " << (r.first == Code::OK ? "ok" : r.second);
+    if (r.first == Code::OK) {
+      EXPECT_GT(io::decode_mesh(r.second, io::MeshFormat::obj).n_faces(), 0u) << name;
+    }
+  }
+  EXPECT_GE(files, 20);
+  expect_server_still_serving(*server_);
 }
 
 TEST_F(IsolationTest, FaultTagsAreOrdinaryTagsWithoutTheTestFlag) {
