@@ -28,6 +28,7 @@ JobOutput execute_job(const v1::JobSpec& spec, JobPlan plan, std::string input,
                    : pipeline::run_pipeline(std::move(mesh), plan.options, decoded.repair,
                                             hooks.progress, cancel);
   result.mesh.garbage_collection();
+  result.warnings.insert(result.warnings.begin(), decoded.warnings.begin(), decoded.warnings.end());
   JobOutput out;
   out.result = encode_job_result(result, plan, spec);
   if (report_input) {

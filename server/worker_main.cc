@@ -7,6 +7,7 @@
 // --enable-test-faults): a JobSpec.client_tag of "fault:segv" dies of SIGSEGV, "fault:abort"
 // aborts, "fault:hang" sleeps without end, "fault:alloc" allocates until the memory limit
 // stops it.
+#include <malloc.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -118,6 +119,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // A fresh process would otherwise mmap and page-fault every large block anew on each use
+  // (glibc raises its mmap threshold only as blocks are freed), which made a small job about
+  // 25 % slower than on a long-running server's thread: keep blocks up to 64 MiB in the heap
+  // and the freed heap mapped.
+  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 1 << 30);
   omlog().disable();
   omout().disable();
   omerr().disable();
