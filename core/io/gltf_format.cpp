@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -109,17 +110,25 @@ uint64_t claimed_triangles(const Document& doc, const Primitive& p, const std::s
   return n >= 3 ? n - 2 : 0;
 }
 
-/// A primitive before placement: positions in its mesh's space and triangles indexing them.
+using Positions = std::shared_ptr<const std::vector<Vec3>>;
+
+/// A primitive before placement: positions in its mesh's space (shared by the primitives that
+/// use the same POSITION accessor) and triangles indexing them.
 struct LocalPrimitive {
-  std::vector<Vec3> positions;
+  Positions positions;
   Triangles triangles;
 };
 
+/// `budget`: accessor elements still allowed (gltf_accessors.h); `cache`: positions by accessor.
 LocalPrimitive read_plain(const Document& doc, const Primitive& p, const std::string& where,
-                          uint64_t& budget) {
+                          uint64_t& budget, std::map<int, Positions>& cache) {
   LocalPrimitive r;
-  r.positions = read_positions(doc, p.position, where + " POSITION", budget);
-  const uint64_t nv = r.positions.size();
+  Positions& positions = cache[p.position];
+  if (!positions)
+    positions = std::make_shared<const std::vector<Vec3>>(
+        read_positions(doc, p.position, where + " POSITION", budget));
+  r.positions = positions;
+  const uint64_t nv = positions->size();
   if (p.indices < 0) {
     if (p.mode == kTriangles && nv % 3)
       throw InvalidInput(where + ": " + std::to_string(nv) +
@@ -166,27 +175,28 @@ LocalPrimitive read_draco(const Document& doc, const Primitive& p, const std::st
   check_position_attribute(*pos, what);
   const Accessor* acc =
       p.position >= 0 ? &accessor_at(doc, p.position, where + " POSITION") : nullptr;
-  LocalPrimitive r;
-  r.positions.resize(pos->size());
-  for (size_t i = 0; i < r.positions.size(); ++i) {
+  std::vector<Vec3> positions(pos->size());
+  for (size_t i = 0; i < positions.size(); ++i) {
     double x[3] = {0, 0, 0};
     if (!pos->ConvertValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)), 3, x))
       throw InvalidInput(what + ": cannot read position " + std::to_string(i));
     for (int k = 0; k < 3; ++k)
-      r.positions[i][k] = acc ? dequantize(x[k], acc->component_type, acc->normalized) : x[k];
-    if (!r.positions[i].allFinite())
+      positions[i][k] = acc ? dequantize(x[k], acc->component_type, acc->normalized) : x[k];
+    if (!positions[i].allFinite())
       throw InvalidInput(what + ": position " + std::to_string(i) + " is not finite");
   }
+  LocalPrimitive r;
   r.triangles.resize(dm->num_faces());
   for (uint32_t f = 0; f < dm->num_faces(); ++f)
     for (int k = 0; k < 3; ++k) {
       const uint32_t value = pos->mapped_index(dm->face(draco::FaceIndex(f))[k]).value();
-      if (value >= r.positions.size())
+      if (value >= positions.size())
         throw InvalidInput(what + ": face " + std::to_string(f) + " maps to position " +
                            std::to_string(value) + ", past the " +
-                           std::to_string(r.positions.size()));
+                           std::to_string(positions.size()));
       r.triangles[f][k] = static_cast<int>(value);
     }
+  r.positions = std::make_shared<const std::vector<Vec3>>(std::move(positions));
   return r;
 }
 
@@ -199,13 +209,13 @@ class SceneSoup {
 
   void add(const Instance& inst, int prim, const LocalPrimitive& local) {
     segments_.push_back({triangles.size(), inst.node, inst.mesh, prim});
-    std::vector<int> vertex(local.positions.size(), -1);  // local index -> welded vertex
+    const std::vector<Vec3>& positions = *local.positions;
+    std::vector<int> vertex(positions.size(), -1);  // local index -> welded vertex
     for (const auto& t : local.triangles) {
       std::array<int, 3> w{};
       for (int k = 0; k < 3; ++k) {
         int& v = vertex[static_cast<size_t>(t[static_cast<size_t>(k)])];
-        if (v < 0)
-          v = weld(inst, prim, local.positions[static_cast<size_t>(t[static_cast<size_t>(k)])]);
+        if (v < 0) v = weld(inst, prim, positions[static_cast<size_t>(t[static_cast<size_t>(k)])]);
         w[static_cast<size_t>(k)] = v;
       }
       if (inst.mirrored) std::swap(w[1], w[2]);
@@ -313,9 +323,12 @@ TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeR
   }
   check_limits(0, static_cast<int64_t>(claimed), options, "glTF");
 
-  // Each primitive read once, placed once per instance.
-  uint64_t budget = std::max<uint64_t>(1'000'000, 64 * uint64_t{bytes.size()});
+  // Each primitive read once, placed once per instance. Accessor elements read: without
+  // aliasing at most one per input byte; 4 per byte (and a million zeros) leaves room for
+  // accessors that share data while bounding what aliased or view-less ones can allocate.
+  uint64_t budget = std::max<uint64_t>(1'000'000, 4 * uint64_t{bytes.size()});
   std::map<std::pair<int, int>, LocalPrimitive> local;
+  std::map<int, Positions> positions;
   SceneSoup soup(options);
   for (const Instance& inst : instances) {
     const auto& prims = doc.meshes[static_cast<size_t>(inst.mesh)].primitives;
@@ -328,7 +341,7 @@ TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeR
         const std::string where = primitive_name(inst.mesh, static_cast<int>(pi));
         it = local
                  .emplace(key, p.draco ? read_draco(doc, p, where, options)
-                                       : read_plain(doc, p, where, budget))
+                                       : read_plain(doc, p, where, budget, positions))
                  .first;
       }
       soup.add(inst, static_cast<int>(pi), it->second);

@@ -53,12 +53,21 @@ constexpr int kMaxJsonDepth = 64;
 
 [[noreturn]] void fail(const std::string& what) { throw InvalidInput("glTF: " + what); }
 
+/// Text from the file as it may appear in a one-line message: control characters become '?',
+/// and it is cut after `max` bytes.
+std::string printable(const std::string& s, size_t max = 80) {
+  std::string r = s.substr(0, max);
+  for (char& c : r)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s.size() > max ? r + "..." : r;
+}
+
 /// "accessors[3].bufferView" from the keys and indices that lead to a JSON value.
 struct JsonPath {
   std::vector<std::string> parts;
   std::string text() const {
     std::string s;
-    for (const auto& p : parts) s += (p[0] == '[' || s.empty()) ? p : "." + p;
+    for (const auto& p : parts) s += (!p.empty() && p[0] == '[') || s.empty() ? p : "." + p;
     return s.empty() ? "the document" : s;
   }
 };
@@ -82,7 +91,7 @@ void scan_json(const Json& v, JsonPath& path, int depth, bool in_extras) {
   }
   if (v.is_object()) {
     for (auto it = v.begin(); it != v.end(); ++it) {
-      path.parts.push_back(it.key());
+      path.parts.push_back(printable(it.key()));
       scan_json(it.value(), path, depth + 1, in_extras || it.key() == "extras");
       path.parts.pop_back();
     }
@@ -116,7 +125,7 @@ void check_resources(const Json& root, bool binary, std::vector<std::string>& wa
       if (!buf.is_object()) fail(where + " is not a JSON object");
       const auto uri = buf.find("uri");
       if (uri != buf.end() && uri->is_string() && !is_data_uri(uri->get<std::string>()))
-        fail(where + " is the external file '" + uri->get<std::string>() +
+        fail(where + " is the external file '" + printable(uri->get<std::string>()) +
              "': a job is the bytes of one file, so buffers must be embedded (convert it to "
              ".glb, or embed its buffers as data: URIs)");
       if (uri == buf.end() && !binary)
@@ -145,7 +154,7 @@ void check_resources(const Json& root, bool binary, std::vector<std::string>& wa
       const auto uri = image.is_object() ? image.find("uri") : image.end();
       if (uri != image.end() && uri->is_string() && !is_data_uri(uri->get<std::string>()))
         warnings.push_back("glTF: image " + std::to_string(i) + " is the external file '" +
-                           uri->get<std::string>() + "'; not read");
+                           printable(uri->get<std::string>()) + "'; not read");
     }
 }
 
@@ -362,7 +371,7 @@ Document parse(std::string_view bytes, bool binary) {
     fail(std::string("tinygltf: ") + e.what());
   }
   if (!ok) {
-    std::string first = err.substr(0, err.find('\n'));
+    const std::string first = printable(err.substr(0, err.find('\n')), 240);
     fail("tinygltf: " + (first.empty() ? std::string("cannot parse the file") : first));
   }
   std::string().swap(rebuilt);

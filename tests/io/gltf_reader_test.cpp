@@ -245,6 +245,27 @@ TEST(GltfReader, LimitsAreCheckedBeforeReading) {
   EXPECT_THROW(many.read({.max_faces = 1000}), LimitExceeded);
 }
 
+TEST(GltfReader, PrimitivesSharingPositionsReadThemOnce) {
+  // 20 primitives on one sparse POSITION accessor of 900000 elements (zeros but for the
+  // tetrahedron's 4): read once it fits the element budget, read per primitive it would not.
+  Tetra t;
+  t.bin += std::string("\0\1\2\3", 4);
+  t.doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 72}, {"byteLength", 4}});
+  t.doc["buffers"][0]["byteLength"] = 76;
+  t.doc["accessors"][0] = json::parse(R"({"componentType": 5126, "count": 900000, "type": "VEC3",
+    "sparse": {"count": 4, "indices": {"bufferView": 2, "componentType": 5121},
+               "values": {"bufferView": 0}}})");
+  t.doc["meshes"][0]["primitives"] = json::array();
+  for (int i = 0; i < 20; ++i)
+    t.doc["meshes"][0]["primitives"].push_back(
+        json::parse(R"({"attributes": {"POSITION": 0}, "indices": 1})"));
+  DecodeReport r;
+  const TriMesh m = t.read({.repair = true}, &r);
+  EXPECT_EQ(r.faces_read, 80);
+  EXPECT_EQ(m.n_faces(), 4u);  // the copies are exact duplicates
+  EXPECT_NEAR(testing::signed_volume(m), 1.0 / 6, 1e-12);
+}
+
 TEST(GltfReader, JsonGltfWithDataUrisAndAnExternalImage) {
   Tetra t;
   static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
