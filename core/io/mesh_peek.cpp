@@ -1,7 +1,6 @@
 #include "core/io/mesh_peek.h"
 
 #include <cstring>
-#include <string>
 
 #include "core/io/mesh_builder.h"
 
@@ -54,7 +53,7 @@ std::optional<int64_t> declared_vertices(std::string_view bytes, MeshFormat form
 void check_declared_size(std::string_view bytes, MeshFormat format, const DecodeOptions& options) {
   if (options.max_vertices <= 0) return;
   if (const auto n = declared_vertices(bytes, format))
-    detail::check_limits(*n, 0, options, std::string(format_name(format)));
+    detail::check_limits(*n, 0, options, format == MeshFormat::obj ? "OBJ" : "PLY");
 }
 
 }  // namespace remesh::io
