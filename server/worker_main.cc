@@ -42,6 +42,7 @@ struct Args {
   uint64_t max_mesh_bytes = 0;
   uint64_t memory_limit = 0;
   bool fault_hooks = false;
+  int64_t parent = 0;  ///< the server's pid (it may be 1, as PID 1 of a container)
 };
 
 Args parse_args(int argc, char** argv) {
@@ -58,6 +59,7 @@ Args parse_args(int argc, char** argv) {
     else if (k == "--max-iterations") a.max_iterations = std::stoi(v);
     else if (k == "--max-mesh-bytes") a.max_mesh_bytes = std::stoull(v);
     else if (k == "--memory-limit") a.memory_limit = std::stoull(v);
+    else if (k == "--parent") a.parent = std::stoll(v);
     else throw std::invalid_argument("unknown flag " + k);
   }
   return a;
@@ -104,7 +106,6 @@ void run_fault_hook(const std::string& tag, const Args& args) {
 
 int main(int argc, char** argv) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (::getppid() == 1) return 4;  // the server died before we could ask
   Args args;
   try {
     args = parse_args(argc, argv);
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
     std::cerr << "remesh-worker: " << e.what() << std::endl;
     return 2;
   }
+  if (args.parent > 0 && ::getppid() != args.parent) return 4;  // the server died before we asked
   if (args.memory_limit > 0) {
     const rlimit lim{args.memory_limit, args.memory_limit};
     if (::setrlimit(RLIMIT_AS, &lim) != 0) {

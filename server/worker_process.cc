@@ -164,7 +164,8 @@ std::unique_ptr<StartedWorker> spawn_worker(const WorkerLaunch& launch) {
                                 "--max-vertices", std::to_string(launch.max_vertices),
                                 "--max-iterations", std::to_string(launch.max_iterations),
                                 "--max-mesh-bytes", std::to_string(launch.max_mesh_bytes),
-                                "--memory-limit", std::to_string(launch.memory_limit_bytes)};
+                                "--memory-limit", std::to_string(launch.memory_limit_bytes),
+                                "--parent", std::to_string(::getpid())};
   if (launch.fault_hooks) argv.emplace_back("--fault-hooks");
   int sv[2], ep[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
