@@ -94,13 +94,29 @@ TEST_F(IsolationTest, CrashesOomAndHangsFailOnlyTheirOwnJob) {
     EXPECT_THAT(got["alloc"].second, HasSubstr("memory limit"));
   }
   expect_server_still_serving(*server_);
-  // Every worker was reaped: the server has no child processes left once idle.
+  // Every job's worker was reaped: once idle, the server's children are only the workers that
+  // wait for the next jobs (one per pool thread), none of them a zombie.
+  auto children = [&] {
+    std::vector<std::string> pids;
+    const std::string task = "/proc/" + std::to_string(server_->pid()) + "/task";
+    for (const auto& t : std::filesystem::directory_iterator(task)) {
+      std::ifstream in(t.path() / "children");
+      for (std::string pid; in >> pid;) pids.push_back(pid);
+    }
+    return pids;
+  };
   EXPECT_TRUE(wait_until([&] {
-    std::ifstream children("/proc/" + std::to_string(server_->pid()) + "/task/" +
-                           std::to_string(server_->pid()) + "/children");
-    std::string any;
-    return !(children >> any);
-  }, kSlow * 5000ms)) << "worker processes left behind";
+    const auto pids = children();
+    if (pids.size() > 5) return false;
+    for (const auto& pid : pids) {
+      std::ifstream stat("/proc/" + pid + "/stat");
+      std::string line;
+      std::getline(stat, line);
+      const auto close = line.rfind(')');
+      if (close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z') return false;
+    }
+    return true;
+  }, kSlow * 5000ms)) << children().size() << " child processes: worker processes left behind";
 }
 
 TEST_F(IsolationTest, EveryCorpusGltfEndsWithItsOwnStatusAndTheServerStays) {
