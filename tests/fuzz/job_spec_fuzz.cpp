@@ -73,8 +73,10 @@ void check_spec(const remesh::v1::JobSpec& spec) {
   if (!std::isfinite(o.target_edge) || o.target_edge < 0 || !std::isfinite(o.target_edge_rel) ||
       o.target_edge_rel < 0)
     die("validate_options", "accepted a non-finite or negative target edge");
-  if (o.adapt && o.target_edge <= 0 && o.target_edge_rel <= 0)
-    die("validate_options", "accepted adapt without a target edge");
+  // Adapt needs a size: a target edge (absolute or relative) or a tolerance (error-driven sizing).
+  if (o.adapt && o.target_edge <= 0 && o.target_edge_rel <= 0 && o.tolerance <= 0 &&
+      o.tolerance_rel <= 0)
+    die("validate_options", "accepted adapt without a target edge or a tolerance");
   if (!std::isfinite(o.evolve_time) || o.evolve_time < 0 || !std::isfinite(o.evolve_dt) ||
       o.evolve_dt < 0)
     die("validate_options", "accepted a non-finite or negative evolve time/step");
