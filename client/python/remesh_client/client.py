@@ -280,6 +280,15 @@ def _health_response(data):
     return status
 
 
+def _input_format(path):
+    """The input format of a mesh file from its extension; RemeshError when unknown."""
+    fmt = os.path.splitext(os.fspath(path))[1].lower().lstrip(".")
+    if fmt not in _INPUT_FORMATS:
+        raise _invalid(f"{path}: unknown mesh file extension (expected .obj .drc .ply "
+                       ".off .stl .glb)")
+    return fmt
+
+
 def _read_pem(value):
     if isinstance(value, bytes):
         return value
@@ -354,13 +363,26 @@ class Client:
             passes the call is cancelled and the server stops the job (DEADLINE_EXCEEDED).
         retries: extra attempts of a job on UNAVAILABLE or a full queue (default 3).
         tls_target_name: TLS server-name override (test certificates only).
+        channel_options: extra gRPC channel arguments, ``(name, value)`` pairs (e.g.
+            ``[("grpc.lb_policy_name", "round_robin")]``).
+
+    ``address`` may also be a comma list of replicas, ``HOST1:PORT1,HOST2:PORT2``:
+    :meth:`remesh_many` spreads its jobs over them (``replicas``); the other calls use the
+    first one.
 
     Use as a context manager (``with Client(addr) as c: ...``) or call :meth:`close`.
     """
 
     def __init__(self, address, *, token=None, tls_root_cert=None, timeout=None, retries=3,
-                 tls_target_name=None):
+                 tls_target_name=None, channel_options=None):
         self.address = address
+        self.replicas = [a.strip() for a in str(address).split(",") if a.strip()]
+        if not self.replicas:
+            raise ValueError(f"address: {address!r} names no server")
+        # What remesh_many needs to open one Client per replica with the same settings.
+        self._settings = dict(token=token, tls_root_cert=tls_root_cert, timeout=timeout,
+                              tls_target_name=tls_target_name,
+                              channel_options=[tuple(o) for o in channel_options or ()])
         self.timeout = timeout
         self.retries = int(retries)
         self.backoff_s = 0.2
@@ -370,14 +392,16 @@ class Client:
                    ("grpc.max_send_message_length", 8 << 20),
                    ("grpc.keepalive_time_ms", 30000),
                    ("grpc.keepalive_timeout_ms", 20000)]
+        options += self._settings["channel_options"]
+        target = self.replicas[0]
         if tls_root_cert is not None and tls_root_cert is not False:
             pem = None if tls_root_cert is True else _read_pem(tls_root_cert)
             creds = grpc.ssl_channel_credentials(root_certificates=pem)
             if tls_target_name:
                 options.append(("grpc.ssl_target_name_override", tls_target_name))
-            self._channel = grpc.secure_channel(address, creds, options=options)
+            self._channel = grpc.secure_channel(target, creds, options=options)
         else:
-            self._channel = grpc.insecure_channel(address, options=options)
+            self._channel = grpc.insecure_channel(target, options=options)
         self._stub = pb_grpc.RemesherStub(self._channel)
         self._health = self._channel.unary_unary(
             "/grpc.health.v1.Health/Check", request_serializer=_health_request,
@@ -501,16 +525,42 @@ class Client:
         job succeeded. Takes the keyword options of :meth:`remesh` (not ``output_format``);
         ``report`` may also be a path, where the HTML report is written.
         """
-        in_fmt = os.path.splitext(os.fspath(in_path))[1].lower().lstrip(".")
+        _input_format(in_path)
         out_fmt = os.path.splitext(os.fspath(out_path))[1].lower().lstrip(".")
-        if in_fmt not in _INPUT_FORMATS:
-            raise _invalid(f"{in_path}: unknown mesh file extension (expected .obj .drc .ply "
-                           ".off .stl .glb)")
         if out_fmt not in _FORMATS:
             raise _invalid(f"{out_path}: unknown output extension (expected .obj .drc .ply "
                            ".off .stl .glb .msh .vtu)")
         if "output_format" in options:
             raise TypeError("remesh_file: the output format comes from out_path's extension")
+        report_path = options.get("report")
+        if isinstance(report_path, (str, os.PathLike)):
+            options["report"] = True
+        else:
+            report_path = None
+        result = self._file_job(in_path, out_fmt, options)
+        result.write(out_path)
+        if report_path is not None:
+            result.write_report(report_path)
+        return result
+
+    def remesh_many(self, paths, out_dir, *, jobs=4, attempts=4, output_format=None,
+                    progress=False, on_record=None, **options):
+        """Remeshes many mesh files, ``jobs`` at a time, over this client's server(s); returns
+        one record (dict) per input. See :func:`remesh_client.batch.remesh_many`: the outputs,
+        the retries on other replicas, ``out_dir/manifest.jsonl`` and resuming from it."""
+        from . import batch
+        return batch.remesh_many(self, paths, out_dir, jobs=jobs, attempts=attempts,
+                                 output_format=output_format, progress=progress,
+                                 on_record=on_record, **options)
+
+    # -- internals --
+
+    def _file_job(self, in_path, out_fmt, options):
+        """One job on the file ``in_path`` with output format ``out_fmt``: the Result (the
+        caller writes it). ``options`` are remesh()'s keywords (also on_metrics, progress,
+        timeout; not output_format)."""
+        options = dict(options)
+        in_fmt = _input_format(in_path)
         try:
             total = os.path.getsize(in_path)
         except OSError as e:
@@ -519,21 +569,10 @@ class Client:
         progress = options.pop("progress", False)
         timeout = options.pop("timeout", None)
         options.setdefault("tag", os.path.basename(os.fspath(in_path)))
-        report_path = options.get("report")
-        if isinstance(report_path, (str, os.PathLike)):
-            options["report"] = True
-        else:
-            report_path = None
         spec = self._spec(input_format=in_fmt, output_format=out_fmt, total=total, **options)
-        result = self._run(spec, lambda: _file_chunks(in_path, CHUNK_BYTES),
-                           on_metrics=on_metrics, progress=progress, timeout=timeout,
-                           optimize=options.get("optimize", 0))
-        result.write(out_path)
-        if report_path is not None:
-            result.write_report(report_path)
-        return result
-
-    # -- internals --
+        return self._run(spec, lambda: _file_chunks(in_path, CHUNK_BYTES),
+                         on_metrics=on_metrics, progress=progress, timeout=timeout,
+                         optimize=options.get("optimize", 0))
 
     @staticmethod
     def _spec(*, input_format, output_format, total, optimize=0, untangle=False, adapt=False,
