@@ -9,12 +9,13 @@ target_link_libraries(remesh-client PRIVATE remesh_cli_support remesh::core reme
 
 if(REMESH_BUILD_SERVICE)
   # remesh::client — the client library (mesh bytes + JobOptions in, result + metrics out).
-  add_library(remesh_client_lib STATIC remesh_client.cc)
+  add_library(remesh_client_lib STATIC remesh_client.cc batch.cc)
   add_library(remesh::client ALIAS remesh_client_lib)
   target_include_directories(remesh_client_lib PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(remesh_client_lib
     PUBLIC remesh::core
-    PRIVATE remesh::proto_convert remesh::proto gRPC::grpc++ remesh::warnings)
+    PRIVATE remesh_cli_support remesh::proto_convert remesh::proto gRPC::grpc++
+            nlohmann_json::nlohmann_json remesh::warnings)
   target_link_libraries(remesh-client PRIVATE remesh::client)
   target_compile_definitions(remesh-client PRIVATE REMESH_WITH_SERVICE=1)
 else()

@@ -1,6 +1,7 @@
 // remesh-client: the CLI (ARCHITECTURE.md §5).
 //   run IN OUT [job options]                in-process (core only)
 //   submit IN OUT [--server H:P] [...]      through the gRPC service (REMESH_WITH_SERVICE)
+//   batch IN_DIR|LIST OUT_DIR [--server TARGET] [--jobs N] [...]   a collection (client/batch.h)
 //   health / info [--server H:P]
 //   generate SHAPE OUT                      test meshes (latlong-harmonic, latlong-sphere, ...)
 // Exit codes: 0 ok, 1 the job or call failed (reason on one line on stderr), 2 bad usage.
@@ -26,6 +27,7 @@
 #include "core/shapes/reference_surfaces.h"
 #include "core/util/errors.h"
 #if REMESH_WITH_SERVICE
+#include "client/batch.h"
 #include "client/remesh_client.h"
 #endif
 
@@ -240,6 +242,36 @@ int cmd_submit(const std::string& in, const std::string& out, const JobArgs& a,
     throw;
   }
 }
+int cmd_batch(const std::string& in, const std::string& out_dir, const JobArgs& a,
+              const std::string& target, const std::string& format, int jobs, int attempts,
+              const remesh::client::ClientOptions& copt) {
+  if (!a.metrics_file.empty())
+    throw remesh::InvalidInput("--metrics: not available with batch (the manifest " + out_dir +
+                               "/manifest.jsonl has every job's summary)");
+  if (!a.report_file.empty()) throw remesh::InvalidInput("--report: not available with batch");
+  remesh::client::BatchOptions b;
+  b.target = target;
+  b.jobs = jobs;
+  b.attempts = attempts;
+  b.job.options = job_options(a);
+  b.job.draco_bits = a.draco_bits;
+  b.job.glb_uncompressed = a.glb_plain;
+  b.client = copt;
+  b.progress = !a.quiet;
+  const auto items = remesh::client::batch_items(in, out_dir, format);
+  const auto r = remesh::client::run_batch(items, out_dir, b);
+  if (!a.quiet) {
+    std::fprintf(stderr,
+                 "remesh-client: batch: %zu files: %d ok, %d refused, %d failed, %d done before; "
+                 "%.1f s; manifest %s/manifest.jsonl\n",
+                 items.size(), r.ok, r.refused, r.failed, r.skipped, r.seconds, out_dir.c_str());
+    for (const auto& rec : r.records)
+      if (rec.status != "ok" && rec.status != "skipped-ok")
+        std::fprintf(stderr, "remesh-client: batch: %s: %s %s: %s\n", rec.input.c_str(),
+                     rec.status.c_str(), rec.code.c_str(), rec.message.c_str());
+  }
+  return r.all_ok() ? 0 : 1;
+}
 #endif
 
 int cmd_generate(const std::string& shape, const std::string& out, int n, double eps) {
@@ -294,6 +326,26 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   add_conn(submit);
   add_job_options(submit, submit_args);
+  JobArgs batch_args;
+  std::string batch_in, batch_out, batch_format;
+  int batch_jobs = 4, batch_attempts = 4;
+  auto* batch = app.add_subcommand(
+      "batch", "remesh every mesh of a directory or list file into OUT_DIR on one or more servers");
+  batch->add_option("IN", batch_in, "a directory (every mesh file below it) or a list file")
+      ->required();
+  batch->add_option("OUT_DIR", batch_out, "outputs and manifest.jsonl (a rerun resumes)")
+      ->required();
+  batch->add_option("--jobs", batch_jobs, "jobs in flight")->capture_default_str();
+  batch->add_option("--attempts", batch_attempts,
+                    "attempts per job (retried on another replica when one goes away)")
+      ->capture_default_str();
+  batch->add_option("--format", batch_format, "output extension (default: the input's own)")
+      ->check(CLI::IsMember({"obj", "drc", "ply", "off", "stl", "glb", "msh", "vtu"}));
+  add_conn(batch);
+  batch->get_option("--server")
+      ->description("HOST:PORT, a DNS name of several replicas (dns:///NAME:PORT, balanced "
+                    "round_robin) or a comma list of replicas");
+  add_job_options(batch, batch_args);
   auto* health = app.add_subcommand("health", "grpc.health.v1 check of remesh.v1.Remesher");
   add_conn(health);
   auto* info = app.add_subcommand("info", "server version, limits, formats, workers");
@@ -326,6 +378,9 @@ int main(int argc, char** argv) {
     if (*submit)
       return cmd_submit(sub_in, sub_out, submit_args,
                         client_options(server, retries, timeout, token_file, tls_ca));
+    if (*batch)
+      return cmd_batch(batch_in, batch_out, batch_args, server, batch_format, batch_jobs,
+                       batch_attempts, client_options(server, 0, timeout, token_file, tls_ca));
     if (*health) {
       remesh::client::RemeshClient c(client_options(server, 0, timeout, token_file, tls_ca));
       const std::string s = c.health();
@@ -338,7 +393,7 @@ int main(int argc, char** argv) {
       return 0;
     }
 #else
-    if (*submit || *health || *info)
+    if (*submit || *batch || *health || *info)
       throw remesh::InvalidInput("this remesh-client was built without the service "
                                  "(REMESH_BUILD_SERVICE=OFF): only run and generate work");
 #endif

@@ -83,6 +83,7 @@ RemeshClient::RemeshClient(ClientOptions options)
   args.SetMaxSendMessageSize(4 << 20);
   args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, 30000);
   args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
+  if (options_.round_robin) args.SetLoadBalancingPolicyName("round_robin");
   std::shared_ptr<grpc::ChannelCredentials> creds;
   if (!options_.tls_root_pem.empty()) {
     grpc::SslCredentialsOptions ssl;
@@ -227,6 +228,7 @@ JobOutcome attempt(v1::Remesher::Stub& stub, const ClientOptions& o, const v1::J
                       "incomplete result: " + std::to_string(out.result.size()) + " of " +
                           std::to_string(expected) + " bytes, summary " +
                           (have_summary ? "received" : "missing"));
+  out.peer = ctx.peer();
   return out;
 }
 

@@ -27,6 +27,7 @@ struct ClientOptions {
   std::string auth_token;        ///< sent as "authorization: Bearer <token>" when set
   std::string tls_root_pem;      ///< non-empty: TLS with these root certificates
   std::string tls_target_name;   ///< TLS name override (test certificates only)
+  bool round_robin = false;      ///< gRPC round_robin over every address the target resolves to
 };
 
 /// A mesh job, in the wire's terms: formats by name ("obj", "draco", "ply", "off", "stl", "glb";
@@ -55,6 +56,7 @@ struct JobOutcome {
   std::vector<std::string> warnings;
   double total_seconds = 0;
   int attempts = 0;
+  std::string peer;             ///< the server's address as gRPC saw it ("ipv4:127.0.0.1:5001")
 };
 
 /// A failed call: the gRPC status code (its name in `code_name`) and message.

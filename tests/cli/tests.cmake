@@ -4,3 +4,11 @@ add_test(NAME cli_test
           $<TARGET_FILE_DIR:remesh-client> ${CMAKE_CURRENT_BINARY_DIR}/cli_test_work
           $<BOOL:${REMESH_BUILD_SERVICE}>)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 120 LABELS "cli")
+# remesh-client batch over three local servers, one killed and one drained mid-batch.
+if(REMESH_BUILD_SERVICE)
+  add_test(NAME cli_batch_test
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/batch_test.sh
+            $<TARGET_FILE_DIR:remesh-client> ${CMAKE_CURRENT_BINARY_DIR}/batch_test_work
+            ${PROJECT_SOURCE_DIR}/tests/data)
+  set_tests_properties(cli_batch_test PROPERTIES TIMEOUT 240 LABELS "cli;service")
+endif()
