@@ -5,7 +5,7 @@
 # such python3, trimesh missing (python_client_trimesh), protoc / grpc_python_plugin missing
 # or another version (python_client_stubs), pip missing (python_client_install).
 if(REMESH_BUILD_SERVICE)
-  foreach(t roundtrip errors cli trimesh stubs install)
+  foreach(t roundtrip errors cli batch trimesh stubs install)
     add_test(NAME python_client_${t}
       COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/run_tests.sh $<TARGET_FILE:remesh-server> test_${t})
     set_tests_properties(python_client_${t} PROPERTIES

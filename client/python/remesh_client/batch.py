@@ -88,6 +88,17 @@ def _output_name(name: str, output_format: Optional[str]) -> str:
     return os.path.splitext(name)[0] + "." + output_format
 
 
+def _output_format(output_format: Optional[str]) -> Optional[str]:
+    """``output_format`` as an extension ('PLY', '.ply' -> 'ply'); ValueError when unknown."""
+    if output_format is None:
+        return None
+    fmt = str(output_format).lower().lstrip(".")
+    if fmt not in _FORMATS:
+        raise ValueError(f"output_format: {output_format!r} is not one of "
+                         f"{'|'.join(sorted(_FORMATS))}")
+    return fmt
+
+
 def plan(paths: Union[PathLike, Iterable[PathLike]], out_dir: PathLike,
          output_format: Optional[str] = None) -> List[Job]:
     """The jobs of a batch: one per input file, with its output path.
@@ -98,11 +109,7 @@ def plan(paths: Union[PathLike, Iterable[PathLike]], out_dir: PathLike,
     default the input's own. Raises ValueError when two inputs map to one output, when the
     directory holds no mesh file, or for an unknown output format.
     """
-    if output_format is not None:
-        output_format = str(output_format).lower().lstrip(".")
-        if output_format not in _FORMATS:
-            raise ValueError(f"output_format: {output_format!r} is not one of "
-                             f"{'|'.join(sorted(_FORMATS))}")
+    output_format = _output_format(output_format)
     out_root = os.path.abspath(os.fspath(out_dir))
     pairs: List[tuple] = []
     if isinstance(paths, (str, os.PathLike)):
@@ -245,7 +252,7 @@ class Batch:
         self.out_dir = os.path.abspath(os.fspath(out_dir))
         self.jobs = int(jobs)
         self.attempts = int(attempts)
-        self.output_format = output_format
+        self.output_format = output_format = _output_format(output_format)
         self.progress = progress
         self.on_record = on_record
         self._user_on_metrics: Optional[Callable[[Dict[str, Any]], None]] = \
