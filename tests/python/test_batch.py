@@ -137,7 +137,8 @@ class Batch(unittest.TestCase):
             self.assertEqual(r["output"], os.path.join(out, rel))
             self.assertIn(r["replica"], (a.address, b.address))
             self.assertGreater(r["summary"]["vertices"], 0, r)
-            self.assertEqual(r["summary"]["stage"], "summary")
+            self.assertEqual((r["summary"]["stage"], r["summary"]["status"]), ("summary", "ok"))
+            self.assertTrue(r["summary"]["timings"], r)
             self.assertEqual(read(r["output"]), read(os.path.join(ref_dir, rel)), rel)
         for rel, what in INVALID.items():
             r = by_input[os.path.join(IN, rel)]
@@ -159,7 +160,8 @@ class Batch(unittest.TestCase):
         self.assertEqual(len(lines), len(expected))
         for line in lines:
             self.assertEqual(set(line), {"input", "output", "status", "code", "message",
-                                         "attempts", "replica", "seconds", "summary"})
+                                         "attempts", "replica", "seconds", "job", "summary"})
+            self.assertEqual(line["job"], batch.job_fingerprint(**JOB))
             self.assertEqual(line, {k: v for k, v in by_input[line["input"]].items()
                                     if k != "skipped"})
             self.assertGreaterEqual(line["seconds"], 0)
@@ -195,6 +197,7 @@ class Batch(unittest.TestCase):
         for r in recs:
             self.assertEqual((r["status"], r["code"], r["attempts"]),
                              ("failed", "UNAVAILABLE", 3), r)
+            self.assertTrue(r["message"].startswith("gave up after 3 attempts: "), r)
             self.assertIn(r["replica"], dead.split(","))
             self.assertFalse(os.path.exists(r["output"]))
         # The replica rotates per attempt: job 0 went to replicas 0, 1, 0; job 1 to 1, 0, 1.
@@ -203,23 +206,35 @@ class Batch(unittest.TestCase):
         with support.Server("--workers", "1") as s:
             with remesh_client.Client(s.address, timeout=60) as c:
                 again = c.remesh_many(src, out, jobs=2, output_format="ply", **JOB)
-            self.assertEqual(job_count(s), 2)
-        for r in again:
-            self.assertEqual((r["status"], r["skipped"], r["attempts"]), ("ok", False, 1), r)
-            self.assertTrue(r["output"].endswith(".ply"), r)
-            self.assertTrue(os.path.getsize(r["output"]) > 0)
+                self.assertEqual(job_count(s), 2)
+                for r in again:
+                    self.assertEqual((r["status"], r["skipped"], r["attempts"]),
+                                     ("ok", False, 1), r)
+                    self.assertTrue(r["output"].endswith(".ply"), r)
+                    self.assertTrue(os.path.getsize(r["output"]) > 0)
+                # Other job options: the earlier results are not theirs, both are done again.
+                other = c.remesh_many(src, out, jobs=2, output_format="ply", optimize=3)
+                self.assertEqual(job_count(s), 4)
+                self.assertEqual([r["skipped"] for r in other], [False, False])
 
     def test_refused_before_any_job(self):
         nowhere = f"127.0.0.1:{free_port()}"
         out = os.path.join(TMP, "out-never")
         twins = [os.path.join(IN, "round", "sphere-08.obj"), os.path.join(TMP, "x", "sphere-08.obj")]
+        listing = os.path.join(TMP, "list.txt")
+        with open(listing, "w") as fh:
+            fh.write("# two files\nin/round/sphere-08.obj\n\nin/README.txt\n")
         with remesh_client.Client(nowhere) as c:
-            with self.assertRaisesRegex(ValueError, "both map to the output"):
+            with self.assertRaisesRegex(ValueError, "would both be written to"):
                 c.remesh_many(twins, out)
+            with self.assertRaisesRegex(ValueError, "overwritten by its own output"):
+                c.remesh_many(IN, IN)
             with self.assertRaisesRegex(ValueError, "output_format"):
                 c.remesh_many(IN, out, output_format="xyz")
-            with self.assertRaisesRegex(ValueError, "not a directory"):
-                c.remesh_many(os.path.join(IN, "ico-2.obj"), out)
+            with self.assertRaisesRegex(ValueError, "no such directory or list file"):
+                c.remesh_many(os.path.join(IN, "missing"), out)
+            with self.assertRaisesRegex(ValueError, r"list.txt line 4: 'in/README.txt' is not"):
+                c.remesh_many(listing, out)
             with self.assertRaises(RemeshError) as cm:
                 c.remesh_many(IN, out, projection="nope")
             self.assertEqual(cm.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
@@ -227,15 +242,37 @@ class Batch(unittest.TestCase):
                 c.remesh_many(IN, out, jobs=0)
         self.assertFalse(os.path.exists(out))
 
+    def test_plan_of_a_list_file_and_of_a_directory(self):
+        listing = os.path.join(IN, "round", "list.txt")
+        with open(listing, "w") as fh:
+            fh.write("# relative to the list's directory\nsphere-09.obj\n\n  ../ico-2.obj  \n")
+        self.addCleanup(os.unlink, listing)
+        out = os.path.join(TMP, "planned")
+        jobs = batch.plan(listing, out, "PLY")
+        self.assertEqual([(j.index, j.input, j.output) for j in jobs],
+                         [(0, os.path.join(IN, "round", "sphere-09.obj"),
+                           os.path.join(out, "sphere-09.ply")),
+                          (1, os.path.join(IN, "ico-2.obj"), os.path.join(out, "ico-2.ply"))])
+        # A directory: sorted, subdirectories kept, the output directory inside it left out.
+        self.assertEqual([os.path.relpath(j.input, IN) for j in batch.plan(IN, out)],
+                         sorted(VALID + list(INVALID), key=lambda r: r.split("/")))
+        inner = os.path.join(IN, "oval", "out")
+        os.makedirs(inner)
+        self.addCleanup(shutil.rmtree, inner)
+        shutil.copy(os.path.join(IN, "ico-2.obj"), inner)
+        rels = [os.path.relpath(j.output, inner) for j in batch.plan(os.path.join(IN, "oval"), inner)]
+        self.assertEqual(rels, ["ellipsoid-08.obj", "ellipsoid-10.obj"])
+
     def test_classification(self):
         C = grpc.StatusCode
         cases = {(C.UNAVAILABLE, 0): "retry", (C.ABORTED, 0): "retry", (C.UNKNOWN, 0): "retry",
                  (C.CANCELLED, 0): "retry", (C.RESOURCE_EXHAUSTED, 250): "retry",
+                 (C.DATA_LOSS, 0): "retry", (C.NOT_FOUND, 0): "refused",
                  (C.RESOURCE_EXHAUSTED, 0): "refused", (C.INVALID_ARGUMENT, 0): "refused",
                  (C.FAILED_PRECONDITION, 0): "refused", (C.OUT_OF_RANGE, 0): "refused",
                  (C.DEADLINE_EXCEEDED, 0): "refused", (C.INTERNAL, 0): "refused",
                  (C.UNIMPLEMENTED, 0): "refused", (C.PERMISSION_DENIED, 0): "refused",
-                 (C.UNAUTHENTICATED, 0): "refused", (C.DATA_LOSS, 0): "failed"}
+                 (C.UNAUTHENTICATED, 0): "refused"}
         for (code, retry_after), kind in cases.items():
             self.assertEqual(batch.classify(RemeshError(code, "m", retry_after)), kind,
                              (code, retry_after))

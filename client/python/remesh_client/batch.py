@@ -5,12 +5,15 @@ address, a DNS name that resolves to several replicas (balanced per call with gR
 ``round_robin``), or a comma list ``HOST1:PORT1,HOST2:PORT2`` (one channel per replica; attempt
 k of a job goes to the replica after the one of attempt k-1).
 
-A job is tried again, on another replica, only when its failure is transient: UNAVAILABLE,
-ABORTED, UNKNOWN, CANCELLED (not cancelled by the batch itself) and RESOURCE_EXHAUSTED with the
-server's ``retry-after-ms`` trailer (its queue is full). At most ``attempts`` attempts in all,
-100 ms apart, doubling, at most 2 s. The server's refusals of an input (INVALID_ARGUMENT,
-FAILED_PRECONDITION, OUT_OF_RANGE, RESOURCE_EXHAUSTED without retry-after: a size or memory
-limit, DEADLINE_EXCEEDED, INTERNAL, UNIMPLEMENTED, PERMISSION_DENIED, UNAUTHENTICATED) are final.
+A job is tried again, on another replica, only when its failure is transient: UNAVAILABLE
+(replica down, draining, stream broken), ABORTED, UNKNOWN, DATA_LOSS (result cut short),
+CANCELLED (not cancelled by the batch itself) and RESOURCE_EXHAUSTED with the server's
+``retry-after-ms`` trailer (its queue is full). At most ``attempts`` attempts in all, 100 ms
+apart, doubling, at most 2 s (plus jitter; a full queue's retry-after when longer); waits for a
+full queue do not count as attempts (up to 100 of them). Every other code is the server's
+verdict on the input (INVALID_ARGUMENT, FAILED_PRECONDITION, OUT_OF_RANGE, RESOURCE_EXHAUSTED
+without retry-after: a size or memory limit, DEADLINE_EXCEEDED, INTERNAL, UNIMPLEMENTED,
+PERMISSION_DENIED, UNAUTHENTICATED, ...): "refused", final.
 
 Outputs are written atomically (``OUT.tmp.<pid>.<n>``, then renamed). Each job that ends
 appends one JSON line to ``OUT_DIR/manifest.jsonl`` (flushed and fsync'd); the latest line of
@@ -18,14 +21,15 @@ an input wins::
 
     {"input": "/abs/in/a.obj", "output": "/abs/out/a.obj", "status": "ok", "code": "OK",
      "message": "", "attempts": 1, "replica": "10.0.0.7:50051", "seconds": 0.8,
-     "summary": {...the final mesh's metrics...}}
+     "job": "9c0d5e1f2a3b4c5d", "summary": {...the final mesh's metrics, "status": "ok",
+                                            "timings": [...]}}
 
 ``status`` is "ok", "refused" (the server refused the input: a final code) or "failed"
 (transient failures until the attempts ran out, or a local error: the input unreadable or of
 an unknown extension, the output not writable). ``replica`` is the target of the last attempt
-(one replica of a comma list, or the one target). A later batch into the same ``OUT_DIR``
-resumes: an input whose latest record is "ok" (and whose output file exists) or "refused" is
-not submitted again; every other input is.
+(one replica of a comma list, or the one target). ``job`` is a fingerprint of the job options
+(:func:`job_fingerprint`). A later batch into the same ``OUT_DIR`` resumes: an input whose latest record is "ok" (and whose output file exists)
+or "refused", for the same job fingerprint, is not submitted again; every other input is.
 """
 from __future__ import annotations
 
@@ -33,6 +37,7 @@ import concurrent.futures as cf
 import itertools
 import json
 import os
+import random
 import sys
 import threading
 import time
@@ -43,7 +48,8 @@ import grpc
 
 from .client import _FORMATS, _INPUT_FORMATS, Client, RemeshError, _input_format
 
-__all__ = ["remesh_many", "Batch", "plan", "read_manifest", "MANIFEST", "Job", "Record"]
+__all__ = ["remesh_many", "Batch", "plan", "read_manifest", "job_fingerprint", "classify",
+           "MANIFEST", "Job", "Record"]
 
 #: The manifest's file name in the output directory.
 MANIFEST = "manifest.jsonl"
@@ -53,25 +59,42 @@ MAX_BACKOFF_S = 2.0
 
 _C = grpc.StatusCode
 #: Failures worth another attempt on another replica (RESOURCE_EXHAUSTED: see classify()).
-TRANSIENT = frozenset({_C.UNAVAILABLE, _C.ABORTED, _C.UNKNOWN, _C.CANCELLED})
-#: The server's final refusals of an input.
-REFUSED = frozenset({_C.INVALID_ARGUMENT, _C.FAILED_PRECONDITION, _C.OUT_OF_RANGE,
-                     _C.RESOURCE_EXHAUSTED, _C.DEADLINE_EXCEEDED, _C.INTERNAL,
-                     _C.UNIMPLEMENTED, _C.PERMISSION_DENIED, _C.UNAUTHENTICATED})
+TRANSIENT = frozenset({_C.UNAVAILABLE, _C.ABORTED, _C.UNKNOWN, _C.DATA_LOSS, _C.CANCELLED})
+#: Waits for a full queue that do not count as attempts, per job.
+MAX_QUEUE_WAITS = 100
 
 Record = Dict[str, Any]
 PathLike = Union[str, "os.PathLike[str]"]
 
 
 def classify(err: RemeshError) -> str:
-    """'retry', 'refused' or 'failed' (final, not the input's fault) for a job's error."""
+    """'retry' (transient: another attempt, on another replica) or 'refused' (final) for
+    the error of a job that the batch did not cancel itself."""
     if err.code == _C.RESOURCE_EXHAUSTED:
         return "retry" if err.retry_after_ms > 0 else "refused"
-    if err.code in TRANSIENT:
-        return "retry"
-    if err.code in REFUSED:
-        return "refused"
-    return "failed"
+    return "retry" if err.code in TRANSIENT else "refused"
+
+
+def _fnv1a_hex(data: bytes) -> str:
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return f"{h:016x}"
+
+
+def job_fingerprint(**options: Any) -> str:
+    """The fingerprint of a batch's job options (16 hex digits): FNV-1a 64 of the
+    deterministically serialized JobSpec holding only the options, draco bits, GLB
+    compression, time limit and report flag. Raises RemeshError INVALID_ARGUMENT for bad
+    options. (Records with another fingerprint, e.g. from other options, are done again.)"""
+    from .remesh.v1 import remesh_pb2 as pb
+    opts = {k: v for k, v in options.items() if k not in ("timeout", "on_metrics", "progress")}
+    spec = Client._spec(input_format="ply", output_format="ply", total=1, **opts)
+    fp = pb.JobSpec(options=spec.options,
+                    draco_quantization_bits=spec.draco_quantization_bits,
+                    glb_uncompressed=spec.glb_uncompressed, time_limit_s=spec.time_limit_s,
+                    report=spec.report)
+    return _fnv1a_hex(fp.SerializeToString(deterministic=True))
 
 
 @dataclass(frozen=True)
@@ -99,45 +122,71 @@ def _output_format(output_format: Optional[str]) -> Optional[str]:
     return fmt
 
 
+def _is_input(path: str) -> bool:
+    return os.path.splitext(path)[1].lower().lstrip(".") in _INPUT_FORMATS
+
+
 def plan(paths: Union[PathLike, Iterable[PathLike]], out_dir: PathLike,
          output_format: Optional[str] = None) -> List[Job]:
     """The jobs of a batch: one per input file, with its output path.
 
-    ``paths`` is a list of mesh files (each output is ``out_dir/<basename>``) or a directory
-    (its mesh files, recursively, by extension; each output keeps the subdirectory relative
-    to it; ``out_dir`` inside it is left out). The output's extension is ``output_format``, by
-    default the input's own. Raises ValueError when two inputs map to one output, when the
-    directory holds no mesh file, or for an unknown output format.
+    ``paths`` is one of
+      * a directory: its mesh files (.obj .drc .ply .off .stl .glb), recursively, sorted;
+        each output keeps the subdirectory relative to it; ``out_dir`` inside it is left out;
+      * a list file: one path per line (relative ones to the list's directory; blank lines and
+        ``#`` comments skipped); outputs ``out_dir/<file name>``;
+      * a list of paths; outputs ``out_dir/<file name>``.
+    The output's extension is ``output_format``, by default the input's own. Raises ValueError
+    when two inputs map to one output, an output would overwrite its input, ``paths`` names
+    no mesh file, a list file names one of another extension, or for an unknown output format.
     """
     output_format = _output_format(output_format)
     out_root = os.path.abspath(os.fspath(out_dir))
     pairs: List[tuple] = []
+
+    def by_name(src: str) -> None:
+        pairs.append((src, os.path.join(out_root,
+                                        _output_name(os.path.basename(src), output_format))))
+
     if isinstance(paths, (str, os.PathLike)):
         top = os.path.abspath(os.fspath(paths))
-        if not os.path.isdir(top):
-            raise ValueError(f"{top}: not a directory (give a directory or a list of mesh "
-                             "files)")
-        skip = os.path.realpath(out_root)
-        for d, dirs, files in os.walk(top):
-            dirs[:] = sorted(x for x in dirs
-                             if os.path.realpath(os.path.join(d, x)) != skip)
-            for f in sorted(files):
-                if os.path.splitext(f)[1].lower().lstrip(".") not in _INPUT_FORMATS:
-                    continue
-                src = os.path.join(d, f)
-                rel = os.path.relpath(src, top)
-                pairs.append((src, os.path.join(out_root, _output_name(rel, output_format))))
+        if os.path.isdir(top):
+            skip = os.path.realpath(out_root)
+            found: List[str] = []
+            for d, dirs, files in os.walk(top):
+                dirs[:] = [x for x in dirs if os.path.realpath(os.path.join(d, x)) != skip]
+                found += [os.path.relpath(os.path.join(d, f), top) for f in files
+                          if _is_input(f) and os.path.isfile(os.path.join(d, f))]
+            for rel in sorted(found, key=lambda r: r.split(os.sep)):
+                pairs.append((os.path.join(top, rel),
+                              os.path.join(out_root, _output_name(rel, output_format))))
+        elif os.path.isfile(top):
+            with open(top, encoding="utf-8") as fh:
+                for line_no, line in enumerate(fh, 1):
+                    entry = line.strip()
+                    if not entry or entry.startswith("#"):
+                        continue
+                    src = os.path.normpath(os.path.join(os.path.dirname(top), entry))
+                    if not _is_input(src):
+                        raise ValueError(f"{top} line {line_no}: {entry!r} is not a mesh file "
+                                         "(.obj .drc .ply .off .stl .glb)")
+                    by_name(src)
+        else:
+            raise ValueError(f"{top}: no such directory or list file")
         if not pairs:
-            raise ValueError(f"{top}: no mesh files (.obj .drc .ply .off .stl .glb) in it")
+            raise ValueError(f"{top}: no mesh files (.obj .drc .ply .off .stl .glb)")
     else:
         for p in paths:
-            src = os.path.abspath(os.fspath(p))
-            pairs.append((src, os.path.join(out_root, _output_name(os.path.basename(src),
-                                                                   output_format))))
+            by_name(os.path.abspath(os.fspath(p)))
+        if not pairs:
+            raise ValueError("paths: no input files")
     seen: Dict[str, str] = {}
     for src, out in pairs:
+        if os.path.realpath(out) == os.path.realpath(src):
+            raise ValueError(f"{src} would be overwritten by its own output (give another "
+                             "out_dir or output_format)")
         if out in seen:
-            raise ValueError(f"{seen[out]} and {src} both map to the output {out}")
+            raise ValueError(f"{seen[out]} and {src} would both be written to {out}")
         seen[out] = src
     return [Job(i, src, out) for i, (src, out) in enumerate(pairs)]
 
@@ -241,10 +290,10 @@ class Batch:
                  output_format: Optional[str] = None, progress: bool = False,
                  on_record: Optional[Callable[[Record], None]] = None,
                  **options: Any) -> None:
-        if int(jobs) < 1:
-            raise ValueError(f"jobs: {jobs} must be at least 1")
-        if int(attempts) < 1:
-            raise ValueError(f"attempts: {attempts} must be at least 1")
+        if not 1 <= int(jobs) <= 1024:
+            raise ValueError(f"jobs: {jobs} is out of range (1..1024)")
+        if not 1 <= int(attempts) <= 100:
+            raise ValueError(f"attempts: {attempts} is out of range (1..100)")
         for bad in ("output_format", "report"):
             if bad in options:
                 raise TypeError(f"remesh_many: {bad} is not a job option of a batch")
@@ -263,6 +312,7 @@ class Batch:
         spec_opts = {k: v for k, v in options.items() if k != "timeout"}
         Client._spec(input_format="ply", output_format=output_format or "ply", total=1,
                      **spec_opts)
+        self.fingerprint = job_fingerprint(**spec_opts)
         self._stop = threading.Event()
         self._tmp_counter = itertools.count()
         self._tmp_lock = threading.Lock()
@@ -314,7 +364,8 @@ class Batch:
                    summary: Optional[Dict[str, Any]] = None) -> Record:
             return {"input": job.input, "output": job.output, "status": status, "code": code,
                     "message": message, "attempts": attempts, "replica": replica,
-                    "seconds": round(time.monotonic() - t0, 6), "summary": summary or {}}
+                    "seconds": round(time.monotonic() - t0, 6), "job": self.fingerprint,
+                    "summary": summary or {}}
 
         out_fmt = os.path.splitext(job.output)[1].lower().lstrip(".")
         try:
@@ -330,11 +381,13 @@ class Batch:
             return record("failed", _C.INVALID_ARGUMENT.name,
                           f"{job.input}: cannot open for reading: {e.strerror}", 0, "")
         options = dict(self.options, on_metrics=self._on_metrics)
+        options.setdefault("tag", job.input)
         backoff = BACKOFF_S
-        attempt, replica = 0, targets[job.index % n]
+        attempt, tries, queue_waits = 0, 0, 0
         while True:
             attempt += 1
-            k = (job.index + attempt - 1) % n
+            k = (job.index + tries) % n  # the next replica on each try
+            tries += 1
             replica = targets[k]
             if self._stop.is_set():
                 return record("failed", _C.CANCELLED.name, "the batch was stopped",
@@ -345,25 +398,32 @@ class Batch:
                 return record("failed", _C.CANCELLED.name, "the batch was stopped", attempt,
                               replica)
             except RemeshError as e:
-                kind = classify(e)
-                if kind == "retry" and attempt < self.attempts:
-                    wait = backoff
-                    if n == 1 and e.retry_after_ms > 0:  # the same server: as it asks
-                        wait = max(wait, e.retry_after_ms / 1000.0)
-                    backoff = min(backoff * 2, MAX_BACKOFF_S)
-                    if self._stop.wait(wait):
-                        return record("failed", _C.CANCELLED.name, "the batch was stopped",
-                                      attempt, replica)
-                    continue
-                status = "refused" if kind == "refused" else "failed"
-                return record(status, e.code.name, e.message, attempt, replica)
+                if classify(e) == "refused":
+                    return record("refused", e.code.name, e.message, attempt, replica)
+                if e.code == _C.RESOURCE_EXHAUSTED and queue_waits < MAX_QUEUE_WAITS:
+                    queue_waits += 1  # a full queue: a wait, not a failed attempt
+                    attempt -= 1
+                if attempt >= self.attempts:
+                    return record("failed", e.code.name,
+                                  f"gave up after {attempt} attempts: {e.message}", attempt,
+                                  replica)
+                wait = max(e.retry_after_ms / 1000.0,
+                           backoff + random.uniform(0, backoff / 2))
+                backoff = min(backoff * 2, MAX_BACKOFF_S)
+                if self._stop.wait(wait):
+                    return record("failed", _C.CANCELLED.name, "the batch was stopped",
+                                  attempt, replica)
+                continue
             try:
                 self._write(job.output, bytes(result.data))
             except OSError as e:
-                return record("failed", _C.UNKNOWN.name,
-                              f"{job.output}: cannot write: {e.strerror}", attempt, replica)
-            return record("ok", "OK", "", attempt, replica,
-                          result.summary.get("metrics", {}))
+                return record("failed", _C.INTERNAL.name,
+                              f"writing the output: {job.output}: {e.strerror}", attempt,
+                              replica)
+            summary = dict(result.summary.get("metrics", {}),
+                           status=result.summary.get("status", "ok"),
+                           timings=result.summary.get("timings", []))
+            return record("ok", "OK", "", attempt, replica, summary)
 
     # -- the batch --
 
@@ -379,9 +439,9 @@ class Batch:
         bar = _Progress(len(jobs), self.progress)
         for job in jobs:
             rec = previous.get(job.input)
-            if rec is not None and (rec.get("status") == "refused" or (
-                    rec.get("status") == "ok" and rec.get("output") == job.output
-                    and os.path.isfile(job.output))):
+            if rec is not None and rec.get("job") == self.fingerprint and (
+                    rec.get("status") == "refused" or (
+                        rec.get("status") == "ok" and os.path.isfile(job.output))):
                 results[job.index] = dict(rec, skipped=True)
                 bar.update(skipped=str(rec["status"]))
             else:
