@@ -8,7 +8,10 @@ Checks the Kubernetes manifests (docker/k8s/*.yaml), docker/compose.yaml and
 docker/Dockerfile against each other: selectors match the pod labels, the native gRPC probes
 use the numeric plaintext health port, the ports agree with EXPOSE, resources are set with
 requests <= limits, the termination grace (and compose's stop_grace_period) exceeds the job
-time limit, the pod runs as the image's non-root user, and so on.
+time limit, the pod runs as the image's non-root user, and so on. A batch Job
+(k8s/batch-job.yaml) runs `remesh-client batch` from the Deployment's image against the
+headless Service's port, on a declared volume and claim, as the same non-root user, with
+resources and restartPolicy OnFailure/Never, and stays out of kustomization.yaml.
 
 Exit 0: all checks passed; 1: a check failed (every failure is listed); 77: PyYAML missing
 (ctest reports the test as skipped; install python3-yaml).
@@ -193,12 +196,18 @@ def check_k8s(k8s_dir, df):
                 check((d.get("metadata") or {}).get("name"), f"{f}: metadata.name missing")
             docs.setdefault(d.get("kind"), []).append((f, d))
 
-    # Kustomization lists every manifest, and only existing ones.
+    # Kustomization lists every manifest, and only existing ones, except the batch Jobs' files
+    # (a Job would run again on every `kubectl apply -k`).
     kust = docs.get("Kustomization", [])
+    job_files = {jf for jf, _ in docs.get("Job", [])}
     if check(len(kust) == 1, "k8s: exactly one kustomization.yaml expected"):
-        res = kust[0][1].get("resources", [])
-        check(set(res) == set(files) - {kust[0][0]},
-              f"kustomization resources {sorted(res)} != manifests {sorted(set(files) - {kust[0][0]})}")
+        res = kust[0][1].get("resources", []) or []
+        check(not set(res) & job_files,
+              f"kustomization lists {sorted(set(res) & job_files)}: a Job must not be in it "
+              "(it would run on every apply)")
+        want = set(files) - {kust[0][0]} - job_files
+        check(set(res) - job_files == want,
+              f"kustomization resources {sorted(set(res) - job_files)} != manifests {sorted(want)}")
 
     deps = docs.get("Deployment", [])
     if not check(len(deps) == 1, "k8s: exactly one Deployment expected"):
@@ -295,6 +304,9 @@ def check_k8s(k8s_dir, df):
                   f"{sf}: targetPort {tp} is not a container port {ports}")
             check(tp not in ("health", 50052), f"{sf}: do not expose the health-only port through the Service")
 
+    for jf, job in docs.get("Job", []):
+        check_job(jf, job, docs, dep, pod_labels, df)
+
     for kind in ("PodDisruptionBudget",):
         for pf, p in docs.get(kind, []):
             psel = ((p.get("spec") or {}).get("selector") or {}).get("matchLabels", {}) or {}
@@ -306,6 +318,122 @@ def check_k8s(k8s_dir, df):
               f"{hf}: scaleTargetRef must name the Deployment")
         hs = h.get("spec") or {}
         check(1 <= hs.get("minReplicas", 1) <= hs.get("maxReplicas", 0), f"{hf}: minReplicas <= maxReplicas")
+
+
+def server_target(value):
+    """(host, port) of a gRPC target: HOST:PORT, dns:HOST:PORT or dns:///HOST:PORT."""
+    v = str(value)
+    for prefix in ("dns:///", "dns:"):
+        if v.startswith(prefix):
+            v = v[len(prefix):]
+            break
+    host, sep, port = v.rpartition(":")
+    if not sep or not port.isdigit():
+        return v, None
+    return host, int(port)
+
+
+def check_job(f, job, docs, dep, dep_pod_labels, df):
+    """A batch Job: `remesh-client batch IN OUT --server <the headless Service>:<port> ...` from
+    the Deployment's image, on a declared volume, as the Deployment's non-root user."""
+    name = f"{f}: Job {(job.get('metadata') or {}).get('name')}"
+    check(job.get("apiVersion") == "batch/v1", f"{name}: apiVersion batch/v1 (got {job.get('apiVersion')})")
+    spec = job.get("spec", {}) or {}
+    bl = spec.get("backoffLimit")
+    check(isinstance(bl, int) and 0 <= bl <= 10, f"{name}: backoffLimit must be set and small (0..10), got {bl}")
+    tmpl = spec.get("template", {}) or {}
+    pod = tmpl.get("spec", {}) or {}
+    check(pod.get("restartPolicy") in ("OnFailure", "Never"),
+          f"{name}: restartPolicy must be OnFailure or Never (got {pod.get('restartPolicy')})")
+    labels = (tmpl.get("metadata", {}) or {}).get("labels", {}) or {}
+    for sf, svc in docs.get("Service", []):
+        ssel = (svc.get("spec") or {}).get("selector", {}) or {}
+        check(not (ssel and all(labels.get(k) == v for k, v in ssel.items())),
+              f"{name}: the pod labels {labels} match {sf}'s selector: the Service would send jobs to it")
+    containers = pod.get("containers", []) or []
+    if not check(len(containers) == 1, f"{name}: one container expected"):
+        return
+    c = containers[0]
+    dep_c = ((((dep.get("spec") or {}).get("template") or {}).get("spec") or {}).get("containers") or [{}])[0]
+    check(c.get("image") == dep_c.get("image"),
+          f"{name}: image {c.get('image')} is not the Deployment's {dep_c.get('image')}")
+    # The image's ENTRYPOINT starts the server: the Job must name the client as its command.
+    command = c.get("command") or []
+    argv = [str(a) for a in command + (c.get("args") or [])]
+    check(command and os.path.basename(str(command[0])) == "remesh-client",
+          f"{name}: command must be the client binary (/usr/local/bin/remesh-client; the image's "
+          f"entrypoint starts the server), got {command}")
+    if not check(len(argv) >= 2 and argv[1] == "batch", f"{name}: must run `remesh-client batch`, got {argv}"):
+        return
+    # remesh-client's flags without a value; every other --flag takes one.
+    switches = {"--adapt", "--untangle", "--glb-plain", "--quiet", "--help", "-h"}
+    positional, opts, i = [], {}, 2
+    while i < len(argv):
+        a = argv[i]
+        if a.startswith("--"):
+            key, eq, val = a.partition("=")
+            if eq:
+                opts[key] = val
+            elif key not in switches and i + 1 < len(argv):
+                opts[key] = argv[i + 1]
+                i += 1
+            else:
+                opts[key] = True
+        else:
+            positional.append(a)
+        i += 1
+    check(len(positional) == 2, f"{name}: batch takes IN_DIR|LIST and OUT_DIR, got {positional}")
+    jobs = str(opts.get("--jobs", "1"))
+    check(jobs.isdigit() and int(jobs) >= 1, f"{name}: --jobs {jobs} must be a positive number")
+
+    # --server: the headless Service (in this namespace or named with one) and its port.
+    server = opts.get("--server")
+    if check(isinstance(server, str), f"{name}: --server TARGET missing"):
+        host, port = server_target(server)
+        labels_ = host.split(".")
+        headless = {(s.get("metadata") or {}).get("name"): s for _, s in docs.get("Service", [])
+                    if (s.get("spec") or {}).get("clusterIP") == "None"}
+        svc = headless.get(labels_[0])
+        if check(svc is not None,
+                 f"{name}: --server {server} does not name a headless Service ({sorted(headless)})"):
+            check(len(labels_) == 1 or (len(labels_) >= 3 and labels_[2] == "svc"),
+                  f"{name}: --server host {host} must be SERVICE or SERVICE.NAMESPACE.svc[.cluster.local]")
+            sports = [p.get("port") for p in (svc.get("spec") or {}).get("ports", []) or []]
+            check(port in sports, f"{name}: --server port {port} is not the Service's port {sports}")
+        env = env_map(c)
+        for var in re.findall(r"\$\(([A-Za-z_][A-Za-z0-9_]*)\)", server):
+            check(var in env, f"{name}: --server uses $({var}) but the container has no env {var}")
+
+    # The inputs and outputs are on a mounted volume; every mount has a declared volume, and a
+    # claim is declared among the manifests.
+    mounts = c.get("volumeMounts", []) or []
+    vols = {v.get("name"): v for v in pod.get("volumes", []) or []}
+    claims = {(d.get("metadata") or {}).get("name") for _, d in docs.get("PersistentVolumeClaim", [])}
+    for m in mounts:
+        v = vols.get(m.get("name"))
+        if not check(v is not None, f"{name}: volumeMount {m.get('name')} has no volume"):
+            continue
+        if "persistentVolumeClaim" in v:
+            cn = (v["persistentVolumeClaim"] or {}).get("claimName")
+            check(cn in claims, f"{name}: volume {m.get('name')} claims {cn!r}, not a declared "
+                                f"PersistentVolumeClaim ({sorted(c_ for c_ in claims if c_)})")
+    for p in positional:
+        check(any(p == m.get("mountPath") or p.startswith(str(m.get("mountPath")).rstrip("/") + "/")
+                  for m in mounts),
+              f"{name}: {p} is not on a mounted volume ({[m.get('mountPath') for m in mounts]})")
+
+    # Non-root, as the Deployment (and the image) run.
+    psc, csc = pod.get("securityContext", {}) or {}, c.get("securityContext", {}) or {}
+    dpod = ((dep.get("spec") or {}).get("template") or {}).get("spec") or {}
+    dep_uid = (dep_c.get("securityContext") or {}).get("runAsUser",
+                                                       (dpod.get("securityContext") or {}).get("runAsUser"))
+    check(psc.get("runAsNonRoot") or csc.get("runAsNonRoot"), f"{name}: runAsNonRoot: true")
+    uid = csc.get("runAsUser", psc.get("runAsUser"))
+    check(uid == dep_uid, f"{name}: runAsUser {uid} != the Deployment's {dep_uid}")
+    image_uid = numeric_uid(df["users"].get("runtime"))
+    check(uid == image_uid, f"{name}: runAsUser {uid} != the image's USER {image_uid}")
+    check(csc.get("allowPrivilegeEscalation") is False, f"{name}: allowPrivilegeEscalation: false")
+    check_resources(name, c.get("resources", {}) or {})
 
 
 def check_compose(path, df):
@@ -382,6 +510,23 @@ MUTATIONS = [
     ("Dockerfile", "STOPSIGNAL SIGTERM", "STOPSIGNAL SIGKILL"),
     ("Dockerfile", "EXPOSE 50051 50052", "EXPOSE 50051"),
     ("k8s/deployment.yaml", "  replicas: 3", "  replicas: 3\n  bad: [unclosed"),
+    ("k8s/batch-job.yaml", "apiVersion: batch/v1", "apiVersion: batch/v1beta1"),
+    ("k8s/batch-job.yaml", "restartPolicy: OnFailure", "restartPolicy: Always"),
+    ("k8s/batch-job.yaml", 'command: ["/usr/local/bin/remesh-client"]', 'command: ["/usr/local/bin/remesh-server"]'),
+    ("k8s/batch-job.yaml", 'command: ["/usr/local/bin/remesh-client"]', "# no command: the entrypoint"),
+    ("k8s/batch-job.yaml", "            - batch\n", "            - submit\n"),
+    ("k8s/batch-job.yaml", "dns:///remesh-headless.", "dns:///remesh-server."),
+    ("k8s/batch-job.yaml", ".svc.cluster.local:50051", ".svc.cluster.local:50052"),
+    ("k8s/batch-job.yaml", "$(POD_NAMESPACE).svc", "$(NAMESPACE).svc"),
+    ("k8s/batch-job.yaml", "claimName: remesh-batch-data", "claimName: remesh-data"),
+    ("k8s/batch-job.yaml", "              mountPath: /data", "              mountPath: /mnt"),
+    ("k8s/batch-job.yaml", "runAsUser: 10001", "runAsUser: 0"),
+    ("k8s/batch-job.yaml", "runAsNonRoot: true", "runAsNonRoot: false"),
+    ("k8s/batch-job.yaml", "              memory: 256Mi", "              memory: 2Gi"),
+    ("k8s/batch-job.yaml", "  template:\n    metadata:\n      labels:\n        app.kubernetes.io/name: remesh-batch",
+     "  template:\n    metadata:\n      labels:\n        app.kubernetes.io/name: remesh-server"),
+    ("k8s/batch-job.yaml", "  backoffLimit: 3", "  backoffLimit: 100"),
+    ("k8s/kustomization.yaml", "  - hpa.yaml\n", "  - hpa.yaml\n  - batch-job.yaml\n"),
 ]
 
 

@@ -6,7 +6,8 @@
         print(r.metrics[-1]["min_angle_deg"], r.vertices.shape, r.summary["status"])
         c.remesh_file("in.obj", "out.ply", optimize=5, adapt=True, target_edge_rel=0.8)
 
-`Client` (``info()``, ``health()``, ``remesh()``, ``remesh_file()``), `Result`, and one
+`Client` (``info()``, ``health()``, ``remesh()``, ``remesh_file()``, ``remesh_many()``: a
+batch of files over one or more servers, see ``remesh_client.batch``), `Result`, and one
 exception type, `RemeshError` (``.code`` a ``grpc.StatusCode``, ``.message`` the server's).
 ``python -m remesh_client IN OUT --server HOST:PORT [job options]`` is a CLI over the same API.
 """
