@@ -167,7 +167,10 @@ class Batch(unittest.TestCase):
             self.assertGreaterEqual(line["seconds"], 0)
 
         # Again into the same directory: nothing is submitted, the same statuses come back.
-        jobs_before = job_count(b)
+        # (B ran the reference jobs and every batch job whose last attempt went to it.)
+        jobs_before = len(VALID) + len(INVALID) + sum(r["replica"] == b.address for r in recs)
+        self.assertTrue(support.wait_until(lambda: job_count(b) == jobs_before),
+                        (job_count(b), jobs_before))
         with remesh_client.Client(target, timeout=60) as c:
             again = c.remesh_many(IN, out, jobs=3, **JOB)
         self.assertEqual([(r["input"], r["status"]) for r in again],
@@ -184,7 +187,8 @@ class Batch(unittest.TestCase):
         redone = [r for r in third if not r["skipped"]]
         self.assertEqual([r["output"] for r in redone], [gone])
         self.assertEqual(redone[0]["status"], "ok")
-        self.assertEqual(job_count(b), jobs_before + 1)
+        self.assertTrue(support.wait_until(lambda: job_count(b) == jobs_before + 1),
+                        (job_count(b), jobs_before))
         self.assertEqual(read(gone), read(os.path.join(ref_dir, VALID[0])))
         self.assertEqual(manifest_lines(out)[-1]["input"], os.path.join(IN, VALID[0]))
 
@@ -206,7 +210,7 @@ class Batch(unittest.TestCase):
         with support.Server("--workers", "1") as s:
             with remesh_client.Client(s.address, timeout=60) as c:
                 again = c.remesh_many(src, out, jobs=2, output_format="ply", **JOB)
-                self.assertEqual(job_count(s), 2)
+                self.assertTrue(support.wait_until(lambda: job_count(s) == 2), s.log())
                 for r in again:
                     self.assertEqual((r["status"], r["skipped"], r["attempts"]),
                                      ("ok", False, 1), r)
@@ -214,7 +218,7 @@ class Batch(unittest.TestCase):
                     self.assertTrue(os.path.getsize(r["output"]) > 0)
                 # Other job options: the earlier results are not theirs, both are done again.
                 other = c.remesh_many(src, out, jobs=2, output_format="ply", optimize=3)
-                self.assertEqual(job_count(s), 4)
+                self.assertTrue(support.wait_until(lambda: job_count(s) == 4), s.log())
                 self.assertEqual([r["skipped"] for r in other], [False, False])
 
     def test_refused_before_any_job(self):

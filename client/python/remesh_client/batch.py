@@ -65,6 +65,8 @@ MAX_QUEUE_WAITS = 100
 
 Record = Dict[str, Any]
 PathLike = Union[str, "os.PathLike[str]"]
+#: What a batch takes: a directory or a list file, or the input files themselves.
+Paths = Union[PathLike, Iterable[PathLike]]
 
 
 def classify(err: RemeshError) -> str:
@@ -126,7 +128,7 @@ def _is_input(path: str) -> bool:
     return os.path.splitext(path)[1].lower().lstrip(".") in _INPUT_FORMATS
 
 
-def plan(paths: Union[PathLike, Iterable[PathLike]], out_dir: PathLike,
+def plan(paths: Paths, out_dir: PathLike,
          output_format: Optional[str] = None) -> List[Job]:
     """The jobs of a batch: one per input file, with its output path.
 
@@ -427,7 +429,7 @@ class Batch:
 
     # -- the batch --
 
-    def run(self, paths: Union[PathLike, Iterable[PathLike]]) -> List[Record]:
+    def run(self, paths: Paths) -> List[Record]:
         """Runs the batch; returns one record per input, in input order, each with
         ``"skipped"``: True when the manifest said it was done (its recorded record)."""
         jobs = plan(paths, self.out_dir, self.output_format)
@@ -485,7 +487,7 @@ class Batch:
         return [r for r in results if r is not None]
 
 
-def remesh_many(client: Client, paths: Union[PathLike, Iterable[PathLike]], out_dir: PathLike,
+def remesh_many(client: Client, paths: Paths, out_dir: PathLike,
                 *, jobs: int = 4, attempts: int = 4, output_format: Optional[str] = None,
                 progress: bool = False, on_record: Optional[Callable[[Record], None]] = None,
                 **options: Any) -> List[Record]:

@@ -13,12 +13,17 @@ import random
 import sys
 import time
 
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional
+
 import grpc
 import numpy as np
 
 from . import meshio
 from .remesh.v1 import remesh_pb2 as pb
 from .remesh.v1 import remesh_pb2_grpc as pb_grpc
+
+if TYPE_CHECKING:
+    from . import batch
 
 __all__ = ["Client", "Result", "RemeshError", "message_to_dict", "CHUNK_BYTES"]
 
@@ -543,8 +548,11 @@ class Client:
             result.write_report(report_path)
         return result
 
-    def remesh_many(self, paths, out_dir, *, jobs=4, attempts=4, output_format=None,
-                    progress=False, on_record=None, **options):
+    def remesh_many(self, paths: "batch.Paths", out_dir: "batch.PathLike", *, jobs: int = 4,
+                    attempts: int = 4, output_format: Optional[str] = None,
+                    progress: bool = False,
+                    on_record: Optional[Callable[[Dict[str, Any]], None]] = None,
+                    **options: Any) -> List[Dict[str, Any]]:
         """Remeshes many mesh files, ``jobs`` at a time, over this client's server(s); returns
         one record (dict) per input. See :func:`remesh_client.batch.remesh_many`: the outputs,
         the retries on other replicas, ``out_dir/manifest.jsonl`` and resuming from it."""
