@@ -325,8 +325,8 @@ BatchReport run_batch(const std::vector<BatchItem>& items, const std::string& ou
       job.mesh = cli::read_file(items[i].input);
       job.input_format = std::string(io::format_name(io::format_from_path(items[i].input)));
       job.output_format = cli::output_target(items[i].output, job.options).name;
-    } catch (const std::exception& e) {
-      rec.status = "refused";
+    } catch (const std::exception& e) {  // unreadable here: "failed", a rerun tries again
+      rec.status = "failed";
       rec.code = "INVALID_ARGUMENT";
       rec.message = e.what();
     }

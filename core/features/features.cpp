@@ -115,6 +115,57 @@ void drop_noise(TriMesh& m, const FeatureOptions& o, const std::vector<char>& is
   }
 }
 
+/// The angle between the normals of the two faces of an interior edge (0 when one is
+/// degenerate).
+double dihedral(const TriMesh& m, EdgeHandle e) {
+  const Vec3 n0 = m.calc_face_normal(m.face_handle(m.halfedge_handle(e, 0)));
+  const Vec3 n1 = m.calc_face_normal(m.face_handle(m.halfedge_handle(e, 1)));
+  const double l = n0.norm() * n1.norm();
+  return l > 0 ? std::acos(std::clamp(n0.dot(n1) / l, -1.0, 1.0)) : 0;
+}
+
+/// Hysteresis [ours]: from each end of a kept crease (a vertex with one feature edge), the
+/// crease goes on along the interior edge that turns least from it (by at most 45 degrees)
+/// while that edge's dihedral angle stays above continue_angle_deg, until it meets another
+/// feature or fades below it. Fandisk's creases fade from 90 to 40 degrees near their ends:
+/// a 60 degree threshold alone stopped them short, and the optimization rounded their ends.
+/// @return edges added.
+int64_t extend_creases(TriMesh& m, const FeatureOptions& o, const std::vector<char>& near_fold) {
+  const double min_dihedral = std::min(o.continue_angle_deg, o.feature_angle_deg) * kDeg;
+  int64_t added = 0;
+  std::vector<VertexHandle> ends;
+  for (VertexHandle v : m.vertices())
+    if (feature_degree(m, v) == 1) ends.push_back(v);
+  for (VertexHandle v : ends) {
+    for (int guard = 0; guard < 1 << 20; ++guard) {
+      if (feature_degree(m, v) != 1 || near_fold[static_cast<size_t>(v.idx())]) break;
+      VertexHandle u;
+      for (HalfedgeHandle h : m.voh_range(v))
+        if (is_feature(m, h)) u = m.to_vertex_handle(h);
+      if (m.is_boundary(m.edge_handle(m.find_halfedge(u, v)))) break;  // not a crease
+      const Vec3 dir = m.point(v) - m.point(u);
+      HalfedgeHandle best;
+      double best_turn = 45 * kDeg;
+      for (HalfedgeHandle h : m.voh_range(v)) {
+        const EdgeHandle e = m.edge_handle(h);
+        if (m.is_boundary(e) || m.status(e).feature()) continue;
+        const VertexHandle w = m.to_vertex_handle(h);
+        if (near_fold[static_cast<size_t>(w.idx())]) continue;
+        if (is_sliver(m, m.face_handle(h)) || is_sliver(m, m.opposite_face_handle(h))) continue;
+        if (!(dihedral(m, e) > min_dihedral)) continue;
+        const Vec3 d = m.point(w) - m.point(v);
+        const double turn = std::atan2(dir.cross(d).norm(), dir.dot(d));
+        if (turn < best_turn) best_turn = turn, best = h;
+      }
+      if (!best.is_valid()) break;
+      m.status(m.edge_handle(best)).set_feature(true);
+      ++added;
+      v = m.to_vertex_handle(best);  // goes on from there while it is a new end
+    }
+  }
+  return added;
+}
+
 }  // namespace
 
 std::string FeatureReport::describe() const {
@@ -149,11 +200,11 @@ FeatureReport mark_features(TriMesh& m, const FeatureOptions& o) {
     m.status(e).set_feature(true);
     ++r.explicit_edges;
   }
+  std::vector<char> near_fold(m.n_vertices(), 0);
   if (o.feature_angle_deg > 0) {
     const double c = std::cos(o.feature_angle_deg * kDeg);
     // No crease touches a folded triangle: the untangle stage must be free to fix it.
     const std::vector<bool> folded = quality::folded_faces(m);
-    std::vector<char> near_fold(m.n_vertices(), 0);
     for (FaceHandle f : m.faces())
       if (folded[static_cast<size_t>(f.idx())])
         for (VertexHandle v : m.fv_range(f)) near_fold[static_cast<size_t>(v.idx())] = 1;
@@ -177,6 +228,7 @@ FeatureReport mark_features(TriMesh& m, const FeatureOptions& o) {
   }
   for (EdgeHandle e : m.edges()) r.boundary_edges += m.is_boundary(e);
   if (r.crease_edges > 0) drop_noise(m, o, is_explicit, r);
+  if (r.crease_edges > 0 && o.continue_angle_deg > 0) r.crease_edges += extend_creases(m, o, near_fold);
   r.corners = mark_corners(m, o.corner_angle_deg);
   return r;
 }

@@ -26,6 +26,11 @@ struct FeatureOptions {
   /// meshes have few edges above it (spot: 10 of 8784; at 40 deg, 73). Edges that touch
   /// a folded triangle (quality::folded_faces) are never detected: untangling is to fix those.
   double feature_angle_deg = 60;
+  /// Hysteresis: a detected crease goes on from its ends along edges whose dihedral angle
+  /// stays above this (the smaller of it and feature_angle_deg; 0 = off), turning by at most
+  /// 45 degrees, until it meets another feature. 35 deg: fandisk's creases fade to 40 deg at
+  /// their ends (716 edges above 35 deg, 700 above 60), its smooth parts stay under 30.
+  double continue_angle_deg = 35;
   /// A feature vertex whose two feature edges turn by more than this is a corner.
   double corner_angle_deg = 20;
   /// Connected pieces of detected creases (touching no explicit feature) with fewer edges than

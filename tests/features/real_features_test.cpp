@@ -72,6 +72,41 @@ int boundary_loops(const TriMesh& m) {
   return loops;
 }
 
+// Every interior edge of the input whose faces turn by more than 35 deg, found here from the
+// input's normals (not from the feature model), against the output of the CLI's adapt command
+// (--optimize 5 --adapt --target-edge-rel 1): its points stay within 0.05 mean edges. With a
+// 60 deg threshold alone the crease ends that fade to 40-60 deg were rounded (0.16 h).
+TEST(RealFeatures, FandiskCreasesKeptWhereTheyFade) {
+  pipeline::JobOptions o;
+  o.optimize_iterations = 5;
+  o.adapt = true;
+  o.target_edge_rel = 1;
+  const UserRun r = run_user_path(read_real("fandisk"), o);
+  const double h = quality::mean_edge_length(r.input);
+  const test_support::MeshDistance to_output(r.output, 2 * h);
+  double worst = 0, worst_angle = 0;
+  int edges = 0, fading = 0;
+  for (EdgeHandle e : r.input.edges()) {
+    if (r.input.is_boundary(e)) continue;
+    const Vec3 n0 = r.input.calc_face_normal(r.input.face_handle(r.input.halfedge_handle(e, 0)));
+    const Vec3 n1 = r.input.calc_face_normal(r.input.face_handle(r.input.halfedge_handle(e, 1)));
+    const double angle = std::acos(std::clamp(n0.normalized().dot(n1.normalized()), -1.0, 1.0)) / kDeg;
+    if (!(angle > 35)) continue;
+    ++edges;
+    fading += angle <= 60;
+    const HalfedgeHandle he = r.input.halfedge_handle(e, 0);
+    const Vec3 a = r.input.point(r.input.from_vertex_handle(he)), b = r.input.point(r.input.to_vertex_handle(he));
+    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0})
+      if (const double d = to_output((1 - t) * a + t * b); d > worst) worst = d, worst_angle = angle;
+  }
+  std::printf("fandisk, crease edges above 35 deg: %d (%d of them at most 60 deg); farthest point "
+              "from the output %.3e = %.4f h (on an edge of %.1f deg); %lld feature edges\n",
+              edges, fading, worst, worst / h, worst_angle,
+              static_cast<long long>(r.result.history.front().feature_edges));
+  EXPECT_GT(fading, 0);
+  EXPECT_LE(worst, 0.05 * h);
+}
+
 TEST(RealFeatures, FandiskKeepsItsCreases) {
   const UserRun r = run_user_path(read_real("fandisk"), issue_command());
   TriMesh marked = r.input;  // the input's feature model, as the pipeline marks it
