@@ -1,1 +1,2 @@
-remesh_add_test(quality_test ${CMAKE_CURRENT_LIST_DIR}/quality_test.cpp)
+remesh_add_test(quality_test ${CMAKE_CURRENT_LIST_DIR}/quality_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/self_intersection_test.cpp)

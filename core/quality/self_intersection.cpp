@@ -1,0 +1,417 @@
+#include "core/quality/self_intersection.h"
+
+#include <algorithm>
+
+#include "core/quality/predicates.h"
+#include "core/util/parallel.h"
+
+namespace remesh::quality {
+namespace {
+
+using predicates::orient2d;
+using predicates::orient2d_projected;
+using predicates::orient3d;
+using Tri = std::array<Vec3, 3>;
+
+// ---- In a coordinate plane (a projection dropping one axis) ----
+
+struct Point2 {
+  double x, y;
+};
+using Tri2 = std::array<Point2, 3>;
+
+Point2 project(const Vec3& p, int axis) { return {p[(axis + 1) % 3], p[(axis + 2) % 3]}; }
+
+int orient(const Point2& a, const Point2& b, const Point2& c) {
+  return orient2d(a.x, a.y, b.x, b.y, c.x, c.y);
+}
+
+// Whether p, collinear with a and b, lies on the segment [a, b]: whether it lies in its box.
+bool in_box(const Point2& a, const Point2& b, const Point2& p) {
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+         p.y <= std::max(a.y, b.y);
+}
+
+// Whether the closed segments [p, q] and [r, s] meet (either may be a point).
+bool segments_meet_2d(const Point2& p, const Point2& q, const Point2& r, const Point2& s) {
+  const int d1 = orient(r, s, p), d2 = orient(r, s, q);
+  const int d3 = orient(p, q, r), d4 = orient(p, q, s);
+  if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+  return (d1 == 0 && in_box(r, s, p)) || (d2 == 0 && in_box(r, s, q)) ||
+         (d3 == 0 && in_box(p, q, r)) || (d4 == 0 && in_box(p, q, s));
+}
+
+// Whether x lies in the convex hull of t (a triangle, segment or point).
+bool in_hull_2d(const Point2& x, const Tri2& t) {
+  const int o = orient(t[0], t[1], t[2]);
+  if (o == 0) {  // a flat t is the union of its edges
+    for (int i = 0; i < 3; ++i)
+      if (segments_meet_2d(x, x, t[i], t[(i + 1) % 3])) return true;
+    return false;
+  }
+  for (int i = 0; i < 3; ++i)
+    if (orient(t[i], t[(i + 1) % 3], x) == -o) return false;
+  return true;
+}
+
+// Whether the convex hulls of a and b meet: two convex sets meet exactly when their
+// boundaries cross or one holds a point of the other.
+bool hulls_meet_2d(const Tri2& a, const Tri2& b) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (segments_meet_2d(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3])) return true;
+  return in_hull_2d(a[0], b) || in_hull_2d(b[0], a);
+}
+
+// ---- In space ----
+
+// Whether the convex hulls of two point sets lying in one common plane meet. Disjoint compact
+// convex sets of a plane are separated by a line of it, and some axis projection maps the
+// plane one-to-one (one whose normal component is not 0): the hulls meet exactly when they
+// meet in all three projections.
+bool coplanar_hulls_meet(const Tri& a, const Tri& b) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const Tri2 pa{project(a[0], axis), project(a[1], axis), project(a[2], axis)};
+    const Tri2 pb{project(b[0], axis), project(b[1], axis), project(b[2], axis)};
+    if (!hulls_meet_2d(pa, pb)) return false;
+  }
+  return true;
+}
+
+bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return orient2d_projected(a, b, c, 0) == 0 && orient2d_projected(a, b, c, 1) == 0 &&
+         orient2d_projected(a, b, c, 2) == 0;
+}
+
+bool flat(const Tri& t) { return collinear(t[0], t[1], t[2]); }
+
+// Whether p lies on the closed segment [a, b].
+bool on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  for (int k = 0; k < 3; ++k)
+    if (p[k] < std::min(a[k], b[k]) || p[k] > std::max(a[k], b[k])) return false;
+  return collinear(a, b, p);
+}
+
+bool boxes_meet(const Tri& a, const Tri& b) {
+  for (int k = 0; k < 3; ++k) {
+    const double alo = std::min({a[0][k], a[1][k], a[2][k]}), ahi = std::max({a[0][k], a[1][k], a[2][k]});
+    const double blo = std::min({b[0][k], b[1][k], b[2][k]}), bhi = std::max({b[0][k], b[1][k], b[2][k]});
+    if (ahi < blo || bhi < alo) return false;
+  }
+  return true;
+}
+
+// Whether the closed segments [p, q] and [r, s] meet.
+bool segments_meet(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
+  if (orient3d(p, q, r, s) != 0) return false;
+  return coplanar_hulls_meet(Tri{p, q, q}, Tri{r, s, s});
+}
+
+// Whether the closed segment [p, q] (p == q: a point) meets the convex hull of t.
+bool segment_meets_hull(const Vec3& p, const Vec3& q, const Tri& t) {
+  const int sp = orient3d(t[0], t[1], t[2], p), sq = orient3d(t[0], t[1], t[2], q);
+  if (sp * sq > 0) return false;
+  if (sp != 0 || sq != 0) {
+    // t is a proper triangle and the segment meets its plane in one point: that point lies
+    // in t exactly when the line pq passes no edge of t on the wrong side (Pluecker signs).
+    const int o1 = orient3d(p, q, t[0], t[1]), o2 = orient3d(p, q, t[1], t[2]),
+              o3 = orient3d(p, q, t[2], t[0]);
+    return !((o1 > 0 || o2 > 0 || o3 > 0) && (o1 < 0 || o2 < 0 || o3 < 0));
+  }
+  if (!flat(t)) return coplanar_hulls_meet(Tri{p, q, q}, t);
+  for (int i = 0; i < 3; ++i)  // a flat t is the union of its edges
+    if (segments_meet(p, q, t[i], t[(i + 1) % 3])) return true;
+  return false;
+}
+
+bool all_same_strict_sign(const int s[3]) {
+  return (s[0] > 0 && s[1] > 0 && s[2] > 0) || (s[0] < 0 && s[1] < 0 && s[2] < 0);
+}
+
+// Whether the closed convex hulls of a and b meet (each a triangle, a segment or a point).
+// Two hulls that are not coplanar meet exactly when an edge of one meets the other: their
+// intersection lies on the line common to both planes, where it is bounded by points of the
+// triangles' boundaries (a flat hull is the union of its edges anyway).
+bool hulls_meet(const Tri& a, const Tri& b) {
+  if (!boxes_meet(a, b)) return false;
+  int sa[3], sb[3];
+  for (int i = 0; i < 3; ++i) sa[i] = orient3d(a[0], a[1], a[2], b[i]);
+  if (all_same_strict_sign(sa)) return false;
+  for (int i = 0; i < 3; ++i) sb[i] = orient3d(b[0], b[1], b[2], a[i]);
+  if (all_same_strict_sign(sb)) return false;
+  const bool a_in_plane = sb[0] == 0 && sb[1] == 0 && sb[2] == 0;
+  const bool b_in_plane = sa[0] == 0 && sa[1] == 0 && sa[2] == 0;
+  // A flat hull gives every sign 0: a nonzero sign in sa (sb) makes a (b) a proper triangle.
+  const bool a_flat = b_in_plane && flat(a);
+  const bool b_flat = a_in_plane && flat(b);
+  if ((b_in_plane && !a_flat) || (a_in_plane && !b_flat)) return coplanar_hulls_meet(a, b);
+  if (a_flat || !b_flat)
+    for (int i = 0; i < 3; ++i)
+      if (segment_meets_hull(a[i], a[(i + 1) % 3], b)) return true;
+  if (!a_flat)
+    for (int i = 0; i < 3; ++i)
+      if (segment_meets_hull(b[i], b[(i + 1) % 3], a)) return true;
+  return false;
+}
+
+// Whether the segment [a, b] has a point other than v = f[0] in the hull of f. The hull of
+// (v, x, y) is the union of the segments from v to [x, y]; so two hulls holding v share a
+// point other than v exactly when the far side of one shares such a point with the other
+// (of two points on one ray from v, the nearer lies in both hulls).
+bool segment_meets_beyond(const Vec3& a, const Vec3& b, const Tri& f) {
+  const Vec3& v = f[0];
+  if (!on_segment(v, a, b)) return segment_meets_hull(a, b, f);
+  // v on [a, b] (a degenerate face): split [a, b] at v into [v, a] and [v, b].
+  for (const Vec3* x : {&a, &b}) {
+    if (*x == v) continue;
+    if (segment_meets_hull(*x, *x, f)) return true;
+    if (segment_meets_beyond(f[1], f[2], Tri{v, *x, *x})) return true;
+  }
+  return false;
+}
+
+// a = (v, a1, a2), b = (v, b1, b2): a common point other than v.
+bool meet_beyond_vertex(const Tri& a, const Tri& b) {
+  return segment_meets_beyond(a[1], a[2], b) || segment_meets_beyond(b[1], b[2], a);
+}
+
+// a = (u, w, x), b = (u, w, y): a common point off the segment [u, w].
+bool meet_beyond_edge(const Tri& a, const Tri& b) {
+  const Vec3 &u = a[0], &w = a[1], &x = a[2], &y = b[2];
+  if (u == w) return meet_beyond_vertex(a, b);
+  // Faces that are not coplanar meet on the line uw only, in [u, w].
+  if (orient3d(u, w, x, y) != 0) return false;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int sx = orient2d_projected(u, w, x, axis);
+    // a proper: this projection maps the common plane one-to-one; a flat b gives 0 != sx.
+    if (sx != 0) return sx == orient2d_projected(u, w, y, axis);
+  }
+  // a lies on the line uw: b meets that line in [u, w] unless it lies on it too.
+  if (!collinear(u, w, y)) return false;
+  auto beyond = [](const Vec3& end, const Vec3& other, const Vec3& p) {
+    return p != end && on_segment(end, p, other);
+  };
+  return (beyond(u, w, x) && beyond(u, w, y)) || (beyond(w, u, x) && beyond(w, u, y));
+}
+
+Tri rotated(const Tri& t, int first) { return {t[first], t[(first + 1) % 3], t[(first + 2) % 3]}; }
+
+}  // namespace
+
+bool triangles_intersect(const TriangleRef& a, const TriangleRef& b) {
+  int shared = 0, ia[3] = {0, 0, 0}, ib[3] = {0, 0, 0};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (a.vertices[i] >= 0 && a.vertices[i] == b.vertices[j]) {
+        ia[shared] = i;
+        ib[shared] = j;
+        ++shared;
+      }
+  switch (shared) {
+    case 0:
+      return hulls_meet(a.points, b.points);
+    case 1: {
+      Tri pb = rotated(b.points, ib[0]);
+      pb[0] = a.points[ia[0]];
+      return meet_beyond_vertex(rotated(a.points, ia[0]), pb);
+    }
+    case 2: {
+      const Vec3& u = a.points[ia[0]];
+      const Vec3& w = a.points[ia[1]];
+      return meet_beyond_edge(Tri{u, w, a.points[3 - ia[0] - ia[1]]},
+                              Tri{u, w, b.points[3 - ib[0] - ib[1]]});
+    }
+    default:
+      return true;
+  }
+}
+
+TriangleRef face_triangle(const TriMesh& mesh, FaceHandle f) {
+  TriangleRef t;
+  int i = 0;
+  for (auto v : mesh.fv_range(f)) {
+    t.points[i] = mesh.point(v);
+    t.vertices[i] = v.idx();
+    ++i;
+  }
+  return t;
+}
+
+bool faces_intersect(const TriMesh& mesh, FaceHandle f, FaceHandle g) {
+  return triangles_intersect(face_triangle(mesh, f), face_triangle(mesh, g));
+}
+
+// ---- SelfIntersectionIndex ----
+
+namespace {
+
+constexpr int kLeafSize = 4;
+
+template <class Box>
+bool overlap(const Box& a, const Box& b) {
+  for (int k = 0; k < 3; ++k)
+    if (a.hi[k] < b.lo[k] || b.hi[k] < a.lo[k]) return false;
+  return true;
+}
+
+template <class Box>
+Box box_of(const std::array<Vec3, 3>& p) {
+  return {p[0].cwiseMin(p[1]).cwiseMin(p[2]), p[0].cwiseMax(p[1]).cwiseMax(p[2])};
+}
+
+}  // namespace
+
+SelfIntersectionIndex::SelfIntersectionIndex(const TriMesh& mesh) {
+  points_.assign(mesh.n_vertices(), Vec3::Zero());
+  for (auto v : mesh.vertices()) points_[v.idx()] = mesh.point(v);
+  faces_.assign(mesh.n_faces(), {-1, -1, -1});
+  boxes_.resize(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    const TriangleRef t = face_triangle(mesh, f);
+    faces_[f.idx()] = t.vertices;
+    boxes_[f.idx()] = box_of<Box>(t.points);
+    order_.push_back(f.idx());
+  }
+  if (!order_.empty()) {
+    nodes_.reserve(4 * order_.size() / kLeafSize + 2);
+    build(0, static_cast<int>(order_.size()));
+  }
+}
+
+int SelfIntersectionIndex::build(int begin, int end) {
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.emplace_back();
+  Box box = boxes_[order_[begin]];
+  Vec3 clo = box.lo + box.hi, chi = clo;  // box of the doubled box centres
+  for (int i = begin + 1; i < end; ++i) {
+    const Box& b = boxes_[order_[i]];
+    box.lo = box.lo.cwiseMin(b.lo);
+    box.hi = box.hi.cwiseMax(b.hi);
+    clo = clo.cwiseMin(b.lo + b.hi);
+    chi = chi.cwiseMax(b.lo + b.hi);
+  }
+  nodes_[id].box = box;
+  nodes_[id].begin = begin;
+  nodes_[id].end = end;
+  if (end - begin <= kLeafSize) return id;
+  int axis = 0;
+  (chi - clo).maxCoeff(&axis);
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                   [&](int f, int g) {
+                     const double cf = boxes_[f].lo[axis] + boxes_[f].hi[axis];
+                     const double cg = boxes_[g].lo[axis] + boxes_[g].hi[axis];
+                     return cf < cg || (cf == cg && f < g);
+                   });
+  const int left = build(begin, mid);
+  const int right = build(mid, end);
+  nodes_[id].left = left;
+  nodes_[id].right = right;
+  return id;
+}
+
+template <class Visit>
+bool SelfIntersectionIndex::visit_overlapping(const Box& box, Visit&& visit) const {
+  if (nodes_.empty()) return false;
+  // Median splits keep the depth at log2(faces / kLeafSize) + 1, and the stack holds at most
+  // one pending node per level plus one.
+  int stack[80];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    if (!overlap(n.box, box)) continue;
+    if (n.left < 0) {
+      for (int i = n.begin; i < n.end; ++i)
+        if (overlap(boxes_[order_[i]], box) && visit(order_[i])) return true;
+    } else {
+      stack[top++] = n.right;
+      stack[top++] = n.left;
+    }
+  }
+  return false;
+}
+
+TriangleRef SelfIntersectionIndex::triangle(FaceHandle f) const {
+  TriangleRef t;
+  t.vertices = faces_[f.idx()];
+  for (int i = 0; i < 3; ++i) t.points[i] = points_[t.vertices[i]];
+  return t;
+}
+
+std::vector<FaceHandle> SelfIntersectionIndex::intersecting_faces(
+    const TriangleRef& t, std::span<const FaceHandle> ignore) const {
+  std::vector<FaceHandle> out;
+  visit_overlapping(box_of<Box>(t.points), [&](int g) {
+    if (std::find(ignore.begin(), ignore.end(), FaceHandle(g)) == ignore.end() &&
+        triangles_intersect(t, triangle(FaceHandle(g))))
+      out.emplace_back(g);
+    return false;
+  });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool SelfIntersectionIndex::intersects_any(const TriangleRef& t,
+                                           std::span<const FaceHandle> ignore) const {
+  return visit_overlapping(box_of<Box>(t.points), [&](int g) {
+    return std::find(ignore.begin(), ignore.end(), FaceHandle(g)) == ignore.end() &&
+           triangles_intersect(t, triangle(FaceHandle(g)));
+  });
+}
+
+bool SelfIntersectionIndex::face_intersects_any(FaceHandle f) const {
+  const TriangleRef t = triangle(f);
+  return visit_overlapping(boxes_[f.idx()], [&](int g) {
+    return g != f.idx() && triangles_intersect(t, triangle(FaceHandle(g)));
+  });
+}
+
+bool SelfIntersectionIndex::faces_intersect_any(std::span<const FaceHandle> faces) const {
+  return std::any_of(faces.begin(), faces.end(), [&](FaceHandle f) { return face_intersects_any(f); });
+}
+
+FacePairs SelfIntersectionIndex::pairs_of_range(int begin, int end) const {
+  FacePairs out;
+  std::vector<int> hits;
+  for (int f = begin; f < end; ++f) {
+    if (faces_[f][0] < 0) continue;
+    const TriangleRef t = triangle(FaceHandle(f));
+    hits.clear();
+    visit_overlapping(boxes_[f], [&](int g) {
+      if (g > f && triangles_intersect(t, triangle(FaceHandle(g)))) hits.push_back(g);
+      return false;
+    });
+    std::sort(hits.begin(), hits.end());
+    for (int g : hits) out.emplace_back(FaceHandle(f), FaceHandle(g));
+  }
+  return out;
+}
+
+FacePairs SelfIntersectionIndex::pairs(int threads) const {
+  // Fixed chunks of face indices, concatenated in order: the result does not depend on the
+  // thread count.
+  constexpr int64_t kChunk = 2048;
+  const int64_t n = static_cast<int64_t>(faces_.size());
+  std::vector<FacePairs> parts(static_cast<size_t>((n + kChunk - 1) / kChunk));
+  parallel_chunks(n, threads, kChunk, [&](int64_t b, int64_t e, int) {
+    parts[static_cast<size_t>(b / kChunk)] = pairs_of_range(static_cast<int>(b), static_cast<int>(e));
+  });
+  FacePairs out;
+  for (auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+int64_t SelfIntersectionIndex::count(int threads) const {
+  return static_cast<int64_t>(pairs(threads).size());
+}
+
+FacePairs self_intersecting_pairs(const TriMesh& mesh, int threads) {
+  return SelfIntersectionIndex(mesh).pairs(threads);
+}
+
+int64_t count_self_intersections(const TriMesh& mesh, int threads) {
+  return SelfIntersectionIndex(mesh).count(threads);
+}
+
+}  // namespace remesh::quality

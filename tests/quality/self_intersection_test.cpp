@@ -1,0 +1,415 @@
+#include "core/quality/self_intersection.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "core/io/mesh_io.h"
+#include "core/quality/predicates.h"
+#include "core/shapes/generators.h"
+#include "core/shapes/reference_surfaces.h"
+
+namespace remesh {
+namespace {
+
+using predicates::orient2d;
+using predicates::orient3d;
+using quality::TriangleRef;
+using quality::triangles_intersect;
+
+__extension__ typedef __int128 Int128;
+
+constexpr double kU = 0x1p-53;  // ulp of 0.5
+
+int sign_of(Int128 v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
+
+// ((b - a) x (c - a)) . (d - a) in integer arithmetic (coordinates integers below 2^30).
+int orient3d_int(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  Int128 u[3], v[3], w[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = static_cast<Int128>(b[k]) - static_cast<Int128>(a[k]);
+    v[k] = static_cast<Int128>(c[k]) - static_cast<Int128>(a[k]);
+    w[k] = static_cast<Int128>(d[k]) - static_cast<Int128>(a[k]);
+  }
+  const Int128 n0 = u[1] * v[2] - u[2] * v[1], n1 = u[2] * v[0] - u[0] * v[2],
+               n2 = u[0] * v[1] - u[1] * v[0];
+  return sign_of(n0 * w[0] + n1 * w[1] + n2 * w[2]);
+}
+
+// The same determinant in plain double arithmetic.
+int orient3d_naive(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double det = ((b - a).cross(c - a)).dot(d - a);
+  return det > 0 ? 1 : (det < 0 ? -1 : 0);
+}
+
+int orient2d_naive(double ax, double ay, double bx, double by, double cx, double cy) {
+  const double det = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+  return det > 0 ? 1 : (det < 0 ? -1 : 0);
+}
+
+TriangleRef tri(const Vec3& a, const Vec3& b, const Vec3& c, std::array<int, 3> ids = {-1, -1, -1}) {
+  return TriangleRef{{a, b, c}, ids};
+}
+
+// Both argument orders and every rotation of the corners give the same answer.
+bool intersect_checked(const TriangleRef& a, const TriangleRef& b) {
+  const bool r = triangles_intersect(a, b);
+  for (int s = 0; s < 3; ++s) {
+    TriangleRef ra, rb;
+    for (int i = 0; i < 3; ++i) {
+      ra.points[i] = a.points[(i + s) % 3];
+      ra.vertices[i] = a.vertices[(i + s) % 3];
+      rb.points[i] = b.points[(i + 2 * s) % 3];
+      rb.vertices[i] = b.vertices[(i + 2 * s) % 3];
+    }
+    EXPECT_EQ(triangles_intersect(ra, rb), r) << "rotation " << s;
+    EXPECT_EQ(triangles_intersect(rb, ra), r) << "swapped, rotation " << s;
+  }
+  return r;
+}
+
+// ---- Predicates ----
+
+TEST(Predicates, BasicSigns) {
+  EXPECT_EQ(orient2d(0, 0, 1, 0, 0, 1), 1);
+  EXPECT_EQ(orient2d(0, 0, 0, 1, 1, 0), -1);
+  EXPECT_EQ(orient2d(0, 0, 1, 1, 3, 3), 0);
+  EXPECT_EQ(orient2d(1, 1, 1, 1, 1, 1), 0);
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_EQ(orient3d(a, b, c, Vec3(0.2, 0.3, 1)), 1);
+  EXPECT_EQ(orient3d(a, b, c, Vec3(0.2, 0.3, -1)), -1);
+  EXPECT_EQ(orient3d(a, b, c, Vec3(5, -7, 0)), 0);
+  EXPECT_EQ(orient3d(a, b, Vec3(2, 0, 0), Vec3(0, 0, 1)), 0);  // collinear a, b, c
+  // orient2d_projected(axis) is the sign of component axis of (b - a) x (c - a).
+  const Vec3 p(0.1, 0.7, -0.4), q(1.3, -0.2, 0.5), r(-0.6, 0.9, 1.1);
+  const Vec3 n = (q - p).cross(r - p);
+  for (int axis = 0; axis < 3; ++axis)
+    EXPECT_EQ(predicates::orient2d_projected(p, q, r, axis), n[axis] > 0 ? 1 : -1);
+}
+
+// The classroom example of Kettner et al. (2008): points 0.5 + i ulp near the line y = x,
+// against (12, 12) and (24, 24); the exact sign is sign(j - i).
+TEST(Predicates, Orient2dNearCollinearGridIsExact) {
+  int naive_wrong = 0;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j) {
+      const double px = 0.5 + i * kU, py = 0.5 + j * kU;
+      const int expected = (j > i) - (j < i);
+      EXPECT_EQ(orient2d(px, py, 12, 12, 24, 24), expected) << i << " " << j;
+      EXPECT_EQ(orient2d(12, 12, 24, 24, px, py), expected) << i << " " << j;
+      naive_wrong += orient2d_naive(px, py, 12, 12, 24, 24) != expected;
+    }
+  EXPECT_GT(naive_wrong, 0) << "the grid no longer defeats plain double evaluation";
+}
+
+// The plane x = y through a, b, c; d = (0.5 + i u, 0.5 + j u, 0.3) lies on the normal's side
+// exactly when i > j. Also with d near (1e8, 1e8) (ulp 2^-26 there) and a plane spanning
+// 2e8, where d - a rounds.
+TEST(Predicates, Orient3dNearCoplanarIsExact) {
+  for (const double shift : {0.0, 1e8}) {
+    const double u = shift == 0 ? kU : 0x1p-26;
+    const Vec3 a = shift == 0 ? Vec3(12, 12, -1) : Vec3(-shift, -shift, -1);
+    const Vec3 b = shift == 0 ? Vec3(24, 24, 0) : Vec3(shift + 24, shift + 24, 0);
+    const Vec3 c = shift == 0 ? Vec3(0, 0, 2) : Vec3(3, 3, 2);
+    int naive_wrong = 0;
+    for (int i = -20; i <= 20; ++i)
+      for (int j = -20; j <= 20; ++j) {
+        const Vec3 d(shift + 0.5 + i * u, shift + 0.5 + j * u, 0.3);
+        const int expected = (i > j) - (i < j);
+        EXPECT_EQ(orient3d(a, b, c, d), expected) << shift << " " << i << " " << j;
+        EXPECT_EQ(orient3d(d, a, b, c), -expected) << shift << " " << i << " " << j;
+        naive_wrong += orient3d_naive(a, b, c, d) != expected;
+      }
+    EXPECT_GT(naive_wrong, 0) << "shift " << shift << ": plain double evaluation is right everywhere";
+  }
+}
+
+// Large integer coordinates (exact doubles): nearly coplanar quadruples, checked against
+// 128-bit integer arithmetic. Products reach 2^93, far beyond double precision.
+TEST(Predicates, Orient3dMatchesIntegerArithmetic) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int64_t> coord(-(int64_t{1} << 30), int64_t{1} << 30);
+  std::uniform_real_distribution<double> t(-1.5, 1.5);
+  std::uniform_int_distribution<int> offset(-1, 1);
+  int zeros = 0, naive_wrong = 0;
+  for (int n = 0; n < 20000; ++n) {
+    Vec3 a, b, c, d;
+    for (int k = 0; k < 3; ++k) {
+      a[k] = static_cast<double>(coord(rng) / 2);
+      b[k] = static_cast<double>(coord(rng) / 2);
+      c[k] = static_cast<double>(coord(rng) / 2);
+    }
+    const double s = t(rng), r = t(rng);
+    for (int k = 0; k < 3; ++k)
+      d[k] = std::round(a[k] + s * (b[k] - a[k]) + r * (c[k] - a[k])) + offset(rng);
+    if (n % 4 == 0) d = Vec3(std::round((a[0] + b[0]) / 2), std::round((a[1] + b[1]) / 2), std::round((a[2] + b[2]) / 2));
+    if (n % 8 == 0) c = 2 * b - a;  // collinear a, b, c
+    const int expected = orient3d_int(a, b, c, d);
+    ASSERT_EQ(orient3d(a, b, c, d), expected) << n;
+    ASSERT_EQ(orient3d(b, c, a, d), expected) << n;
+    ASSERT_EQ(orient3d(b, a, c, d), -expected) << n;
+    zeros += expected == 0;
+    naive_wrong += orient3d_naive(a, b, c, d) != expected;
+  }
+  EXPECT_GT(zeros, 1000);
+  EXPECT_GT(naive_wrong, 100);
+}
+
+// ---- Pair test: constructed cases ----
+
+const Vec3 kO(0, 0, 0), kX(1, 0, 0), kY(0, 1, 0);
+
+TEST(TrianglePair, DisjointSeparatedTouchingAndCrossing) {
+  const auto t = tri(kO, kX, kY);
+  EXPECT_FALSE(intersect_checked(t, tri(Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0, 1, 1))));
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.2, 0.2, -1), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1))));
+  // Touching: a vertex on the face, a vertex on an edge, edge across edge.
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.2, 0.2, 0), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1))));
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.5, 0.5, 0), Vec3(1, 1, 1), Vec3(1, 1, -1))));
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.5, -1, 0), Vec3(0.5, 1, 0.5), Vec3(0.5, 1, -0.5))));
+  // Passing just beside the hypotenuse x + y = 1.
+  EXPECT_FALSE(intersect_checked(t, tri(Vec3(0.5, 0.5 + 2 * kU, 0), Vec3(1, 1, 1), Vec3(1, 1, -1))));
+  // A face through the plane whose crossing segment misses the triangle.
+  EXPECT_FALSE(intersect_checked(t, tri(Vec3(2, 2, -1), Vec3(2, 3, 1), Vec3(3, 2, 1))));
+}
+
+TEST(TrianglePair, CoplanarOverlapTouchAndMiss) {
+  const auto t = tri(kO, Vec3(2, 0, 0), Vec3(0, 2, 0));
+  // Vertex on the hypotenuse x + y = 2: touching only.
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(1, 1, 0), Vec3(2, 2, 0), Vec3(3, 0.5, 0))));
+  // One ulp outside it.
+  EXPECT_FALSE(intersect_checked(t, tri(Vec3(1, 1 + 0x1p-52, 0), Vec3(2, 2, 0), Vec3(3, 0.5, 0))));
+  // Star of David: edges cross, no vertex inside the other.
+  EXPECT_TRUE(intersect_checked(tri(kO, Vec3(4, 0, 0), Vec3(2, 3, 0)),
+                                tri(Vec3(0, 2, 0), Vec3(4, 2, 0), Vec3(2, -1, 0))));
+  // One inside the other; disjoint; sharing part of an edge.
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.2, 0.2, 0), Vec3(0.5, 0.2, 0), Vec3(0.2, 0.5, 0))));
+  EXPECT_FALSE(intersect_checked(t, tri(Vec3(3, 3, 0), Vec3(4, 3, 0), Vec3(3, 4, 0))));
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.5, 0, 0), Vec3(3, 0, 0), Vec3(1, -1, 0))));
+  // A tilted common plane (x = y), where no projection is exact by construction.
+  const auto tilted = tri(Vec3(-10, -10, -10), Vec3(20, 20, -10), Vec3(0, 0, 20));
+  EXPECT_TRUE(intersect_checked(tilted, tri(Vec3(1, 1, 1), Vec3(2, 2, 1), Vec3(1, 1, 2))));
+  EXPECT_FALSE(intersect_checked(tilted, tri(Vec3(30, 30, 1), Vec3(31, 31, 1), Vec3(30, 30, 2))));
+}
+
+// The tilted triangle in the plane x = y and a face reaching it from the side x > y: they
+// meet exactly when the near corner d = (0.5 + i u, 0.5 + j u, 0.3) is on the plane or
+// beyond it (i <= j). Also 1e8 away from the origin.
+TEST(TrianglePair, NearCoplanarTouchIsExact) {
+  for (const double shift : {0.0, 1e8}) {
+    const double u = shift == 0 ? kU : 0x1p-26;
+    const Vec3 o(shift, shift, 0);
+    const auto t = tri(o + Vec3(-10, -10, -10), o + Vec3(20, 20, -10), o + Vec3(0, 0, 20));
+    for (int i = -3; i <= 3; ++i)
+      for (int j = -3; j <= 3; ++j) {
+        const Vec3 d(shift + 0.5 + i * u, shift + 0.5 + j * u, 0.3);
+        const auto s = tri(d, o + Vec3(10, -10, 1.3), o + Vec3(10, -10, -0.7));
+        EXPECT_EQ(intersect_checked(t, s), i <= j) << shift << " " << i << " " << j;
+      }
+  }
+}
+
+TEST(TrianglePair, SharedVertex) {
+  const auto t = tri(kO, kX, kY, {0, 1, 2});
+  // Touching at the shared vertex only.
+  EXPECT_FALSE(intersect_checked(t, tri(kO, Vec3(-1, 0, 1), Vec3(0, -1, 1), {0, 3, 4})));
+  // The same points with no shared vertex: the touch counts.
+  EXPECT_TRUE(intersect_checked(tri(kO, kX, kY), tri(kO, Vec3(-1, 0, 1), Vec3(0, -1, 1))));
+  // Piercing from the shared vertex into the face; crossing the opposite edge.
+  EXPECT_TRUE(intersect_checked(t, tri(kO, Vec3(0.5, 0.2, 1), Vec3(0.2, 0.5, -1), {0, 3, 4})));
+  EXPECT_TRUE(intersect_checked(t, tri(kO, Vec3(2, 2, 1), Vec3(2, 2, -1), {0, 3, 4})));
+  // The other face's opposite edge pierces this one away from the vertex.
+  EXPECT_TRUE(intersect_checked(t, tri(kO, Vec3(0.3, 0.3, 1), Vec3(0.3, 0.3, -1), {0, 3, 4})));
+  // Coplanar: sectors apart, sectors overlapping, one common edge ray, back to back.
+  EXPECT_FALSE(intersect_checked(t, tri(kO, Vec3(-1, 0, 0), Vec3(0, -1, 0), {0, 3, 4})));
+  EXPECT_TRUE(intersect_checked(t, tri(kO, Vec3(1, 1, 0), Vec3(2, 0.5, 0), {0, 3, 4})));
+  EXPECT_TRUE(intersect_checked(t, tri(kO, Vec3(0, -1, 0), Vec3(2, 0, 0), {0, 3, 4})));
+  EXPECT_FALSE(intersect_checked(t, tri(kO, Vec3(0, -1, 0), Vec3(-2, 0, 0), {0, 3, 4})));
+  // Non-coplanar, a common edge ray (folded along the x axis, the other face longer).
+  EXPECT_TRUE(intersect_checked(t, tri(kO, Vec3(2, 0, 0), Vec3(1, 0, 1), {0, 3, 4})));
+  // Non-coplanar, meeting the line through the vertex only there.
+  EXPECT_FALSE(intersect_checked(t, tri(kO, Vec3(-1, 0, 0), Vec3(-1, 0, 1), {0, 3, 4})));
+  // Near-coplanar: the far corner 1 ulp above or below the plane z = 0 with the other corner
+  // below it; the face then dips into the triangle (ulp < 0) or only touches at the vertex.
+  EXPECT_TRUE(intersect_checked(t, tri(kO, Vec3(0.25, 0.25, -0x1p-60), Vec3(-1, -1, 1), {0, 3, 4})));
+  EXPECT_FALSE(intersect_checked(t, tri(kO, Vec3(0.25, 0.25, 0x1p-60), Vec3(-1, -1, 1), {0, 3, 4})));
+}
+
+TEST(TrianglePair, SharedEdge) {
+  const auto t = tri(kO, kX, kY, {0, 1, 2});
+  EXPECT_FALSE(intersect_checked(t, tri(kO, kX, Vec3(0.3, -1, 0), {0, 1, 3})));   // flat
+  EXPECT_TRUE(intersect_checked(t, tri(kO, kX, Vec3(0.3, 0.5, 0), {0, 1, 3})));   // folded
+  EXPECT_TRUE(intersect_checked(t, tri(kO, kX, Vec3(5, 5, 0), {0, 1, 3})));       // folded, larger
+  EXPECT_FALSE(intersect_checked(t, tri(kO, kX, Vec3(0.3, 0.5, 1e-70), {0, 1, 3})));
+  EXPECT_FALSE(intersect_checked(t, tri(kO, kX, Vec3(0.3, -1, 1), {0, 1, 3})));
+  // Edge order reversed in the other face (as in a consistently oriented mesh).
+  EXPECT_TRUE(intersect_checked(t, tri(kX, kO, Vec3(0.3, 0.5, 0), {1, 0, 3})));
+  // In the tilted plane x = y, folded exactly when the far corner is on it (i == j).
+  const auto s = tri(kO, Vec3(1, 1, 0), Vec3(0, 0, 1), {0, 1, 2});
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) {
+      const Vec3 d(0.5 + i * kU, 0.5 + j * kU, 0.3);
+      EXPECT_EQ(intersect_checked(s, tri(kO, Vec3(1, 1, 0), d, {0, 1, 3})), i == j) << i << " " << j;
+    }
+  // The same three vertices: coinciding faces.
+  EXPECT_TRUE(intersect_checked(t, tri(kO, kY, kX, {0, 2, 1})));
+}
+
+TEST(TrianglePair, DegenerateFacesAreSegmentsOrPoints) {
+  const auto t = tri(kO, kX, kY);
+  // A segment (collinear corners) through the face, beside it, lying in it.
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), Vec3(0.2, 0.2, 0.5))));
+  EXPECT_FALSE(intersect_checked(t, tri(Vec3(2, 2, -1), Vec3(2, 2, 1), Vec3(2, 2, 0.5))));
+  EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.1, 0.1, 0), Vec3(0.3, 0.1, 0), Vec3(0.2, 0.1, 0))));
+  EXPECT_FALSE(intersect_checked(t, tri(Vec3(-0.1, 2, 0), Vec3(-0.1, -2, 0), Vec3(-0.1, 0, 0))));
+  // A point (three coincident corners) on the face and off it.
+  const Vec3 p(0.25, 0.25, 0), q(0.25, 0.25, 1e-9);
+  EXPECT_TRUE(intersect_checked(t, tri(p, p, p)));
+  EXPECT_FALSE(intersect_checked(t, tri(q, q, q)));
+  // Two segments: crossing, collinear overlapping, collinear apart, skew.
+  const auto seg = tri(Vec3(0, 0, 5), Vec3(2, 0, 5), Vec3(1, 0, 5));
+  EXPECT_TRUE(intersect_checked(seg, tri(Vec3(1, -1, 5), Vec3(1, 1, 5), Vec3(1, 0.5, 5))));
+  EXPECT_TRUE(intersect_checked(seg, tri(Vec3(1.5, 0, 5), Vec3(3, 0, 5), Vec3(2.5, 0, 5))));
+  EXPECT_FALSE(intersect_checked(seg, tri(Vec3(2.5, 0, 5), Vec3(3, 0, 5), Vec3(2.75, 0, 5))));
+  EXPECT_FALSE(intersect_checked(seg, tri(Vec3(1, -1, 6), Vec3(1, 1, 4.5), Vec3(1, 1, 4.5))));
+  // A degenerate face sharing a vertex v: a segment through v along a proper face's edge
+  // overlaps it beyond v; one ending at v does not.
+  const auto f = tri(kO, kX, kY, {0, 1, 2});
+  EXPECT_TRUE(intersect_checked(f, tri(kO, Vec3(-1, 0, 0), Vec3(0.5, 0, 0), {0, 3, 4})));
+  EXPECT_FALSE(intersect_checked(f, tri(kO, Vec3(-1, 0, 0), Vec3(-0.5, 0, 0), {0, 3, 4})));
+  EXPECT_TRUE(intersect_checked(f, tri(kO, Vec3(0.25, 0.25, 0), Vec3(0.5, 0.5, 0), {0, 3, 4})));
+  // A degenerate face on a shared edge's line never meets a proper face beyond the edge;
+  // two such faces do when both extend past the same end.
+  EXPECT_FALSE(intersect_checked(f, tri(kO, kX, Vec3(3, 0, 0), {0, 1, 3})));
+  const auto g = tri(kO, kX, Vec3(2, 0, 0), {0, 1, 2});
+  EXPECT_TRUE(intersect_checked(g, tri(kO, kX, Vec3(3, 0, 0), {0, 1, 3})));
+  EXPECT_FALSE(intersect_checked(g, tri(kO, kX, Vec3(-3, 0, 0), {0, 1, 3})));
+  EXPECT_FALSE(intersect_checked(g, tri(kO, kX, Vec3(0.5, 0, 0), {0, 1, 3})));
+}
+
+// ---- Meshes ----
+
+quality::FacePairs brute_force_pairs(const TriMesh& mesh) {
+  quality::FacePairs out;
+  std::vector<TriangleRef> tris;
+  for (auto f : mesh.faces()) tris.push_back(quality::face_triangle(mesh, f));
+  for (size_t i = 0; i < tris.size(); ++i)
+    for (size_t j = i + 1; j < tris.size(); ++j)
+      if (triangles_intersect(tris[i], tris[j]))
+        out.emplace_back(FaceHandle(static_cast<int>(i)), FaceHandle(static_cast<int>(j)));
+  return out;
+}
+
+// Every vertex moved by up to `amplitude` in a random direction, then (grid > 0) rounded to
+// multiples of `grid`, which makes many exactly coplanar, collinear and touching faces.
+TriMesh jittered(TriMesh mesh, double amplitude, double grid, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (auto v : mesh.vertices()) {
+    Vec3 p = mesh.point(v) + amplitude * Vec3(u(rng), u(rng), u(rng));
+    if (grid > 0)
+      for (int k = 0; k < 3; ++k) p[k] = grid * std::round(p[k] / grid);
+    mesh.point(v) = p;
+  }
+  return mesh;
+}
+
+TEST(SelfIntersection, CleanClosedMeshesHaveNone) {
+  EXPECT_EQ(quality::count_self_intersections(shapes::icosphere(3)), 0);
+  EXPECT_EQ(quality::count_self_intersections(shapes::latlong_mesh(shapes::Sphere(1.0), 40, 40)), 0);
+  EXPECT_EQ(quality::count_self_intersections(shapes::latlong_mesh(shapes::Ellipsoid(1, 2, 3), 30, 50)), 0);
+  const TriMesh torus = shapes::marching_mesh(shapes::Torus(1.0, 0.3), 0.1);
+  ASSERT_GT(torus.n_faces(), 1000u);
+  EXPECT_EQ(quality::count_self_intersections(torus), 0);
+}
+
+TEST(SelfIntersection, MatchesBruteForceOnFoldedMeshes) {
+  const TriMesh base = shapes::icosphere(2);  // 320 faces, edges about 0.3
+  int64_t total = 0;
+  for (uint32_t seed = 1; seed <= 12; ++seed) {
+    const double amplitude = 0.05 * seed;
+    const double grid = seed % 3 == 0 ? 0.125 : (seed % 3 == 1 ? 0.0 : 0.0625);
+    const TriMesh m = jittered(base, amplitude, grid, seed);
+    const auto expected = brute_force_pairs(m);
+    EXPECT_EQ(quality::self_intersecting_pairs(m, 1), expected) << "seed " << seed;
+    EXPECT_EQ(quality::self_intersecting_pairs(m, 3), expected) << "seed " << seed;
+    EXPECT_EQ(quality::count_self_intersections(m), static_cast<int64_t>(expected.size()));
+    total += static_cast<int64_t>(expected.size());
+    // Per-face queries agree with the pair list.
+    const quality::SelfIntersectionIndex index(m);
+    std::vector<bool> involved(m.n_faces(), false);
+    for (const auto& [f, g] : expected) involved[f.idx()] = involved[g.idx()] = true;
+    for (auto f : m.faces()) {
+      ASSERT_EQ(index.face_intersects_any(f), involved[f.idx()]) << "seed " << seed;
+      const auto hits = index.intersecting_faces(index.triangle(f), std::vector<FaceHandle>{f});
+      ASSERT_EQ(hits.empty(), !involved[f.idx()]);
+    }
+  }
+  EXPECT_GT(total, 200) << "the perturbations no longer fold the sphere";
+}
+
+TriMesh merged(const TriMesh& a, const TriMesh& b) {
+  MeshArrays x = mesh_to_arrays(a);
+  const MeshArrays y = mesh_to_arrays(b);
+  const int offset = static_cast<int>(x.points.size());
+  x.points.insert(x.points.end(), y.points.begin(), y.points.end());
+  for (auto f : y.faces) x.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  return mesh_from_arrays(x.points, x.faces);
+}
+
+TEST(SelfIntersection, InterpenetratingSpheres) {
+  TriMesh b = shapes::icosphere(3, 0.8);
+  for (auto v : b.vertices()) b.point(v) += Vec3(1.1, 0.2, 0.1);
+  const TriMesh m = merged(shapes::icosphere(3), b);
+  const auto expected = brute_force_pairs(m);
+  const int64_t count = quality::count_self_intersections(m);
+  EXPECT_GT(count, 50);
+  EXPECT_EQ(count, static_cast<int64_t>(expected.size()));
+  EXPECT_EQ(quality::self_intersecting_pairs(m, 2), expected);
+  // Every pair joins the two spheres.
+  const int first_b = static_cast<int>(shapes::icosphere(3).n_faces());
+  for (const auto& [f, g] : expected) EXPECT_TRUE(f.idx() < first_b && g.idx() >= first_b);
+  // Moved apart they touch nowhere.
+  TriMesh c = b;
+  for (auto v : c.vertices()) c.point(v) += Vec3(3, 0, 0);
+  EXPECT_EQ(quality::count_self_intersections(merged(shapes::icosphere(3), c)), 0);
+}
+
+TEST(SelfIntersection, IndexQueriesWithForeignTriangles) {
+  const TriMesh m = shapes::icosphere(2);
+  const quality::SelfIntersectionIndex index(m);
+  // A triangle through the sphere's centre cuts it; a small one inside touches nothing.
+  const auto cut = tri(Vec3(-2, -0.1, 0), Vec3(2, -0.1, 0), Vec3(0, 2, 0.05));
+  EXPECT_TRUE(index.intersects_any(cut));
+  EXPECT_GT(index.intersecting_faces(cut).size(), 4u);
+  EXPECT_FALSE(index.intersects_any(tri(Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(0, 0.1, 0))));
+  // Ignoring every face it cuts leaves none.
+  const auto hits = index.intersecting_faces(cut);
+  EXPECT_FALSE(index.intersects_any(cut, hits));
+  // A face's own triangle with its vertex indices meets only itself (same three vertices).
+  const FaceHandle f(17);
+  EXPECT_EQ(index.intersecting_faces(index.triangle(f)), std::vector<FaceHandle>{f});
+  EXPECT_FALSE(index.faces_intersect_any(std::vector<FaceHandle>{FaceHandle(0), FaceHandle(5)}));
+}
+
+// Timing and counts for the record (not asserted: they depend on the machine and build).
+TEST(SelfIntersection, RecordTimesAndCounts) {
+  auto timed = [](const std::string& name, const TriMesh& m) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int64_t n = quality::count_self_intersections(m);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("[ record ] self-intersections %s: %zu faces, %lld pairs, %.3f s\n", name.c_str(),
+                m.n_faces(), static_cast<long long>(n), s);
+    return n;
+  };
+  EXPECT_EQ(timed("latlong sphere 225x224", shapes::latlong_mesh(shapes::Sphere(1.0), 225, 224)), 0);
+  for (const char* name : {"spot", "stanford-bunny", "fandisk", "teapot", "suzanne", "beetle-alt"})
+    timed(name, io::read_mesh_file(std::string(REMESH_REAL_DATA) + "/" + name + ".obj"));
+}
+
+}  // namespace
+}  // namespace remesh
