@@ -190,6 +190,16 @@ TEST(TrianglePair, CoplanarOverlapTouchAndMiss) {
   EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.2, 0.2, 0), Vec3(0.5, 0.2, 0), Vec3(0.2, 0.5, 0))));
   EXPECT_FALSE(intersect_checked(t, tri(Vec3(3, 3, 0), Vec3(4, 3, 0), Vec3(3, 4, 0))));
   EXPECT_TRUE(intersect_checked(t, tri(Vec3(0.5, 0, 0), Vec3(3, 0, 0), Vec3(1, -1, 0))));
+  // Kettner's grid again, in the plane z = 0: T2's corner p = (0.5 + i u, 0.5 + j u) next to
+  // T1's edge on the line y = x, T2's other corners on the far side y < x. They touch or
+  // overlap exactly when j >= i; p - (12, 12) rounds in double precision.
+  const auto near = tri(Vec3(12, 12, 0), Vec3(-24, -24, 0), Vec3(-30, 10, 0));
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) {
+      const Vec3 p(0.5 + i * kU, 0.5 + j * kU, 0);
+      EXPECT_EQ(intersect_checked(near, tri(p, Vec3(5, -20, 0), Vec3(10, -15, 0))), j >= i)
+          << i << " " << j;
+    }
   // A tilted common plane (x = y), where no projection is exact by construction.
   const auto tilted = tri(Vec3(-10, -10, -10), Vec3(20, 20, -10), Vec3(0, 0, 20));
   EXPECT_TRUE(intersect_checked(tilted, tri(Vec3(1, 1, 1), Vec3(2, 2, 1), Vec3(1, 1, 2))));
