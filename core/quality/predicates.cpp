@@ -39,114 +39,117 @@ inline void two_product(double a, double b, double& x, double& y) {
   y = std::fma(a, b, -x);
 }
 
-/// A fixed-capacity expansion (N components at most).
-template <int N>
-struct Expansion {
-  std::array<double, N> c{};
-  int n = 0;
+// Expansions are written into caller-provided arrays large enough for the bound each
+// function states; every function returns the number of components it wrote (0 for the
+// expansion of zero) and reads only the components it was given.
 
-  void push(double v) {
-    if (v != 0) c[n++] = v;
-  }
-  int sign() const { return n == 0 ? 0 : (c[n - 1] > 0 ? 1 : -1); }
-};
+int sign(const double* e, int n) { return n == 0 ? 0 : (e[n - 1] > 0 ? 1 : -1); }
 
-// The exact difference a - b as an expansion of at most two components.
-Expansion<2> difference(double a, double b) {
+// h = a - b exactly (at most two components).
+int difference(double a, double b, double* h) {
   double x, y;
   two_diff(a, b, x, y);
-  Expansion<2> e;
-  e.push(y);
-  e.push(x);
-  return e;
+  int n = 0;
+  if (y != 0) h[n++] = y;
+  if (x != 0) h[n++] = x;
+  return n;
 }
 
-// e + f (Shewchuk's fast expansion sum with zero elimination, Two_Sum throughout): merge the
-// components by magnitude, then carry a running sum through the merged sequence.
-template <int N, int M>
-Expansion<N + M> sum(const Expansion<N>& e, const Expansion<M>& f) {
-  Expansion<N + M> h;
-  int i = 0, j = 0;
+// h = e + f (Shewchuk's fast expansion sum with zero elimination, Two_Sum throughout): merge
+// the components by magnitude, then carry a running sum through the merged sequence.
+// h holds at most en + fn components and must not alias e or f.
+int sum(const double* e, int en, const double* f, int fn, double* h) {
+  int i = 0, j = 0, n = 0;
   auto next = [&]() {
-    if (j >= f.n || (i < e.n && std::abs(e.c[i]) < std::abs(f.c[j]))) return e.c[i++];
-    return f.c[j++];
+    if (j >= fn || (i < en && std::abs(e[i]) < std::abs(f[j]))) return e[i++];
+    return f[j++];
   };
-  const int total = e.n + f.n;
-  if (total == 0) return h;
+  const int total = en + fn;
+  if (total == 0) return 0;
   double q = next();
   for (int k = 1; k < total; ++k) {
     double qn, err;
     two_sum(q, next(), qn, err);
-    h.push(err);
+    if (err != 0) h[n++] = err;
     q = qn;
   }
-  h.push(q);
-  return h;
+  if (q != 0) h[n++] = q;
+  return n;
 }
 
-// e * b (Shewchuk's scale_expansion_zeroelim, Two_Sum in place of Fast_Two_Sum).
-template <int N>
-Expansion<2 * N> scale(const Expansion<N>& e, double b) {
-  Expansion<2 * N> h;
-  if (e.n == 0 || b == 0) return h;
+// h = e * b (Shewchuk's scale_expansion_zeroelim, Two_Sum in place of Fast_Two_Sum); at most
+// 2 en components.
+int scale(const double* e, int en, double b, double* h) {
+  if (en == 0 || b == 0) return 0;
+  int n = 0;
   double q, err;
-  two_product(e.c[0], b, q, err);
-  h.push(err);
-  for (int i = 1; i < e.n; ++i) {
+  two_product(e[0], b, q, err);
+  if (err != 0) h[n++] = err;
+  for (int i = 1; i < en; ++i) {
     double p1, p0, s;
-    two_product(e.c[i], b, p1, p0);
+    two_product(e[i], b, p1, p0);
     two_sum(q, p0, s, err);
-    h.push(err);
+    if (err != 0) h[n++] = err;
     two_sum(p1, s, q, err);
-    h.push(err);
+    if (err != 0) h[n++] = err;
   }
-  h.push(q);
-  return h;
+  if (q != 0) h[n++] = q;
+  return n;
 }
 
-template <int N>
-Expansion<N> negated(Expansion<N> e) {
-  for (int i = 0; i < e.n; ++i) e.c[i] = -e.c[i];
-  return e;
+// h = e * f for f of at most two components; at most 4 en components (kMax: en's bound).
+template <int kMax>
+int product(const double* e, int en, const double* f, int fn, double* h) {
+  if (fn == 0) return 0;
+  if (fn == 1) return scale(e, en, f[0], h);
+  double a[2 * kMax], b[2 * kMax];
+  const int an = scale(e, en, f[0], a);
+  const int bn = scale(e, en, f[1], b);
+  return sum(a, an, b, bn, h);
 }
 
-// e * f for a two-component f: the sum of e scaled by each component.
-template <int N>
-Expansion<4 * N> product(const Expansion<N>& e, const Expansion<2>& f) {
-  Expansion<4 * N> h;
-  if (f.n == 0) return h;
-  const auto first = scale(e, f.c[0]);
-  if (f.n == 1) {
-    h.n = first.n;
-    for (int i = 0; i < first.n; ++i) h.c[i] = first.c[i];
-    return h;
-  }
-  return sum(first, scale(e, f.c[1]));
+void negate(double* e, int n) {
+  for (int i = 0; i < n; ++i) e[i] = -e[i];
 }
 
-// Exact sign of ux*vy - uy*vx for two-component expansions.
-int cross2_sign(const Expansion<2>& ux, const Expansion<2>& uy, const Expansion<2>& vx,
-                const Expansion<2>& vy) {
-  return sum(product(ux, vy), negated(product(uy, vx))).sign();
+// h = u0 * v1 - u1 * v0 for two-component operands: at most 16 components.
+int cross(const double* u0, int u0n, const double* u1, int u1n, const double* v0, int v0n,
+          const double* v1, int v1n, double* h) {
+  double a[8], b[8];
+  const int an = product<2>(u0, u0n, v1, v1n, a);
+  const int bn = product<2>(u1, u1n, v0, v0n, b);
+  negate(b, bn);
+  return sum(a, an, b, bn, h);
 }
 
 int orient2d_exact(double ax, double ay, double bx, double by, double cx, double cy) {
-  return cross2_sign(difference(bx, ax), difference(by, ay), difference(cx, ax),
-                     difference(cy, ay));
+  double ux[2], uy[2], vx[2], vy[2], h[16];
+  const int uxn = difference(bx, ax, ux), uyn = difference(by, ay, uy);
+  const int vxn = difference(cx, ax, vx), vyn = difference(cy, ay, vy);
+  return sign(h, cross(ux, uxn, uy, uyn, vx, vxn, vy, vyn, h));
 }
 
 int orient3d_exact(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                    const Eigen::Vector3d& d) {
-  std::array<Expansion<2>, 3> u, v, w;
+  double u[3][2], v[3][2], w[3][2];
+  int un[3], vn[3], wn[3];
   for (int k = 0; k < 3; ++k) {
-    u[k] = difference(b[k], a[k]);
-    v[k] = difference(c[k], a[k]);
-    w[k] = difference(d[k], a[k]);
+    un[k] = difference(b[k], a[k], u[k]);
+    vn[k] = difference(c[k], a[k], v[k]);
+    wn[k] = difference(d[k], a[k], w[k]);
   }
-  // (u x v) . w, each component of u x v an expansion of at most 16 components.
-  auto cross = [&](int i, int j) { return sum(product(u[i], v[j]), negated(product(u[j], v[i]))); };
-  const auto nx = cross(1, 2), ny = cross(2, 0), nz = cross(0, 1);
-  return sum(sum(product(nx, w[0]), product(ny, w[1])), product(nz, w[2])).sign();
+  // (u x v) . w: each component of u x v at most 16 components, each term at most 64.
+  double terms[3][64];
+  int tn[3];
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    double n[16];
+    const int nn = cross(u[i], un[i], u[j], un[j], v[i], vn[i], v[j], vn[j], n);
+    tn[k] = product<16>(n, nn, w[k], wn[k], terms[k]);
+  }
+  double s01[128], all[192];
+  const int n01 = sum(terms[0], tn[0], terms[1], tn[1], s01);
+  return sign(all, sum(s01, n01, terms[2], tn[2], all));
 }
 
 }  // namespace
