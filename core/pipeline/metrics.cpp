@@ -60,6 +60,7 @@ void fields(JsonLine& j, const IterationMetrics& m) {
   j.num("valence_min", m.valence_min);
   j.num("valence_max", m.valence_max);
   j.num("folded", m.folded);
+  if (m.self_intersections) j.num("self_intersections", *m.self_intersections);
   j.num("feature_edges", m.feature_edges);
   if (m.faceted_dist_max) j.num("faceted_dist_max", *m.faceted_dist_max);
   j.num("energy", m.energy);

@@ -45,6 +45,9 @@ struct IterationMetrics {
   double dist_to_input_max = 0, dist_to_input_rms = 0;  ///< to the WALF of the job's input
   double elapsed_s = 0;
   int64_t repaired = 0;  ///< input record: repair actions taken (RepairReport::actions)
+  /// Input and summary records only: intersecting face pairs of the (linear) mesh,
+  /// quality::count_self_intersections.
+  std::optional<int64_t> self_intersections;
   std::optional<ReferenceMetrics> ref;
   std::optional<EvolveMetrics> evolve;
 };

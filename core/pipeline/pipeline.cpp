@@ -8,6 +8,7 @@
 #include "core/mesh/repair.h"
 #include "core/mesh/validate.h"
 #include "core/quality/quality.h"
+#include "core/quality/self_intersection.h"
 #include "core/pipeline/stages.h"
 #include "core/shapes/implicit_surface.h"
 #include "core/util/errors.h"
@@ -96,6 +97,7 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
 
   result.summary = result.history.back();
   result.summary.stage = "summary";
+  result.summary.self_intersections = quality::count_self_intersections(mesh, ctx.measure.fit.threads);
   result.summary.elapsed_s = ctx.elapsed();
   result.mesh = std::move(mesh);
   return result;

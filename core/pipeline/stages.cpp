@@ -13,6 +13,7 @@
 #include "core/features/features.h"
 #include "core/optimize/optimize.h"
 #include "core/quality/quality.h"
+#include "core/quality/self_intersection.h"
 #include "core/untangle/untangle.h"
 #include "core/util/errors.h"
 
@@ -60,7 +61,11 @@ const IterationMetrics& StageContext::report(const TriMesh& mesh, const std::str
                                              const fitting::SurfaceFitter* current_fitter) {
   result.history.push_back(
       pipeline::measure(mesh, measure, stage, iteration, elapsed(), max_displacement, current_fitter));
-  if (stage == "input") result.history.back().repaired = repaired;
+  if (stage == "input") {
+    result.history.back().repaired = repaired;
+    result.history.back().self_intersections =
+        quality::count_self_intersections(mesh, measure.fit.threads);
+  }
   if (progress) progress(result.history.back());
   if (cancel && cancel->is_cancelled()) throw Cancelled("job cancelled during " + stage);
   return result.history.back();
@@ -70,6 +75,7 @@ void StageContext::record_again(IterationMetrics m, const std::string& stage, in
   m.stage = stage;
   m.iteration = iteration;
   m.elapsed_s = elapsed();
+  m.self_intersections.reset();  // input and summary records only
   result.history.push_back(std::move(m));
   if (progress) progress(result.history.back());
 }

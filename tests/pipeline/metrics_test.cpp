@@ -21,6 +21,10 @@ TEST(Metrics, JsonHasEveryFieldAndRoundTripsDoubles) {
   EXPECT_NE(s.find("\"min_angle_deg\":0.30000000000000004"), std::string::npos);
   EXPECT_NE(s.find("\"energy\":null"), std::string::npos);
   EXPECT_EQ(s.find("ref_dist_max"), std::string::npos);
+  EXPECT_EQ(s.find("self_intersections"), std::string::npos);
+  m.self_intersections = 0;
+  EXPECT_NE(to_json(m).find("\"folded\":0,\"self_intersections\":0,"), std::string::npos);
+  m.self_intersections.reset();
   m.ref = ReferenceMetrics{.ref_dist_max = 1e-9};
   s = to_json(m, "ok", {{"optimize", 0.5, 3}});
   EXPECT_NE(s.find("\"ref_dist_max\":1e-09"), std::string::npos);

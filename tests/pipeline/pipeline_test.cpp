@@ -41,8 +41,11 @@ TEST(Pipeline, ProgressPerIterationWithSaneMetrics) {
     if (i > 0) {
       EXPECT_NE(m.stage, "input");
       EXPECT_GE(m.elapsed_s, seen[i - 1].elapsed_s);
+      EXPECT_FALSE(m.self_intersections.has_value()) << "only the input and summary records";
     }
   }
+  EXPECT_EQ(seen.front().self_intersections, std::optional<int64_t>(0));
+  EXPECT_EQ(r.summary.self_intersections, std::optional<int64_t>(0));
   EXPECT_GT(seen.back().min_angle_deg, min0);  // the optimization did something
   EXPECT_EQ(r.summary.stage, "summary");
   EXPECT_FALSE(r.timings.empty());
