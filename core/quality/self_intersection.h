@@ -15,7 +15,8 @@
 /// it intersects the other face only when that one is degenerate too and both extend beyond
 /// the same end of [u, w].
 /// Distinct vertices at the same position are distinct: faces meeting only there touch, and
-/// intersect.
+/// intersect (unwelded seams count).
+/// Exact within the coordinate range of predicates.h (0 or magnitudes in [2^-248, 2^300]).
 
 #include <array>
 #include <cstdint>
@@ -51,6 +52,9 @@ using FacePairs = std::vector<std::pair<FaceHandle, FaceHandle>>;
 /// O(n log n)), with exact intersection queries. It holds a copy of the vertex positions and
 /// faces as they were at construction: rebuild it after the mesh changes. Deleted faces are
 /// left out. All queries are const and safe to call from many threads.
+/// A query costs O(log n) plus the faces whose boxes meet the query's box, so pairs() is
+/// O(n log n) plus the overlapping box pairs: quadratic only where most boxes overlap (say
+/// thousands of faces crossing one spot).
 class SelfIntersectionIndex {
  public:
   explicit SelfIntersectionIndex(const TriMesh& mesh);

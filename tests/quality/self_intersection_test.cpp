@@ -362,6 +362,19 @@ TEST(SelfIntersection, MatchesBruteForceOnFoldedMeshes) {
   EXPECT_GT(total, 200) << "the perturbations no longer fold the sphere";
 }
 
+// Power-of-two scalings are exact, and so are the predicates: the same pairs at every scale,
+// on a mesh full of coplanar, collinear and touching faces (an absolute epsilon would not be).
+TEST(SelfIntersection, PairsAreScaleInvariant) {
+  const TriMesh base = jittered(shapes::icosphere(2), 0.3, 0.125, 5);
+  const auto expected = quality::self_intersecting_pairs(base);
+  ASSERT_GT(expected.size(), 20u);
+  for (const double s : {0x1p-150, 0x1p-30, 0x1p30, 0x1p150}) {
+    TriMesh m = base;
+    for (auto v : m.vertices()) m.point(v) *= s;
+    EXPECT_EQ(quality::self_intersecting_pairs(m), expected) << "scale " << s;
+  }
+}
+
 TriMesh merged(const TriMesh& a, const TriMesh& b) {
   MeshArrays x = mesh_to_arrays(a);
   const MeshArrays y = mesh_to_arrays(b);
