@@ -361,6 +361,7 @@ bool SelfIntersectionIndex::intersects_any(const TriangleRef& t,
 }
 
 bool SelfIntersectionIndex::face_intersects_any(FaceHandle f) const {
+  if (faces_[f.idx()][0] < 0) return false;
   const TriangleRef t = triangle(f);
   return visit_overlapping(boxes_[f.idx()], [&](int g) {
     return g != f.idx() && triangles_intersect(t, triangle(FaceHandle(g)));

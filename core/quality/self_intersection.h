@@ -64,7 +64,7 @@ class SelfIntersectionIndex {
                                              std::span<const FaceHandle> ignore = {}) const;
   /// Whether t intersects a face of the mesh not listed in `ignore` (stops at the first).
   bool intersects_any(const TriangleRef& t, std::span<const FaceHandle> ignore = {}) const;
-  /// Whether face f intersects another face of the mesh.
+  /// Whether face f intersects another face of the mesh (false for a deleted face).
   bool face_intersects_any(FaceHandle f) const;
   /// Whether some face of `faces` intersects another face of the mesh (one of `faces` or not).
   bool faces_intersect_any(std::span<const FaceHandle> faces) const;
@@ -74,7 +74,7 @@ class SelfIntersectionIndex {
   /// The number of intersecting pairs.
   int64_t count(int threads = 0) const;
 
-  /// The triangle of face f as the index holds it.
+  /// The triangle of face f as the index holds it. @pre f a face of the mesh, not deleted.
   TriangleRef triangle(FaceHandle f) const;
 
  private:

@@ -396,6 +396,12 @@ TEST(SelfIntersection, InterpenetratingSpheres) {
   // Every pair joins the two spheres.
   const int first_b = static_cast<int>(shapes::icosphere(3).n_faces());
   for (const auto& [f, g] : expected) EXPECT_TRUE(f.idx() < first_b && g.idx() >= first_b);
+  // Deleted faces are left out: without the second sphere's faces nothing intersects.
+  TriMesh d = m;
+  for (auto f : d.faces())
+    if (f.idx() >= first_b) d.delete_face(f, false);
+  EXPECT_EQ(quality::count_self_intersections(d), 0);
+  EXPECT_FALSE(quality::SelfIntersectionIndex(d).face_intersects_any(FaceHandle(first_b)));
   // Moved apart they touch nowhere.
   TriMesh c = b;
   for (auto v : c.vertices()) c.point(v) += Vec3(3, 0, 0);
