@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -299,6 +300,101 @@ TEST(TrianglePair, DegenerateFacesAreSegmentsOrPoints) {
   EXPECT_TRUE(intersect_checked(g, tri(kO, kX, Vec3(3, 0, 0), {0, 1, 3})));
   EXPECT_FALSE(intersect_checked(g, tri(kO, kX, Vec3(-3, 0, 0), {0, 1, 3})));
   EXPECT_FALSE(intersect_checked(g, tri(kO, kX, Vec3(0.5, 0, 0), {0, 1, 3})));
+}
+
+// ---- Pair test against an independent oracle ----
+
+using I3 = std::array<int64_t, 3>;
+
+I3 sub(const I3& a, const I3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+I3 cross(const I3& a, const I3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+int64_t dot(const I3& a, const I3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+int64_t det(const I3& a, const I3& b, const I3& c) { return dot(cross(a, b), c); }
+int64_t orient(const I3& a, const I3& b, const I3& c, const I3& d) {
+  return det(sub(b, a), sub(c, a), sub(d, a));
+}
+int sgn(int64_t v) { return (v > 0) - (v < 0); }
+
+// Whether the origin lies in the convex hull of small integer points: by Caratheodory, in the
+// hull of some affinely independent subset of at most four of them.
+bool origin_in_hull(const std::vector<I3>& p) {
+  const I3 o{0, 0, 0};
+  const size_t n = p.size();
+  for (size_t i = 0; i < n; ++i) {
+    if (p[i] == o) return true;
+    for (size_t j = i + 1; j < n; ++j) {
+      if (cross(p[i], p[j]) == o && dot(p[i], p[j]) < 0) return true;
+      for (size_t k = j + 1; k < n; ++k) {
+        const I3 nrm = cross(sub(p[j], p[i]), sub(p[k], p[i]));
+        if (nrm != o && det(p[i], p[j], p[k]) == 0 &&
+            dot(cross(sub(p[j], p[i]), sub(o, p[i])), nrm) >= 0 &&
+            dot(cross(sub(p[k], p[j]), sub(o, p[j])), nrm) >= 0 &&
+            dot(cross(sub(p[i], p[k]), sub(o, p[k])), nrm) >= 0)
+          return true;
+        for (size_t l = k + 1; l < n; ++l) {
+          const int s = sgn(orient(p[i], p[j], p[k], p[l]));
+          if (s != 0 && sgn(orient(o, p[j], p[k], p[l])) != -s &&
+              sgn(orient(p[i], o, p[k], p[l])) != -s && sgn(orient(p[i], p[j], o, p[l])) != -s &&
+              sgn(orient(p[i], p[j], p[k], o)) != -s)
+            return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+Vec3 to_vec(const I3& a) {
+  return Vec3(static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2]));
+}
+
+// Random triangles with corners on the grid {-2..2}^3 (many degenerate, coplanar and touching
+// pairs). No shared vertex: the triangles meet exactly when the origin lies in the hull of the
+// differences of their corners. One shared vertex v: they meet beyond v exactly when the
+// cones at v share a direction, i.e. the origin lies in the hull of the directions of one and
+// the negated directions of the other (cones without a line through v only).
+TEST(TrianglePair, MatchesMinkowskiOracleOnIntegerGrid) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> c(-2, 2);
+  auto point = [&] { return I3{c(rng), c(rng), c(rng)}; };
+  int met[2] = {0, 0}, beyond[2] = {0, 0};
+  for (int n = 0; n < 4000; ++n) {
+    const std::array<I3, 3> a{point(), point(), point()}, b{point(), point(), point()};
+    std::vector<I3> diff;
+    for (const auto& x : a)
+      for (const auto& y : b) diff.push_back(sub(x, y));
+    const bool expected = origin_in_hull(diff);
+    ++met[expected];
+    ASSERT_EQ(intersect_checked(tri(to_vec(a[0]), to_vec(a[1]), to_vec(a[2])),
+                                tri(to_vec(b[0]), to_vec(b[1]), to_vec(b[2]))),
+              expected)
+        << n;
+  }
+  for (int n = 0; n < 4000; ++n) {
+    const I3 v = point();
+    const std::array<I3, 2> a{point(), point()}, b{point(), point()};
+    std::vector<I3> dirs;
+    bool line = false;
+    for (const auto* side : {&a, &b}) {
+      const I3 g0 = sub((*side)[0], v), g1 = sub((*side)[1], v);
+      line |= cross(g0, g1) == I3{0, 0, 0} && dot(g0, g1) < 0;
+      for (const I3& g : {g0, g1})
+        if (g != I3{0, 0, 0}) dirs.push_back(side == &a ? g : sub(I3{0, 0, 0}, g));
+    }
+    if (line) continue;
+    const bool has_a = std::any_of(a.begin(), a.end(), [&](const I3& x) { return x != v; });
+    const bool has_b = std::any_of(b.begin(), b.end(), [&](const I3& x) { return x != v; });
+    const bool expected = has_a && has_b && origin_in_hull(dirs);
+    ++beyond[expected];
+    ASSERT_EQ(intersect_checked(tri(to_vec(v), to_vec(a[0]), to_vec(a[1]), {0, 1, 2}),
+                                tri(to_vec(v), to_vec(b[0]), to_vec(b[1]), {0, 3, 4})),
+              expected)
+        << n;
+  }
+  EXPECT_GT(std::min(met[0], met[1]), 500);
+  EXPECT_GT(std::min(beyond[0], beyond[1]), 500);
 }
 
 // ---- Meshes ----
