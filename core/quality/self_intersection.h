@@ -13,7 +13,7 @@
 /// A degenerate face (collinear corners, decided exactly) is the segment or point its corners
 /// span and follows the same rules; with a shared edge uw such a face lies on the line uw, so
 /// it intersects the other face only when that one is degenerate too and both extend beyond
-/// the same end of [u, w].
+/// the same end of [u, w] (u and w at one position: the shared-vertex rule at that point).
 /// Distinct vertices at the same position are distinct: faces meeting only there touch, and
 /// intersect (unwelded seams count).
 /// Exact within the coordinate range of predicates.h (0 or magnitudes in [2^-248, 2^300]).
