@@ -300,6 +300,11 @@ TEST(TrianglePair, DegenerateFacesAreSegmentsOrPoints) {
   EXPECT_TRUE(intersect_checked(g, tri(kO, kX, Vec3(3, 0, 0), {0, 1, 3})));
   EXPECT_FALSE(intersect_checked(g, tri(kO, kX, Vec3(-3, 0, 0), {0, 1, 3})));
   EXPECT_FALSE(intersect_checked(g, tri(kO, kX, Vec3(0.5, 0, 0), {0, 1, 3})));
+  // A shared edge whose two vertices sit at one position: the shared-vertex rule there.
+  const auto h = tri(kO, kO, kX, {0, 1, 2});
+  EXPECT_TRUE(intersect_checked(h, tri(kO, kO, Vec3(2, 0, 0), {0, 1, 3})));
+  EXPECT_FALSE(intersect_checked(h, tri(kO, kO, Vec3(-1, 0, 0), {0, 1, 3})));
+  EXPECT_FALSE(intersect_checked(h, tri(kO, kO, kY, {0, 1, 3})));
 }
 
 // ---- Pair test against an independent oracle ----
