@@ -129,6 +129,7 @@ v1::IterationMetrics to_proto(const pipeline::IterationMetrics& m) {
   p.set_repaired(m.repaired);
   p.set_feature_edges(m.feature_edges);
   if (m.faceted_dist_max) p.set_faceted_dist_max(*m.faceted_dist_max);
+  if (m.self_intersections) p.set_self_intersections(*m.self_intersections);
   if (m.ref) {
     auto* r = p.mutable_ref();
     r->set_ref_dist_max(m.ref->ref_dist_max);
@@ -169,6 +170,7 @@ pipeline::IterationMetrics to_core(const v1::IterationMetrics& p) {
   m.repaired = p.repaired();
   m.feature_edges = p.feature_edges();
   if (p.has_faceted_dist_max()) m.faceted_dist_max = p.faceted_dist_max();
+  if (p.has_self_intersections()) m.self_intersections = p.self_intersections();
   if (p.has_ref()) {
     const auto& r = p.ref();
     m.ref = pipeline::ReferenceMetrics{.ref_dist_max = r.ref_dist_max(),

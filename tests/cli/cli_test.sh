@@ -45,6 +45,20 @@ expect_ok run "$CLIENT" run in.obj out.obj --metrics run.jsonl
 grep -q '"stage":"input"' run.jsonl || fail "run metrics: no input line"
 tail -n1 run.jsonl | grep -q '"status":"ok"' || fail "run metrics: last line is not an ok summary: $(tail -n1 run.jsonl)"
 grep -q 'input' run.err || fail "run: no progress line on stderr"
+# Self-intersections (input and summary records only): the icosphere has none; two of them,
+# the second moved by half a radius, cross along a circle.
+self_int() { grep -o '"self_intersections":[0-9]*' | cut -d: -f2; }
+[[ $(head -n1 run.jsonl | self_int) == 0 ]] || fail "run: input record without self_intersections 0: $(head -n1 run.jsonl)"
+[[ $(tail -n1 run.jsonl | self_int) == 0 ]] || fail "run: summary without self_intersections 0: $(tail -n1 run.jsonl)"
+nv_in=$(grep -c '^v ' in.obj)
+{ cat in.obj; awk -v n="$nv_in" '$1 == "v" { printf "v %.17g %s %s\n", $2 + 0.5, $3, $4 }
+                                 $1 == "f" { print "f", $2 + n, $3 + n, $4 + n }' in.obj; } >two.obj
+expect_ok run_two "$CLIENT" run two.obj two_out.obj --quiet --optimize 1 --metrics two.jsonl
+two_in=$(head -n1 two.jsonl | self_int)
+two_out=$(tail -n1 two.jsonl | self_int)
+[[ -n $two_in && $two_in -gt 0 ]] || fail "run_two: input record without self_intersections > 0: $(head -n1 two.jsonl)"
+[[ -n $two_out && $two_out -gt 0 ]] || fail "run_two: summary without self_intersections > 0: $(tail -n1 two.jsonl)"
+[[ $(sed '1d;$d' two.jsonl | grep -c self_intersections) -eq 0 ]] || fail "run_two: an iteration record has self_intersections"
 expect_ok run_quiet "$CLIENT" run in.obj out_q.obj --quiet
 [[ -s run_quiet.err ]] && fail "run --quiet printed: $(cat run_quiet.err)"
 expect_ok run_draco "$CLIENT" run in.obj out.drc --quiet --draco-bits 0
@@ -130,6 +144,11 @@ if [[ $WITH_SERVICE == 1 || $WITH_SERVICE == ON || $WITH_SERVICE == true ]]; the
     cmp -s out.obj sub.obj && pass "submit output == run output (obj)" || fail "submit output differs from run output (obj)"
     tail -n1 sub.jsonl | grep -q '"status":"ok"' || fail "submit metrics: no ok summary"
     [[ $(wc -l <sub.jsonl) -eq $(wc -l <run.jsonl) ]] || fail "submit and run metrics differ in line count"
+    expect_ok submit_two "$CLIENT" submit two.obj two_sub.obj --server "$ADDR" --quiet --optimize 1 --metrics two_sub.jsonl
+    [[ $(head -n1 two_sub.jsonl | self_int) == "$two_in" && $(tail -n1 two_sub.jsonl | self_int) == "$two_out" ]] &&
+      pass "submit self_intersections == run's ($two_in, $two_out)" ||
+      fail "submit self_intersections differ from run's ($two_in, $two_out): $(head -n1 two_sub.jsonl) ... $(tail -n1 two_sub.jsonl)"
+    [[ $(sed '1d;$d' two_sub.jsonl | grep -c self_intersections) -eq 0 ]] || fail "submit_two: an iteration record has self_intersections"
     expect_ok submit_draco "$CLIENT" submit in.obj sub.drc --server "$ADDR" --quiet --draco-bits 0
     cmp -s out.drc sub.drc && pass "submit output == run output (drc)" || fail "submit output differs from run output (drc)"
     expect_ok submit_glb "$CLIENT" submit in.obj sub.glb --server "$ADDR" --quiet --report sub_report.html

@@ -16,7 +16,7 @@ from remesh_client.remesh.v1 import remesh_pb2
 SPOT = os.path.join(support.REAL_DATA, "spot.obj")
 SERVER = None
 METRIC_FIELDS = ({f.name for f in remesh_pb2.IterationMetrics.DESCRIPTOR.fields}
-                 - {"ref", "evolve", "faceted_dist_max"})  # optional groups and fields
+                 - {"ref", "evolve", "faceted_dist_max", "self_intersections"})  # optional groups and fields
 
 
 def setUpModule():
@@ -57,6 +57,13 @@ class RoundTrip(unittest.TestCase):
         s = r.summary["metrics"]
         self.assertEqual(s["stage"], "summary")
         self.assertEqual((s["vertices"], s["faces"]), (nv, nf))
+        # Measured on the input and the output only (a 0 is sent, not dropped as a default).
+        for m in (r.metrics[0], s):
+            self.assertIn("self_intersections", m)
+            self.assertIsInstance(m["self_intersections"], int)
+            self.assertGreaterEqual(m["self_intersections"], 0)
+        for m in r.metrics[1:]:
+            self.assertNotIn("self_intersections", m)
         self.assertIsInstance(r.warnings, list)
         self.assertTrue(r.job_id)
 
@@ -90,6 +97,20 @@ class RoundTrip(unittest.TestCase):
         r = self.client.remesh(v, f, optimize=5)
         self.check_result(r, len(v), len(f))
         self.assertGreater(r.summary["metrics"]["min_angle_deg"], r.metrics[0]["min_angle_deg"])
+
+    def test_self_intersections_of_crossing_spheres(self):
+        v, f = support.icosphere(2)
+        r = self.client.remesh(v, f, optimize=1)
+        self.check_result(r, len(v), len(f))
+        self.assertEqual(r.metrics[0]["self_intersections"], 0)
+        self.assertEqual(r.summary["metrics"]["self_intersections"], 0)
+        # A second sphere moved by half a radius crosses the first along a circle.
+        v2 = np.vstack([v, v + [0.5, 0.0, 0.0]])
+        f2 = np.vstack([f, f + len(v)])
+        r = self.client.remesh(v2, f2, optimize=1)
+        self.check_result(r, len(v2), len(f2))
+        self.assertGreater(r.metrics[0]["self_intersections"], 0)
+        self.assertGreater(r.summary["metrics"]["self_intersections"], 0)
 
     def test_identity_job_is_exact_in_obj(self):
         # No stage: the input comes back; OBJ keeps doubles, the server's PLY is float32.

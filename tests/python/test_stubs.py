@@ -55,6 +55,10 @@ class Stubs(unittest.TestCase):
         fields = remesh_pb2.JobOptions.DESCRIPTOR.fields_by_name
         self.assertIn("repair", fields)
         self.assertIn("repaired", remesh_pb2.IterationMetrics.DESCRIPTOR.fields_by_name)
+        m = remesh_pb2.IterationMetrics()
+        self.assertFalse(m.HasField("self_intersections"))  # unset (iteration records) != 0
+        m.self_intersections = 0
+        self.assertTrue(m.HasField("self_intersections"))
         e = remesh_pb2.EvolveMetrics()
         self.assertFalse(e.HasField("radius_err"))  # proto3 optional kept its presence
         e.radius_err = 0.0

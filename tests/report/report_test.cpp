@@ -103,6 +103,15 @@ TEST(ReportHtml, FillsTheTemplateWithTheJob) {
   for (size_t at = json.find("\"stage\":"); at != std::string::npos; at = json.find("\"stage\":", at + 1))
     ++records;
   EXPECT_GE(records, r.history.size() + 1);
+  // Self-intersections: in the input record and the summary only, and a row of the
+  // input/output quality table.
+  size_t self_int = 0;
+  for (size_t at = json.find("\"self_intersections\":"); at != std::string::npos;
+       at = json.find("\"self_intersections\":", at + 1))
+    ++self_int;
+  EXPECT_EQ(self_int, 2u);
+  EXPECT_NE(json.find("\"self_intersections\":0,"), std::string::npos);  // a sphere has none
+  EXPECT_NE(html.find("['self_intersections', 'self-intersections"), std::string::npos);
 }
 
 }  // namespace

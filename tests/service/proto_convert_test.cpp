@@ -81,14 +81,25 @@ TEST(ProtoConvert, MetricsRoundTripWithOptionalGroups) {
   ev.min_edge = 0.05;
   ev.radius_err = 1e-6;
   m.evolve = ev;
+  m.self_intersections = 7;
   const auto back = convert::to_core(convert::to_proto(m));
   EXPECT_EQ(pipeline::to_json(back), pipeline::to_json(m));
+  EXPECT_EQ(back.self_intersections, std::optional<int64_t>(7));
+
+  // A measured 0 stays measured (proto3 optional keeps its presence), distinct from unset.
+  m.self_intersections = 0;
+  const auto zero = convert::to_proto(m);
+  EXPECT_TRUE(zero.has_self_intersections());
+  EXPECT_EQ(convert::to_core(zero).self_intersections, std::optional<int64_t>(0));
+  EXPECT_NE(pipeline::to_json(convert::to_core(zero)).find("\"self_intersections\":0"), std::string::npos);
 
   pipeline::IterationMetrics plain;
   plain.stage = "input";
+  EXPECT_FALSE(convert::to_proto(plain).has_self_intersections());
   const auto p2 = convert::to_core(convert::to_proto(plain));
   EXPECT_FALSE(p2.ref.has_value());
   EXPECT_FALSE(p2.evolve.has_value());
+  EXPECT_FALSE(p2.self_intersections.has_value());
   EXPECT_EQ(pipeline::to_json(p2), pipeline::to_json(plain));
 }
 

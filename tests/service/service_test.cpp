@@ -41,6 +41,44 @@ TEST_F(ServiceTest, DracoOutputRequested) {
   EXPECT_EQ(io::decode_mesh(r.result, io::MeshFormat::draco).n_faces(), 320u);
 }
 
+// Two icospheres, the second moved by half a radius: they cross along a circle, so the input
+// (and the output) has intersecting face pairs. The submitted job's input and summary
+// records carry the same self_intersections as the same job run in-process; the iteration
+// records carry none.
+TEST_F(ServiceTest, SelfIntersectionsMatchTheInProcessRun) {
+  start();
+  const std::string one = sphere_obj(2);
+  std::string mesh = one;
+  const int nv = 162;
+  std::istringstream lines(one);
+  char buf[160];
+  for (std::string line; std::getline(lines, line);) {
+    double x = 0, y = 0, z = 0;
+    int a = 0, b = 0, c = 0;
+    int n = 0;
+    if (std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3)
+      n = std::snprintf(buf, sizeof buf, "v %.17g %.17g %.17g\n", x + 0.5, y, z);
+    else if (std::sscanf(line.c_str(), "f %d %d %d", &a, &b, &c) == 3)
+      n = std::snprintf(buf, sizeof buf, "f %d %d %d\n", a + nv, b + nv, c + nv);
+    if (n > 0) mesh.append(buf, static_cast<size_t>(n));
+  }
+  auto j = job(mesh);
+  j.options.optimize_iterations = 1;
+  client::RemeshClient c(client_options());
+  const auto r = c.submit(j);
+  const auto local = pipeline::run_pipeline(io::decode_mesh(mesh, io::MeshFormat::obj), j.options);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_EQ(r.history.front().vertices, 2 * nv);
+  ASSERT_TRUE(r.history.front().self_intersections.has_value());
+  ASSERT_TRUE(r.summary.self_intersections.has_value());
+  EXPECT_GT(*r.history.front().self_intersections, 0);
+  EXPECT_GT(*r.summary.self_intersections, 0);
+  EXPECT_EQ(r.history.front().self_intersections, local.history.front().self_intersections);
+  EXPECT_EQ(r.summary.self_intersections, local.summary.self_intersections);
+  for (size_t i = 1; i < r.history.size(); ++i)
+    EXPECT_FALSE(r.history[i].self_intersections.has_value()) << r.history[i].stage;
+}
+
 TEST_F(ServiceTest, BigMeshInManyChunks) {
   start();
   // 40962 vertices, with a vertex normal per vertex as many real OBJ files carry (`vn` is
