@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package the project needs; skips apt when all are present.
 #   scripts/deps.sh          what building and running need
-#   scripts/deps.sh --test   also what only the tests need: chromium (headless, for the report
+#   scripts/deps.sh --test   also what only the tests need: tetgen (the volume-mesher hand-off
+#                            of tests/pipeline/real_meshes_test.cpp), chromium (headless, for the report
 #                            test, tests/report/) -- scripts/test.sh passes it; node and npm
 #                            (Debian's, where none is on PATH) and the pinned glTF tools of
 #                            tests/tools/gltf (tests/tools/gltf/install.sh)
@@ -11,7 +12,7 @@ PKGS=(g++ cmake make pkg-config
       libeigen3-dev libopenmesh-dev libdraco-dev libtinygltf-dev nlohmann-json3-dev draco
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev python3-yaml libjs-three
       python3-grpcio python3-grpc-tools python3-numpy python3-pip python3-setuptools python3-venv)
-[[ ${1:-} == --test ]] && PKGS+=(chromium)
+[[ ${1:-} == --test ]] && PKGS+=(chromium tetgen)
 GLTF_TOOLS=""
 if [[ ${1:-} == --test ]]; then
   command -v node >/dev/null || PKGS+=(nodejs)

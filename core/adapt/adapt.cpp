@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
@@ -11,6 +12,8 @@
 #include "core/features/feature_curves.h"
 #include "core/features/features.h"
 #include "core/mesh/curve.h"
+#include "core/quality/intersection_guard.h"
+#include "core/quality/self_intersection.h"
 
 #include "core/util/errors.h"
 
@@ -89,14 +92,51 @@ double curve_turn(const TriMesh& mesh, VertexHandle v) {
   return turning_angle(mesh.point(ends[0]), mesh.point(v), mesh.point(ends[1]));
 }
 
+/// Normals of a new triangle and of the one it replaces within kGuardCone of each other: a
+/// local operation must not turn a triangle over (nor nearly), wherever the neighbourhood's
+/// normals point (at a crease or a sharp tip they point every way).
+constexpr double kGuardCos = 0.5;  // 60 deg
+
+bool turns_over(const Vec3& n_new, const Vec3& n_old) {
+  const double l = n_new.norm() * n_old.norm();
+  return !(l > 0) || n_new.dot(n_old) < kGuardCos * l;
+}
+
+/// The guard of a split of e at p [ours]: the four (or two) triangles it makes keep their old
+/// triangle's orientation (within 60 deg) and intersect no other face of the mesh.
+bool split_allowed(const TriMesh& mesh, EdgeHandle e, const Vec3& p,
+                   const quality::IntersectionGuard* guard) {
+  std::vector<quality::TriangleRef> made;
+  std::vector<FaceHandle> replaced;
+  const int m = static_cast<int>(mesh.n_vertices());  // the new vertex's index to be
+  for (int side = 0; side < 2; ++side) {
+    const HalfedgeHandle h = mesh.halfedge_handle(e, side);
+    if (mesh.is_boundary(h)) continue;
+    const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
+    const VertexHandle c = mesh.to_vertex_handle(mesh.next_halfedge_handle(h));
+    const Vec3 &xa = mesh.point(a), &xb = mesh.point(b), &xc = mesh.point(c);
+    const Vec3 n_old = (xb - xa).cross(xc - xa);
+    if (turns_over((p - xa).cross(xc - xa), n_old) || turns_over((xb - p).cross(xc - p), n_old))
+      return false;
+    made.push_back({{xa, p, xc}, {a.idx(), m, c.idx()}});
+    made.push_back({{p, xb, xc}, {m, b.idx(), c.idx()}});
+    replaced.push_back(mesh.face_handle(h));
+  }
+  const auto folds = quality::fold_change(mesh, replaced, made);
+  if (folds.after > folds.before) return false;
+  return !guard || !guard->adds_intersections(made, replaced);
+}
+
 /// Splits the candidates (sorted here, longest first), at most one split per face.
 int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle>> cand,
-                         const PointPlacer& pl, bool boundary_curves) {
+                         const PointPlacer& pl, bool boundary_curves, bool guarded) {
   std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
     return x.first > y.first || (x.first == y.first && x.second.idx() < y.second.idx());
   });
   auto modified = OpenMesh::makeTemporaryProperty<FaceHandle, bool>(mesh);
   for (FaceHandle f : mesh.faces()) modified[f] = false;
+  std::optional<quality::IntersectionGuard> guard;
+  if (guarded) guard.emplace(mesh);
   int64_t n = 0;
   for (const auto& [len, e] : cand) {
     bool skip = false;
@@ -110,8 +150,14 @@ int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle
     // Feature edges are split on their curve, the rest on the surface.
     const bool on_curve = mesh.is_boundary(e) ? boundary_curves : mesh.status(e).feature();
     const Vec3 p = on_curve ? features::feature_edge_point(mesh, e) : pl.edge_point(a, b, 0.5);
+    if (guarded && !split_allowed(mesh, e, p, &*guard)) {
+      ++guard->refused;
+      continue;
+    }
     const VertexHandle m = features::split_feature_edge(mesh, e, p);
-    for (FaceHandle f : mesh.vf_range(m)) modified[f] = true;
+    std::vector<FaceHandle> around;
+    for (FaceHandle f : mesh.vf_range(m)) modified[f] = true, around.push_back(f);
+    if (guard) guard->update(around);
     ++n;
   }
   return n;
@@ -124,7 +170,33 @@ int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlace
     if (wants_split(s, local(mesh, e, t))) cand.emplace_back(s.len, e);
   }
   if (cand.empty()) return 0;
-  return split_candidates(mesh, std::move(cand), placer(), t.boundary);
+  return split_candidates(mesh, std::move(cand), placer(), t.boundary, t.guarded);
+}
+
+/// The guard of a contraction of halfedge h (from_vertex into to_vertex, placed at p) [ours]:
+/// the triangles it keeps add no fold (quality::fold_change) and intersect no other face.
+/// [A floor on their smallest angle (the smallest one it removes, or 30 deg) stopped the
+/// coarsening of a smooth ellipsoid short: its fit order fell from 4.2 to 2.7 (adapt_test).]
+bool collapse_guarded(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p,
+                      const quality::IntersectionGuard& guard) {
+  const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
+  const FaceHandle f0 = mesh.face_handle(h), f1 = mesh.opposite_face_handle(h);
+  std::vector<quality::TriangleRef> made;
+  std::vector<FaceHandle> replaced;
+  auto consider = [&](FaceHandle f) {
+    if (std::find(replaced.begin(), replaced.end(), f) != replaced.end()) return;
+    replaced.push_back(f);
+    if (f == f0 || f == f1) return;
+    quality::TriangleRef t = quality::face_triangle(mesh, f);
+    for (int k = 0; k < 3; ++k)
+      if (t.vertices[k] == a.idx() || t.vertices[k] == b.idx()) t.vertices[k] = b.idx(), t.points[k] = p;
+    made.push_back(t);
+  };
+  for (FaceHandle f : mesh.vf_range(a)) consider(f);
+  for (FaceHandle f : mesh.vf_range(b)) consider(f);
+  const auto folds = quality::fold_change(mesh, replaced, made);
+  if (folds.after > folds.before) return false;
+  return !guard.adds_intersections(made, replaced);
 }
 
 std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresholds& t,
@@ -147,6 +219,8 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
   for (VertexHandle v : mesh.vertices()) modified[v] = false;
   int64_t live = static_cast<int64_t>(mesh.n_vertices());
   int64_t n = 0, rejected = 0;
+  std::optional<quality::IntersectionGuard> guard;
+  if (t.guarded) guard.emplace(mesh);
   // Feature vertices stay where they are for contractions across (not along) their curve.
   auto is_fixed = [&](VertexHandle v) { return features::on_feature(mesh, v) || (fixed && fixed(v)); };
   for (const auto& [len0, e] : cand) {
@@ -188,11 +262,20 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
     bool done = false;
     for (HalfedgeHandle hc : tries) {
       if (!collapse_valid(mesh, hc, p, te)) continue;
+      if (guard && !collapse_guarded(mesh, hc, p, *guard)) {
+        ++guard->refused;
+        continue;
+      }
       const VertexHandle keep = mesh.to_vertex_handle(hc);
       const features::FeatureEdgeMemo memo(mesh, hc);
       mesh.collapse(hc);
       memo.restore(mesh);
       mesh.set_point(keep, p);
+      if (guard) {
+        std::vector<FaceHandle> around;
+        for (FaceHandle f : mesh.vf_range(keep)) around.push_back(f);
+        guard->update(around);
+      }
       modified[keep] = true;
       --live;
       ++n;
@@ -229,6 +312,7 @@ AdaptThresholds resolve_thresholds(const AdaptOptions& o) {
   t.normal_cos = o.normal_cos;
   t.short_abs = std::max(o.short_abs, 0.0);
   t.boundary = o.contract_boundary;
+  t.guarded = o.guarded;
   if (o.sizing) t.sizing = &o.sizing;
   return t;
 }
@@ -248,7 +332,7 @@ int64_t split_edges(TriMesh& mesh, std::vector<EdgeHandle> edges, const PointPla
   std::vector<std::pair<double, EdgeHandle>> cand;
   for (EdgeHandle e : edges)
     if (!mesh.status(e).deleted()) cand.emplace_back(mesh.calc_edge_length(e), e);
-  return split_candidates(mesh, std::move(cand), placer, true);
+  return split_candidates(mesh, std::move(cand), placer, true, true);
 }
 
 bool link_condition(const TriMesh& mesh, HalfedgeHandle h) {

@@ -50,6 +50,12 @@ struct AdaptOptions {
   /// the surface placer's point. Off: boundary edges are never contracted and are split with
   /// the placer.
   bool contract_boundary = false;
+  /// Guard every split and contraction [ours]: one whose new triangles would add a folded
+  /// triangle (quality::fold_change, the fold metric's rule, in its neighbourhood) or
+  /// intersect another face (quality::IntersectionGuard, exact), or a split whose new
+  /// triangles turn by over 60 deg from the triangle they replace, is skipped; the pass goes
+  /// on elsewhere.
+  bool guarded = false;
   /// Local target edge length at a point (error-driven sizing, sizing.h); empty: h everywhere.
   /// Every length threshold of an edge is scaled by sizing(midpoint) / h.
   std::function<double(const Vec3&)> sizing;
@@ -60,6 +66,7 @@ struct AdaptThresholds {
   double l, L, s, theta_l, theta_s, r, R, S, normal_cos;
   double short_abs = 0;  ///< absolute shortness (0 = off)
   bool boundary = false; ///< AdaptOptions::contract_boundary
+  bool guarded = true;   ///< AdaptOptions::guarded
   /// AdaptOptions::sizing (points into the options, which must outlive the thresholds), or null.
   const std::function<double(const Vec3&)>* sizing = nullptr;
 };

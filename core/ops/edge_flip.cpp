@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
+#include "core/quality/intersection_guard.h"
 #include "core/quality/quality.h"
 
 namespace remesh::ops {
@@ -192,7 +194,8 @@ namespace {
 
 // try_flip with the criterion given as a predicate (flip_pass caches valences for it).
 template <class Improves>
-bool try_flip_if(TriMesh& mesh, EdgeHandle e, const Improves& improves, const FlipPolicy& policy) {
+bool try_flip_if(TriMesh& mesh, EdgeHandle e, const Improves& improves, const FlipPolicy& policy,
+                 quality::IntersectionGuard* guard = nullptr) {
   // The criterion first: on a mesh that is already good most edges stop there, before the
   // validity checks' geometry and ring walks.
   if (mesh.status(e).deleted() || mesh.is_boundary(e)) return false;
@@ -205,11 +208,30 @@ bool try_flip_if(TriMesh& mesh, EdgeHandle e, const Improves& improves, const Fl
   thread_local FoldCounter folds;
   const std::array<VertexHandle, 4> around{q.a, q.b, q.c, q.d};
   mesh.flip(e);
+  // No new intersection [ours]: the two new triangles make no more intersecting pairs than
+  // the two old ones did (none, where the mesh has none).
+  if (guard) {
+    const std::array<FaceHandle, 2> faces{mesh.face_handle(mesh.halfedge_handle(e, 0)),
+                                          mesh.face_handle(mesh.halfedge_handle(e, 1))};
+    const std::array<quality::TriangleRef, 2> made{quality::face_triangle(mesh, faces[0]),
+                                                   quality::face_triangle(mesh, faces[1])};
+    mesh.flip(e);
+    const bool adds = guard->adds_intersections(made, faces);
+    if (adds) {
+      ++guard->refused;
+      return false;
+    }
+    mesh.flip(e);
+  }
   const int after = folds.folded_around(mesh, around);
-  if (after == 0) return true;
-  mesh.flip(e);
-  if (after > folds.folded_around(mesh, around)) return false;
-  mesh.flip(e);
+  if (after > 0) {
+    mesh.flip(e);
+    if (after > folds.folded_around(mesh, around)) return false;
+    mesh.flip(e);
+  }
+  if (guard)
+    guard->update(std::array<FaceHandle, 2>{mesh.face_handle(mesh.halfedge_handle(e, 0)),
+                                            mesh.face_handle(mesh.halfedge_handle(e, 1))});
   return true;
 }
 
@@ -255,6 +277,8 @@ FlipPassResult flip_pass(TriMesh& mesh, const FlipPassOptions& options) {
     const Quad q = quad_of(mesh, e);
     return valence_improves({vt[q.a.idx()], vt[q.b.idx()], vt[q.c.idx()], vt[q.d.idx()]});
   };
+  std::optional<quality::IntersectionGuard> guard;
+  if (options.guard_intersections) guard.emplace(mesh);
   while (!queue.empty()) {
     if (r.passes >= options.max_passes) {
       r.capped = true;
@@ -266,7 +290,7 @@ FlipPassResult flip_pass(TriMesh& mesh, const FlipPassOptions& options) {
     for (auto e : queue) {
       Quad q;
       if (!vt.empty() && !mesh.is_boundary(e)) q = quad_of(mesh, e);
-      if (!try_flip_if(mesh, e, improves, options.policy)) continue;
+      if (!try_flip_if(mesh, e, improves, options.policy, guard ? &*guard : nullptr)) continue;
       ++r.flips;
       if (!vt.empty()) --vt[q.a.idx()], --vt[q.b.idx()], ++vt[q.c.idx()], ++vt[q.d.idx()];
       // The four outer edges of the quadrilateral (the flipped edge is now c-d).

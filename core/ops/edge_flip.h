@@ -61,6 +61,9 @@ struct FlipPassOptions {
   FlipCriterion criterion = FlipCriterion::energy;
   int max_passes = 50;  ///< safety cap on the number of passes over the edge queue
   FlipPolicy policy;
+  /// Refuse a flip whose new triangles intersect another face (quality::IntersectionGuard,
+  /// exact) [ours].
+  bool guard_intersections = true;
 };
 
 struct FlipPassResult {

@@ -1,5 +1,6 @@
 #include "core/optimize/optimize.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -7,6 +8,7 @@
 
 #include "core/features/features.h"
 #include "core/quality/quality.h"
+#include "core/quality/self_intersection.h"
 #include "core/optimize/smoothing.h"
 
 namespace remesh::optimize {
@@ -46,6 +48,63 @@ int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
     }
   }
   return resets;
+}
+
+/// Face pairs of the mesh that intersect (self_intersection.h), as face-index pairs.
+std::vector<std::pair<int, int>> intersecting(const TriMesh& mesh) {
+  std::vector<std::pair<int, int>> r;
+  for (const auto& [f, g] : quality::self_intersecting_pairs(mesh)) r.emplace_back(f.idx(), g.idx());
+  return r;
+}
+
+/// After vertices moved from `old` [ours]: while more face pairs intersect than at the old
+/// positions (`before`), the moved vertices of every intersecting pair with a face that
+/// intersected nothing before go back half way (all the way after four halvings), and then,
+/// if no pair has such a face, those of every pair that is new; repeated (the moves only
+/// shrink towards the old positions, so this terminates). So a move never
+/// adds an intersection to a mesh that has none, and never raises the count of one that has:
+/// where the input itself intersects (suzanne's eyes in its head, a teapot's spout through
+/// its body) the intersection curve may move with the vertices; holding every vertex there
+/// left poor triangles (suzanne 13.8 -> 5.2 deg). @return vertices put back.
+int64_t put_back_new_intersections(TriMesh& mesh, const std::vector<Vec3>& old,
+                                   const std::vector<std::pair<int, int>>& before) {
+  std::vector<char> involved(mesh.n_faces(), 0);
+  for (const auto& [f, g] : before) involved[static_cast<size_t>(f)] = involved[static_cast<size_t>(g)] = 1;
+  int64_t resets = 0;
+  std::vector<int> halvings(mesh.n_vertices(), 0);
+  for (bool pairwise = false;;) {
+    const auto now = intersecting(mesh);
+    if (now.size() <= before.size()) return resets;
+    bool changed = false;
+    for (const auto& pair : now) {
+      if (pairwise ? std::binary_search(before.begin(), before.end(), pair)
+                   : involved[static_cast<size_t>(pair.first)] && involved[static_cast<size_t>(pair.second)])
+        continue;
+      for (const int fi : {pair.first, pair.second})
+        for (auto v : mesh.fv_range(FaceHandle(fi)))
+          if (mesh.point(v) != old[v.idx()]) {
+            // Back half way, and all the way once the move is small (a vertex held at its old
+            // place among moved neighbours makes poor triangles).
+            const Vec3 half = 0.5 * (mesh.point(v) + old[v.idx()]);
+            mesh.set_point(v, ++halvings[v.idx()] > 4 ? old[v.idx()] : half);
+            ++resets;
+            changed = true;
+          }
+    }
+    if (!changed) {
+      if (pairwise) return resets;  // (cannot happen: all reset is the old state)
+      pairwise = true;
+    }
+  }
+}
+
+/// The pairs that intersect at positions `at` (the mesh's own positions are kept).
+std::vector<std::pair<int, int>> intersecting_at(TriMesh& mesh, const std::vector<Vec3>& at) {
+  std::vector<Vec3> now(mesh.n_vertices());
+  for (auto v : mesh.vertices()) now[v.idx()] = mesh.point(v), mesh.set_point(v, at[v.idx()]);
+  auto r = intersecting(mesh);
+  for (auto v : mesh.vertices()) mesh.set_point(v, now[v.idx()]);
+  return r;
 }
 
 }  // namespace
@@ -104,13 +163,17 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
   OptimizeIterationResult r;
   if (options.valence_flips)
     r.valence_flips = ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::valence,
-                                            .policy = options.flip_policy})
+                                            .policy = options.flip_policy,
+                                            .guard_intersections = options.guard_intersections})
                           .flips;
   const double amin = quality::min_angle(mesh) * kRadToDeg;
   r.min_angle_before_deg = amin;
 
   std::vector<Vec3> old(mesh.n_vertices());
   for (auto v : mesh.vertices()) old[v.idx()] = mesh.point(v);
+  // Pairs that intersect before the moves: a move may not add one [ours].
+  const auto intersecting_before =
+      options.guard_intersections ? intersecting(mesh) : std::vector<std::pair<int, int>>{};
   // Feature vertices do not take the surface step: they slide along their curves below.
   const bool features = features::count_feature_edges(mesh) > 0;
   std::vector<char> locked;
@@ -150,12 +213,14 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
       const auto s = smoothing_step(mesh, surface, options.threads, step_options.locked,
                                     /*guard_folds=*/true);
       r.max_displacement = s.max_displacement;
+      if (options.guard_intersections) put_back_new_intersections(mesh, old, intersecting_before);
     } else {
       auto step = step_options;
       step.threads = options.threads;
       r.step = variational_step(mesh, surface, step);
       r.max_displacement = r.step.max_displacement;
       put_back_new_folds(mesh, old);
+      if (options.guard_intersections) put_back_new_intersections(mesh, old, intersecting_before);
     }
     if (fitter) r.fallbacks = fitter->fallback_count();
   }
@@ -168,14 +233,21 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     r.max_displacement = 0;
   }
   if (curves) {
+    std::vector<Vec3> before_slide(mesh.n_vertices());
+    for (auto v : mesh.vertices()) before_slide[v.idx()] = mesh.point(v);
     const auto slid = features::slide_features(mesh, *curves, quality::mean_edge_length(mesh));
+    // Slides are guarded as the surface step is: no new fold, no new intersection [ours].
+    put_back_new_folds(mesh, before_slide);
+    if (options.guard_intersections)
+      put_back_new_intersections(mesh, before_slide, intersecting_at(mesh, before_slide));
     r.feature_moves = slid.moved;
     r.max_displacement = std::max(r.max_displacement, slid.max_displacement);
     r.min_angle_after_deg = quality::min_angle(mesh) * kRadToDeg;
   }
   if (options.energy_flips)
     r.energy_flips = ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::energy,
-                                           .policy = options.flip_policy})
+                                           .policy = options.flip_policy,
+                                           .guard_intersections = options.guard_intersections})
                          .flips;
   return r;
 }

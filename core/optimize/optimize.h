@@ -22,6 +22,10 @@ struct OptimizeOptions {
   StepOptions step;                              ///< alpha rule and post-check
   bool valence_flips = true;                     ///< before the step (§5.3)
   bool energy_flips = true;                      ///< after the step (§5.3)
+  /// No move or flip may make two faces intersect that did not [ours]: vertices of a new
+  /// intersecting pair go back after the step and after the feature slide, and flips check
+  /// their new triangles (quality::IntersectionGuard).
+  bool guard_intersections = true;
   double smoothing_below_deg = 5;   ///< min angle below this: §7 smoothing instead (§4.8)
   double strict_accept_deg = 27;    ///< min angle at or above this: accept only improvements
   int threads = 0;                  ///< 0 = hardware threads (fits, step, projection)

@@ -248,6 +248,9 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
            m.dist_to_input_max <= dist_cap;
   };
   TriMesh entry_mesh = mesh;
+  // The best adapted state without new folds, whatever its angle and distance: when no state
+  // passes the floor, it is kept if it beats the optimized input on both (below).
+  BestState unfloored;
   for (it = 1; it <= n; ++it) {
     ctx.begin_iteration("adapt");
     if (adapting && it <= n - polish) {
@@ -271,6 +274,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
     }
     const IterationMetrics& m = ctx.report(mesh, "adapt", it);
     if (eligible(m)) best.offer(mesh, m, it);
+    else if (m.folded <= entry.folded) unfloored.offer(mesh, m, it);
   }
   if (best.has()) {
     keep_best(mesh, best, ctx, "adapt", n);
@@ -279,12 +283,14 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
     // eps). So the curved elements are made as the refine stage will make them and measured
     // against the input's reconstruction; where one is over 0.9 eps the size field shrinks
     // by (0.9 eps / error)^(1/(p+1)) around it and adaptation runs again (up to
-    // kCurvedRounds times; a round that folds or loses the quality floor is undone).
+    // kCurvedRounds times; a round that folds or loses the quality floor is undone). Six: with
+    // the flips guarded against intersections, three rounds left the ellipsoid 0.3 : 0.63 :
+    // 0.99 at 1.15 eps (quadratic, eps 1e-3; sizing_test), six reach 0.98.
     // [Splitting the over-tolerance elements instead made adaptation passes fold.]
     int extra = 0;
     const auto* in = ctx.measure.input_fitter;
     if (sizing && ctx.options.refine != RefineOrder::none && in && adapting) {
-      constexpr int kCurvedRounds = 3;
+      constexpr int kCurvedRounds = 6;
       for (int round = 1; round <= kCurvedRounds; ++round) {
         const auto excess = curved_excess(mesh, ctx, *in, tolerance);
         if (excess.empty()) break;
@@ -318,6 +324,24 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   mesh = std::move(entry_mesh);
   ctx.record_again(entry, "adapt", n);
   run_optimize_stage(mesh, ctx);
+  // The optimized input may be no better: a coarse decimated mesh's adapted states were
+  // 1.2-1.5 mean edges from its facets (its sharp tips), at 14-22 deg, where the optimized input
+  // ended 1.8 edges away at 2.2 deg (stanford-bunny decimated to 606 vertices). Such a state
+  // is kept when it is within 1.5 edges and no farther than the optimized input.
+  const IterationMetrics fallback = ctx.result.history.back();
+  if (unfloored.has() && unfloored.metrics.folded <= fallback.folded &&
+      unfloored.metrics.min_angle_deg > fallback.min_angle_deg &&
+      unfloored.metrics.dist_to_input_max <=
+          std::min(1.5 * dist_cap, std::max(dist_cap, fallback.dist_to_input_max))) {
+    ctx.result.warnings.push_back(
+        "adapt: the adapted mesh of iteration " + std::to_string(unfloored.iteration) +
+        " is kept after all: it beats the optimized input (min angle " +
+        num(unfloored.metrics.min_angle_deg) + " against " + num(fallback.min_angle_deg) +
+        " deg, " + num(unfloored.metrics.dist_to_input_max) + " against " +
+        num(fallback.dist_to_input_max) + " from the input)");
+    mesh = std::move(unfloored.mesh);
+    ctx.record_again(unfloored.metrics, "adapt", n);
+  }
 }
 
 evolve::RemeshHook evolve_remesh_hook(const JobOptions& options, int optimize_steps) {

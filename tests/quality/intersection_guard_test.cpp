@@ -1,0 +1,96 @@
+// The local-operation guard (core/quality/intersection_guard.h) against the whole-mesh count:
+// on an icosphere, a vertex pushed through the opposite side makes its fan intersect the
+// faces there, and the guard, asked with the fan's faces as replaced, says so exactly when
+// count_self_intersections grows; fold_change counts the fold a vertex pushed inward makes.
+#include "core/quality/intersection_guard.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/quality/quality.h"
+#include "core/quality/self_intersection.h"
+#include "core/shapes/generators.h"
+
+namespace remesh::quality {
+namespace {
+
+/// The fan of v with v at p, as TriangleRefs, and the faces it replaces.
+void fan_at(const TriMesh& m, VertexHandle v, const Vec3& p, std::vector<TriangleRef>& made,
+            std::vector<FaceHandle>& replaced) {
+  made.clear();
+  replaced.clear();
+  for (FaceHandle f : m.vf_range(v)) {
+    TriangleRef t = face_triangle(m, f);
+    for (int k = 0; k < 3; ++k)
+      if (t.vertices[k] == v.idx()) t.points[k] = p;
+    made.push_back(t);
+    replaced.push_back(f);
+  }
+}
+
+TEST(IntersectionGuard, AgreesWithTheWholeMeshCount) {
+  TriMesh m = shapes::icosphere(3);
+  ASSERT_EQ(count_self_intersections(m), 0);
+  const IntersectionGuard guard(m);
+  const VertexHandle v(0);
+  const Vec3 x = m.point(v);
+  std::vector<TriangleRef> made;
+  std::vector<FaceHandle> replaced;
+  int moves = 0, through = 0;
+  for (double s : {1.05, 0.9, 0.5, 0.0, -0.5, -0.95, -1.2, -2.0}) {
+    fan_at(m, v, s * x, made, replaced);
+    const bool guarded = guard.intersects(made, replaced);
+    const bool adds = guard.adds_intersections(made, replaced);
+    TriMesh moved = m;
+    moved.set_point(v, s * x);
+    const int64_t pairs = count_self_intersections(moved);
+    EXPECT_EQ(guarded, pairs > 0) << "scale " << s;
+    EXPECT_EQ(adds, pairs > 0) << "scale " << s;
+    ++moves;
+    through += pairs > 0;
+  }
+  EXPECT_EQ(moves, 8);
+  EXPECT_GE(through, 2);       // pushed through the far side
+  EXPECT_LT(through, moves);   // and not for small moves
+}
+
+TEST(IntersectionGuard, FollowsUpdatedFaces) {
+  TriMesh m = shapes::icosphere(2);
+  IntersectionGuard guard(m);
+  const VertexHandle v(0), w(5);
+  // Move w far through the sphere and tell the guard; a small move of v must then see it if
+  // the fans meet, and the guard must agree with the whole-mesh count after both moves.
+  m.set_point(w, -0.9 * m.point(w));
+  std::vector<FaceHandle> moved(m.vf_range(w).begin(), m.vf_range(w).end());
+  guard.update(moved);
+  std::vector<TriangleRef> made;
+  std::vector<FaceHandle> replaced;
+  fan_at(m, v, 1.01 * m.point(v), made, replaced);
+  TriMesh both = m;
+  both.set_point(v, 1.01 * m.point(v));
+  const int64_t with_v = count_self_intersections(both);
+  const int64_t without_v = count_self_intersections(m);
+  EXPECT_EQ(guard.adds_intersections(made, replaced), with_v > without_v);
+}
+
+TEST(FoldChange, CountsTheFoldOfAVertexPushedIn) {
+  TriMesh m = shapes::icosphere(2);
+  ASSERT_EQ(count_folded(m), 0);
+  const VertexHandle v(3);
+  std::vector<TriangleRef> made;
+  std::vector<FaceHandle> replaced;
+  for (double s : {1.0, 0.95, 0.3, -0.5}) {
+    fan_at(m, v, s * m.point(v), made, replaced);
+    const FoldChange c = fold_change(m, replaced, made);
+    TriMesh moved = m;
+    moved.set_point(v, s * m.point(v));
+    EXPECT_EQ(c.before, 0);
+    EXPECT_EQ(c.after, count_folded(moved)) << "scale " << s;
+  }
+  fan_at(m, v, 0.3 * m.point(v), made, replaced);
+  EXPECT_GT(fold_change(m, replaced, made).after, 0);
+}
+
+}  // namespace
+}  // namespace remesh::quality
