@@ -65,16 +65,15 @@ std::vector<std::pair<int, int>> intersecting(const TriMesh& mesh) {
 /// adds an intersection to a mesh that has none, and never raises the count of one that has:
 /// where the input itself intersects (suzanne's eyes in its head, a teapot's spout through
 /// its body) the intersection curve may move with the vertices; holding every vertex there
-/// left poor triangles (suzanne 13.8 -> 5.2 deg). @return vertices put back.
-int64_t put_back_new_intersections(TriMesh& mesh, const std::vector<Vec3>& old,
-                                   const std::vector<std::pair<int, int>>& before) {
+/// left poor triangles (suzanne 13.8 -> 5.2 deg). @return the pairs at the final positions.
+std::vector<std::pair<int, int>> put_back_new_intersections(
+    TriMesh& mesh, const std::vector<Vec3>& old, const std::vector<std::pair<int, int>>& before) {
   std::vector<char> involved(mesh.n_faces(), 0);
   for (const auto& [f, g] : before) involved[static_cast<size_t>(f)] = involved[static_cast<size_t>(g)] = 1;
-  int64_t resets = 0;
   std::vector<int> halvings(mesh.n_vertices(), 0);
   for (bool pairwise = false;;) {
-    const auto now = intersecting(mesh);
-    if (now.size() <= before.size()) return resets;
+    auto now = intersecting(mesh);
+    if (now.size() <= before.size()) return now;
     bool changed = false;
     for (const auto& pair : now) {
       if (pairwise ? std::binary_search(before.begin(), before.end(), pair)
@@ -87,24 +86,14 @@ int64_t put_back_new_intersections(TriMesh& mesh, const std::vector<Vec3>& old,
             // place among moved neighbours makes poor triangles).
             const Vec3 half = 0.5 * (mesh.point(v) + old[v.idx()]);
             mesh.set_point(v, ++halvings[v.idx()] > 4 ? old[v.idx()] : half);
-            ++resets;
             changed = true;
           }
     }
     if (!changed) {
-      if (pairwise) return resets;  // (cannot happen: all reset is the old state)
+      if (pairwise) return now;  // (cannot happen: all reset is the old state)
       pairwise = true;
     }
   }
-}
-
-/// The pairs that intersect at positions `at` (the mesh's own positions are kept).
-std::vector<std::pair<int, int>> intersecting_at(TriMesh& mesh, const std::vector<Vec3>& at) {
-  std::vector<Vec3> now(mesh.n_vertices());
-  for (auto v : mesh.vertices()) now[v.idx()] = mesh.point(v), mesh.set_point(v, at[v.idx()]);
-  auto r = intersecting(mesh);
-  for (auto v : mesh.vertices()) mesh.set_point(v, now[v.idx()]);
-  return r;
 }
 
 }  // namespace
@@ -174,6 +163,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
   // Pairs that intersect before the moves: a move may not add one [ours].
   const auto intersecting_before =
       options.guard_intersections ? intersecting(mesh) : std::vector<std::pair<int, int>>{};
+  auto intersecting_now = intersecting_before;  // at the current positions (when guarded)
   // Feature vertices do not take the surface step: they slide along their curves below.
   const bool features = features::count_feature_edges(mesh) > 0;
   std::vector<char> locked;
@@ -213,14 +203,16 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
       const auto s = smoothing_step(mesh, surface, options.threads, step_options.locked,
                                     /*guard_folds=*/true);
       r.max_displacement = s.max_displacement;
-      if (options.guard_intersections) put_back_new_intersections(mesh, old, intersecting_before);
+      if (options.guard_intersections)
+        intersecting_now = put_back_new_intersections(mesh, old, intersecting_before);
     } else {
       auto step = step_options;
       step.threads = options.threads;
       r.step = variational_step(mesh, surface, step);
       r.max_displacement = r.step.max_displacement;
       put_back_new_folds(mesh, old);
-      if (options.guard_intersections) put_back_new_intersections(mesh, old, intersecting_before);
+      if (options.guard_intersections)
+        intersecting_now = put_back_new_intersections(mesh, old, intersecting_before);
     }
     if (fitter) r.fallbacks = fitter->fallback_count();
   }
@@ -231,6 +223,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     r.accepted = false;
     r.min_angle_after_deg = amin;
     r.max_displacement = 0;
+    intersecting_now = intersecting_before;
   }
   if (curves) {
     std::vector<Vec3> before_slide(mesh.n_vertices());
@@ -238,8 +231,8 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     const auto slid = features::slide_features(mesh, *curves, quality::mean_edge_length(mesh));
     // Slides are guarded as the surface step is: no new fold, no new intersection [ours].
     put_back_new_folds(mesh, before_slide);
-    if (options.guard_intersections)
-      put_back_new_intersections(mesh, before_slide, intersecting_at(mesh, before_slide));
+    if (options.guard_intersections && slid.moved > 0)
+      put_back_new_intersections(mesh, before_slide, intersecting_now);
     r.feature_moves = slid.moved;
     r.max_displacement = std::max(r.max_displacement, slid.max_displacement);
     r.min_angle_after_deg = quality::min_angle(mesh) * kRadToDeg;
