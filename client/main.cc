@@ -1,4 +1,4 @@
-// remesh-client: the CLI (ARCHITECTURE.md §5).
+// remesh-client: the CLI (docs/ARCHITECTURE.md §5).
 //   run IN OUT [job options]                in-process (core only)
 //   submit IN OUT [--server H:P] [...]      through the gRPC service (REMESH_WITH_SERVICE)
 //   batch IN_DIR|LIST OUT_DIR [--server TARGET] [--jobs N] [...]   a collection (client/batch.h)

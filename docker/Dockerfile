@@ -34,7 +34,7 @@ ENV DEBIAN_FRONTEND=noninteractive
 COPY scripts/deps.sh /src/scripts/deps.sh
 RUN /src/scripts/deps.sh && apt-get install -y -qq --no-install-recommends binutils \
  && rm -rf /var/lib/apt/lists/*
-# Only the source directories (ARCHITECTURE.md §1), so that docker/, README or CI changes do
+# Only the source directories (docs/ARCHITECTURE.md §1), so that docker/, README or CI changes do
 # not invalidate the compile layer.
 COPY CMakeLists.txt CMakePresets.json /src/
 COPY cmake/  /src/cmake/

@@ -1,6 +1,6 @@
 # remesh::proto — generated C++ for proto/remesh/v1/remesh.proto plus the standard
 # grpc.health.v1 protos (from Debian's grpc-proto, used by the CLI's `health`).
-# Explicit protoc custom commands (SERVICE-NOTES.md §2.1).
+# Explicit protoc custom commands (docs/SERVICE-NOTES.md §2.1).
 set(REMESH_PROTO_GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${REMESH_PROTO_GEN})
 

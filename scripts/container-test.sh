@@ -5,7 +5,7 @@
 #
 #  1. installs podman, runc and debootstrap from Debian when missing (root only);
 #  2. writes a project-local containers.conf/storage.conf (runc, cgroupfs, lowered ulimits,
-#     overlay storage; see SERVICE-NOTES.md §3) under build/containers/ and points
+#     overlay storage; see docs/SERVICE-NOTES.md §3) under build/containers/ and points
 #     CONTAINERS_CONF / CONTAINERS_STORAGE_CONF at them; system files stay untouched;
 #  3. base image: debootstrap --variant=minbase bookworm from the host's Debian mirror,
 #     cached as a tarball in $REMESH_BASE_CACHE (default /var/tmp/remesh-base), imported as
@@ -63,7 +63,7 @@ command -v runc >/dev/null || need+=(runc)
 command -v debootstrap >/dev/null || need+=(debootstrap)
 if ((${#need[@]})); then
   if [[ $(id -u) -ne 0 ]]; then
-    skip "needs root (rootful podman, see SERVICE-NOTES.md §3) to install ${need[*]}"
+    skip "needs root (rootful podman, see docs/SERVICE-NOTES.md §3) to install ${need[*]}"
   fi
   log "installing ${need[*]} from Debian"
   export DEBIAN_FRONTEND=noninteractive
@@ -82,7 +82,7 @@ nofile=20000; nproc=4096
 [[ $hard_nproc != unlimited && $hard_nproc -lt $nproc ]] && nproc=$hard_nproc
 mkdir -p "$CONF_DIR" "$STORAGE"
 cat >"$CONF_DIR/containers.conf" <<EOF
-# Written by scripts/container-test.sh; see SERVICE-NOTES.md §3.
+# Written by scripts/container-test.sh; see docs/SERVICE-NOTES.md §3.
 [containers]
 default_ulimits = ["nofile=$nofile:$nofile", "nproc=$nproc:$nproc"]
 [engine]

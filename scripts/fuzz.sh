@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzing (STYLE.md §4 item 15): configures build-fuzz (clang, libFuzzer, ASan+UBSan), builds
+# Fuzzing (docs/STYLE.md §4 item 15): configures build-fuzz (clang, libFuzzer, ASan+UBSan), builds
 # the fuzz targets, writes seed corpora (fuzz_seed: generated meshes + trimmed real meshes in
 # every format, and the glTF corpus tests/data/gltf) and runs each target for FUZZ_SECONDS (default 30) with -max_total_time.
 # Prints executions and crashes per target; exits non-zero if any target crashed (the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer runs (STYLE.md §4 item 14): ASan+UBSan over the test suite (`cmake --preset asan`,
+# Sanitizer runs (docs/STYLE.md §4 item 14): ASan+UBSan over the test suite (`cmake --preset asan`,
 # build-asan) and TSan over the multi-threaded service tests (`cmake --preset tsan`,
 # build-tsan). Prints the time of each phase.
 #   scripts/sanitize.sh [asan|tsan|all]    (default all)

@@ -1,4 +1,4 @@
-// remesh-server: flags (ARCHITECTURE.md §6) -> ServerConfig -> Server; waits for SIGTERM/SIGINT,
+// remesh-server: flags (docs/ARCHITECTURE.md §6) -> ServerConfig -> Server; waits for SIGTERM/SIGINT,
 // then shuts down gracefully and exits 0.
 #include <csignal>
 #include <cstdio>

@@ -3,7 +3,7 @@
 /// Builds and runs the gRPC server around a RemesherService: listening port (port 0 = a free
 /// one), optional TLS, health (grpc.health.v1, service "remesh.v1.Remesher"), reflection, an
 /// optional plaintext health-only listener, and the graceful shutdown sequence
-/// (SERVICE-NOTES.md §1.8). Used by main.cc and by the service tests.
+/// (docs/SERVICE-NOTES.md §1.8). Used by main.cc and by the service tests.
 
 #include <chrono>
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file status.h
-/// The one mapping from exceptions to grpc::Status (STYLE.md §4.8). Every failure of the
+/// The one mapping from exceptions to grpc::Status (docs/STYLE.md §4.8). Every failure of the
 /// service, core exception or server-side condition, goes through to_status().
 
 #include <exception>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file worker_pool.h
 /// Fixed worker threads with a bounded waiting queue and non-blocking admission
-/// (SERVICE-NOTES.md §1.10): a full queue is refused at once, never waited for.
+/// (docs/SERVICE-NOTES.md §1.10): a full queue is refused at once, never waited for.
 
 #include <chrono>
 #include <condition_variable>

@@ -150,10 +150,7 @@ int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle
     // Feature edges are split on their curve, the rest on the surface.
     const bool on_curve = mesh.is_boundary(e) ? boundary_curves : mesh.status(e).feature();
     const Vec3 p = on_curve ? features::feature_edge_point(mesh, e) : pl.edge_point(a, b, 0.5);
-    if (guarded && !split_allowed(mesh, e, p, &*guard)) {
-      ++guard->refused;
-      continue;
-    }
+    if (guarded && !split_allowed(mesh, e, p, &*guard)) continue;
     const VertexHandle m = features::split_feature_edge(mesh, e, p);
     std::vector<FaceHandle> around;
     for (FaceHandle f : mesh.vf_range(m)) modified[f] = true, around.push_back(f);
@@ -262,10 +259,7 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
     bool done = false;
     for (HalfedgeHandle hc : tries) {
       if (!collapse_valid(mesh, hc, p, te)) continue;
-      if (guard && !collapse_guarded(mesh, hc, p, *guard)) {
-        ++guard->refused;
-        continue;
-      }
+      if (guard && !collapse_guarded(mesh, hc, p, *guard)) continue;
       const VertexHandle keep = mesh.to_vertex_handle(hc);
       const features::FeatureEdgeMemo memo(mesh, hc);
       mesh.collapse(hc);

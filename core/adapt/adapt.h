@@ -1,6 +1,6 @@
 #pragma once
 /// @file adapt.h
-/// Mesh adaptation by edge split and edge contraction (ALGORITHMS.md §6; paper §3.3,
+/// Mesh adaptation by edge split and edge contraction (docs/ALGORITHMS.md §6; paper §3.3,
 /// criteria of Jiao et al. [9]). Every new or merged point is placed by a PointPlacer built
 /// on the mesh as it was at the start of the pass (WALF by default), so adaptation keeps the
 /// geometry to the placer's order of accuracy.

@@ -61,7 +61,7 @@ class WaltonPlacer final : public FitterPlacer {
   WaltonSurface walton_;
 };
 
-// Points on a fixed reconstruction (ALGORITHMS.md §2.4) of another mesh: the straight point
+// Points on a fixed reconstruction (docs/ALGORITHMS.md §2.4) of another mesh: the straight point
 // on the caller's mesh, located spatially on the reference and evaluated there.
 class ReferencePlacer final : public PointPlacer {
  public:

@@ -1,6 +1,6 @@
 #pragma once
 /// @file point_placer.h
-/// Where adaptation and smoothing put new and moved points (ALGORITHMS.md §9): WALF
+/// Where adaptation and smoothing put new and moved points (docs/ALGORITHMS.md §9): WALF
 /// (high-order, §2), linear (the flat reference triangles) or Walton–Meek (G1 quartic
 /// patches). A placer is built on a *reference* mesh (a copy is kept, so the caller may edit
 /// its own mesh); vertex handles passed to it are those of the reference mesh, which agree
@@ -57,7 +57,7 @@ std::unique_ptr<PointPlacer> make_walton_placer(const TriMesh& reference, Walton
 /// A factory for make_placer(·, method, degree).
 PointPlacerFactory placer_factory(Placement method, int degree);
 
-/// A factory of placers that put points on a fixed reconstruction (ALGORITHMS.md §2.4), e.g.
+/// A factory of placers that put points on a fixed reconstruction (docs/ALGORITHMS.md §2.4), e.g.
 /// the WALF of a job's input, instead of one built on each mesh: the straight point on the
 /// caller's mesh, located spatially on `reference` and evaluated on its WALF (walf) or its
 /// flat triangles (linear). Placement::walton: @throws InvalidInput.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file walton.h
-/// Walton–Meek G1 quartic triangular patches (ALGORITHMS.md §9.2, paper ref. [14]): the
+/// Walton–Meek G1 quartic triangular patches (docs/ALGORITHMS.md §9.2, paper ref. [14]): the
 /// Table 1 baseline for point placement. Boundary cubics are built from the edge end points
 /// and vertex normals (computed in the canonical direction, lower vertex id first, so both
 /// triangles of an edge agree bitwise), degree-elevated to quartics, and the three interior

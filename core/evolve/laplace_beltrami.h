@@ -1,7 +1,7 @@
 #pragma once
 /// @file laplace_beltrami.h
 /// Generalized-finite-difference (GFD) Laplace-Beltrami operator built from the local WLS
-/// height fits (ALGORITHMS.md §11.2): at every vertex i the nodal function phi is fitted over
+/// height fits (docs/ALGORITHMS.md §11.2): at every vertex i the nodal function phi is fitted over
 /// the same stencil, weights and basis as the geometric fit (degree = the geometric fit's
 /// deg_out, no oscillation safeguard, so the map is linear), and
 ///   Delta phi = g^{ij} phi_ij - (g^{ij} f_ij)(grad f . grad phi)/l^2

@@ -1,6 +1,6 @@
 #pragma once
 /// @file mcf.h
-/// Mean-curvature flow dx/dt = M n = Delta_Gamma x as a pipeline stage (ALGORITHMS.md §11):
+/// Mean-curvature flow dx/dt = M n = Delta_Gamma x as a pipeline stage (docs/ALGORITHMS.md §11):
 /// per step the fits and the GFD Laplace-Beltrami operator L^n are built on the current mesh
 /// (§11.2) and (I - dt L^n) X^{n+1} = X^n is solved for the three coordinate columns
 /// (§11.3); every `adapt_every` steps, or when the quality triggers of §11.4 fire, a

@@ -1,7 +1,7 @@
 #pragma once
 /// @file curvature.h
 /// Normals and curvatures of a height function f(u, v) over a local frame from its first and
-/// second derivatives at the origin (ALGORITHMS.md §3).
+/// second derivatives at the origin (docs/ALGORITHMS.md §3).
 /// Sign convention: curvatures are measured w.r.t. the normal (-f_u, -f_v, 1)/l, i.e. the
 /// frame's w side; with outward frames convex regions have H < 0 (H = -1/r on a sphere of
 /// radius r); K does not depend on orientation; H = (k1 + k2)/2.

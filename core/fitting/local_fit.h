@@ -1,6 +1,6 @@
 #pragma once
 /// @file local_fit.h
-/// Weighted least-squares bivariate height fit on raw (u, v, f, w) arrays (ALGORITHMS.md
+/// Weighted least-squares bivariate height fit on raw (u, v, f, w) arrays (docs/ALGORITHMS.md
 /// §1.5-§1.7): factorial monomial basis, column scaling, Householder QR without pivoting that
 /// stops at the first small pivot, degree reduction and the safeguarded back-substitution.
 /// The factorisation is kept, so one `factor` can serve several right-hand sides (e.g. the

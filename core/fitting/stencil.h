@@ -1,6 +1,6 @@
 #pragma once
 /// @file stencil.h
-/// Compact mesh adjacency and k-ring / (k+1/2)-ring stencils (ALGORITHMS.md §1.3).
+/// Compact mesh adjacency and k-ring / (k+1/2)-ring stencils (docs/ALGORITHMS.md §1.3).
 
 #include <array>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file surface_fitter.h
-/// High-order surface reconstruction (ALGORITHMS.md §1-§3): weighted least-squares height
+/// High-order surface reconstruction (docs/ALGORITHMS.md §1-§3): weighted least-squares height
 /// fits at every vertex and WALF (weighted averaging of local fittings) blending.
 /// Curvature sign convention: measured with the outward normal, convex => H < 0
 /// (H = -1/r on a sphere); K independent of orientation; H = (k1 + k2)/2.

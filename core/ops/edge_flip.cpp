@@ -216,11 +216,7 @@ bool try_flip_if(TriMesh& mesh, EdgeHandle e, const Improves& improves, const Fl
     const std::array<quality::TriangleRef, 2> made{quality::face_triangle(mesh, faces[0]),
                                                    quality::face_triangle(mesh, faces[1])};
     mesh.flip(e);
-    const bool adds = guard->adds_intersections(made, faces);
-    if (adds) {
-      ++guard->refused;
-      return false;
-    }
+    if (guard->adds_intersections(made, faces)) return false;
     mesh.flip(e);
   }
   const int after = folds.folded_around(mesh, around);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file edge_flip.h
-/// Guarded edge flips (ALGORITHMS.md §5, paper §3.1 and §4.2): validity (§5.1), the
+/// Guarded edge flips (docs/ALGORITHMS.md §5, paper §3.1 and §4.2): validity (§5.1), the
 /// valence/energy/angle criteria (§5.2) and flip passes (§5.3). Check, then act, then report.
 /// Edge e = (a, b) with incident triangles (a, b, c) and (b, a, d); the flip replaces them by
 /// (c, d, b) and (d, c, a), orientation preserved.

@@ -1,7 +1,7 @@
 #pragma once
 /// @file isometry_energy.h
 /// The isometry energy of a triangle and its derivatives with respect to one vertex
-/// (ALGORITHMS.md §4.1-4.3, paper eq. (1)).
+/// (docs/ALGORITHMS.md §4.1-4.3, paper eq. (1)).
 
 #include "core/mesh/tri_mesh.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file optimize.h
-/// One outer iteration of the optimization loop (ALGORITHMS.md §0, paper Fig. 3):
+/// One outer iteration of the optimization loop (docs/ALGORITHMS.md §0, paper Fig. 3):
 /// valence flips, WALF of the mesh as it is now, variational step with projection and the
 /// acceptance rule of §4.8, energy flips.
 

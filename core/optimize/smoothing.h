@@ -1,6 +1,6 @@
 #pragma once
 /// @file smoothing.h
-/// The weighted Laplacian smoothing sweep of untangling (ALGORITHMS.md §7.2), also the
+/// The weighted Laplacian smoothing sweep of untangling (docs/ALGORITHMS.md §7.2), also the
 /// optimizer's step when the minimum angle is below 5 degrees (§4.8); here, below untangle in
 /// the layers, so that optimize does not include untangle.
 

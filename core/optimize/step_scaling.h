@@ -1,6 +1,6 @@
 #pragma once
 /// @file step_scaling.h
-/// The relaxation factors alpha_v of ALGORITHMS.md §4.6 steps 1-2: the length cap and the
+/// The relaxation factors alpha_v of docs/ALGORITHMS.md §4.6 steps 1-2: the length cap and the
 /// prism fold test with asynchronous rescaling (R:S3 check_prism / async_scale_disps).
 
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file step_surface.h
-/// What one vertex-moving step needs from the reference surface (ALGORITHMS.md §2.3-2.4):
+/// What one vertex-moving step needs from the reference surface (docs/ALGORITHMS.md §2.3-2.4):
 /// normals at the old vertices and a projection of moved points. Built from a
 /// fitting::SurfaceFitter on the mesh as it was at the start of the step, or left empty for
 /// pure tangential moves on planar test meshes.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file variational_step.h
-/// One block-Jacobi step of variational mesh optimization (ALGORITHMS.md §4.4-4.7):
+/// One block-Jacobi step of variational mesh optimization (docs/ALGORITHMS.md §4.4-4.7):
 /// tangent-plane Newton directions of the isometry energy, relaxation factors (length cap,
 /// prism fold test), projection onto the reference surface, post-check with backtracking.
 

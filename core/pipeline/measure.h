@@ -1,6 +1,6 @@
 #pragma once
 /// @file measure.h
-/// Per-iteration metrics of ARCHITECTURE.md §4, reusable by every stage.
+/// Per-iteration metrics of docs/ARCHITECTURE.md §4, reusable by every stage.
 
 #include <array>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file metrics.h
 /// Per-iteration metrics: the same names in the proto, the CLI's JSON Lines and the logs
-/// (ARCHITECTURE.md §4).
+/// (docs/ARCHITECTURE.md §4).
 
 #include <cstdint>
 #include <optional>

@@ -85,7 +85,7 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   ctx.report(mesh, "input", 0, 0, &input_fitter);
   ctx.time_stage("input", ctx.elapsed() - t_in, 0);
 
-  // Stages in the order of ALGORITHMS.md §0.
+  // Stages in the order of docs/ALGORITHMS.md §0.
   if (options.untangle || options.optimize_iterations > 0 || adapts(options))
     run_untangle_stage(mesh, ctx);
   if (adapts(options))

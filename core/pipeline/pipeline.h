@@ -1,6 +1,6 @@
 #pragma once
 /// @file pipeline.h
-/// The job pipeline (ARCHITECTURE.md §3): the only module that knows all stages. The CLI's
+/// The job pipeline (docs/ARCHITECTURE.md §3): the only module that knows all stages. The CLI's
 /// `run`, the server's workers and the tests all drive it through run_pipeline().
 
 #include <functional>
@@ -20,7 +20,7 @@ namespace remesh::pipeline {
 enum class Projection { walf, linear, walton, none };
 enum class RefineOrder { none, quadratic, cubic };
 /// Which reconstruction the untangle (fold-free input), optimize and adapt stages put moved and
-/// new points on (ALGORITHMS.md §2.4).
+/// new points on (docs/ALGORITHMS.md §2.4).
 /// input [ours, default]: the WALF (or faceted, for linear) reconstruction of the job's input,
 ///   built once, so errors do not accumulate over the iterations; after untangling a folded
 ///   input, that of the untangled mesh. Walton's projection always uses `iteration`.

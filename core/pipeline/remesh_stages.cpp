@@ -1,5 +1,5 @@
 // Stages that change the vertex set or the element type: adapt (interleaved with
-// optimization, ALGORITHMS.md §0/§6), evolve (mean-curvature flow, §11) and refine (§8).
+// optimization, docs/ALGORITHMS.md §0/§6), evolve (mean-curvature flow, §11) and refine (§8).
 #include <algorithm>
 #include <array>
 #include <vector>

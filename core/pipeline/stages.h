@@ -76,7 +76,7 @@ optimize::StepSurfaceFactory step_surface_factory(const JobOptions& options);
 /// Fitting options of the job (degree) for the per-iteration reconstructions.
 fitting::FitOptions job_fit_options(const JobOptions& options);
 
-/// Untangling (ALGORITHMS.md §7) when forced or when the mesh has folds or angles < 5 deg.
+/// Untangling (docs/ALGORITHMS.md §7) when forced or when the mesh has folds or angles < 5 deg.
 void run_untangle_stage(TriMesh& mesh, StageContext& context);
 /// options.optimize_iterations outer iterations of §0 (stops early on rejection/convergence).
 void run_optimize_stage(TriMesh& mesh, StageContext& context);
@@ -112,7 +112,7 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int 
 const fitting::SurfaceFitter* stage_reference(const TriMesh& mesh, const StageContext& ctx,
                                               bool same_vertices,
                                               std::unique_ptr<fitting::SurfaceFitter>& own);
-/// Adaptation interleaved with optimization (ALGORITHMS.md §0): optimize_iterations (or 5)
+/// Adaptation interleaved with optimization (docs/ALGORITHMS.md §0): optimize_iterations (or 5)
 /// outer iterations of adapt + flips + variational step, when options.adapt.
 void run_adapt_stage(TriMesh& mesh, StageContext& context, double input_mean_edge);
 /// The §11.4 remesh hook of the evolve stage: adapt_and_optimize to the requested h and

@@ -41,9 +41,6 @@ class IntersectionGuard {
   void update(std::span<const FaceHandle> faces);
   void update(FaceHandle f) { update(std::span<const FaceHandle>(&f, 1)); }
 
-  /// Operations refused so far (the callers count them).
-  int64_t refused = 0;
-
  private:
   /// Intersecting pairs of `proposed` with the live faces not in `replaced` and among
   /// themselves, counted up to limit + 1.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file quality.h
-/// Mesh quality measures (ARCHITECTURE.md §4), all linear in mesh size.
+/// Mesh quality measures (docs/ARCHITECTURE.md §4), all linear in mesh size.
 
 #include <array>
 #include <cstdint>
@@ -11,10 +11,10 @@
 namespace remesh::quality {
 
 /// Isometry energy of one triangle, E = (1/sqrt 3) (|e12|^2+|e23|^2+|e31|^2) / A with A twice
-/// the area (ALGORITHMS.md §4.1); 2 for equilateral, +inf for degenerate triangles.
+/// the area (docs/ALGORITHMS.md §4.1); 2 for equilateral, +inf for degenerate triangles.
 double triangle_energy(const Vec3& a, const Vec3& b, const Vec3& c);
 
-/// Per-face folded flags (ALGORITHMS.md §7.1): n_t . nbar_t < 0, nbar_t the normalized
+/// Per-face folded flags (docs/ALGORITHMS.md §7.1): n_t . nbar_t < 0, nbar_t the normalized
 /// area-weighted average normal of the faces sharing a vertex with t (t excluded).
 std::vector<bool> folded_faces(const TriMesh& mesh);
 int64_t count_folded(const TriMesh& mesh);

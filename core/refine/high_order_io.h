@@ -3,7 +3,7 @@
 /// Writers (and minimal readers, for round-trip tests) of curved triangle meshes:
 /// Gmsh MSH 4.1 ASCII (element types 2/9/21) and VTK XML UnstructuredGrid .vtu, ASCII
 /// (cell types 5/22/69: VTK_TRIANGLE, VTK_QUADRATIC_TRIANGLE, VTK_LAGRANGE_TRIANGLE).
-/// Both formats use the node order of refine.h (ALGORITHMS.md §8, R:S6).
+/// Both formats use the node order of refine.h (docs/ALGORITHMS.md §8, R:S6).
 
 #include <string>
 

@@ -2,7 +2,7 @@
 /// @file refine.h
 /// Uniform refinement of a linear triangle mesh into 6-node (quadratic) or 10-node (cubic)
 /// isoparametric triangles with the extra nodes on the high-order reconstruction
-/// (ALGORITHMS.md §8; paper §3.4, via [10]), plus the isoparametric Jacobian check.
+/// (docs/ALGORITHMS.md §8; paper §3.4, via [10]), plus the isoparametric Jacobian check.
 
 #include <array>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file generators.h
-/// Test-shape generators (ALGORITHMS.md §10.4): all produce closed, outward-oriented
+/// Test-shape generators (docs/ALGORITHMS.md §10.4): all produce closed, outward-oriented
 /// 2-manifold meshes with vertices exactly on the surface (closest-point projected).
 
 #include <cstdint>

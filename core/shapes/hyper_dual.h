@@ -3,7 +3,7 @@
 /// Forward-mode hyper-dual numbers a + b e1 + c e2 + d e1e2 (e1^2 = e2^2 = 0, e1e2 != 0):
 /// seeding x_i with e1 and x_j with e2 gives f, df/dx_i, df/dx_j and d2f/dx_i dx_j exactly
 /// (to rounding) in one evaluation (Fike & Alonso 2011). Used for the gradients and Hessians of
-/// the analytic reference surfaces (ALGORITHMS.md §10).
+/// the analytic reference surfaces (docs/ALGORITHMS.md §10).
 
 #include <Eigen/Core>
 #include <array>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file implicit_surface.h
 /// Analytic reference surfaces F(x) = 0 (F < 0 inside, outward normal = grad F/|grad F|) with
-/// exact closest point, normal and curvatures (ALGORITHMS.md §10).
+/// exact closest point, normal and curvatures (docs/ALGORITHMS.md §10).
 /// Sign convention (project-wide): curvatures are measured with the outward normal, so convex
 /// regions have NEGATIVE mean curvature (H = -1/r on a sphere of radius r); K = 1/r^2.
 /// H is the average of the principal curvatures.
@@ -47,7 +47,7 @@ double goldman_mean_curvature(const Vec3& g, const Eigen::Matrix3d& h);
 /// Goldman's Gaussian curvature g^T adj(h) g / |g|^4.
 double goldman_gauss_curvature(const Vec3& g, const Eigen::Matrix3d& h);
 
-/// The generic closest point of ALGORITHMS.md §10: 3 gradient steps q <- q - F grad F/|grad F|^2,
+/// The generic closest point of docs/ALGORITHMS.md §10: 3 gradient steps q <- q - F grad F/|grad F|^2,
 /// then Newton on the Lagrange system q - p + lambda grad F(q) = 0, F(q) = 0 until |dq| < 1e-14
 /// (at most 20 steps). @throws SolverError if the iteration produces a non-finite point.
 Vec3 generic_closest_point(const ImplicitSurface& surface, const Vec3& p);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file reference_surfaces.h
-/// The concrete analytic reference surfaces of ALGORITHMS.md §10 (usually made through
+/// The concrete analytic reference surfaces of docs/ALGORITHMS.md §10 (usually made through
 /// parse_reference). F is written once as a template over the scalar type; gradients and
 /// Hessians come from hyper-dual numbers (core/shapes/hyper_dual.h).
 

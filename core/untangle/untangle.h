@@ -1,6 +1,6 @@
 #pragma once
 /// @file untangle.h
-/// Untangling of mildly folded meshes (ALGORITHMS.md §7, paper §4.2): weighted Laplacian
+/// Untangling of mildly folded meshes (docs/ALGORITHMS.md §7, paper §4.2): weighted Laplacian
 /// smoothing with projection onto WALF of the old mesh, interleaved with valence flips
 /// (before) and angle flips (after), until no fold is left and the minimum angle is > 5 deg.
 

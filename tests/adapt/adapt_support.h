@@ -1,7 +1,7 @@
 #pragma once
 /// @file adapt_support.h
 /// Helpers of the adaptation tests: the pipeline's adapt stage (adapt interleaved with
-/// flips and optimization, ALGORITHMS.md §0), exactly as `remesh-client run --adapt` runs it.
+/// flips and optimization, docs/ALGORITHMS.md §0), exactly as `remesh-client run --adapt` runs it.
 
 #include <string>
 

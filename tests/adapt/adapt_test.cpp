@@ -1,4 +1,4 @@
-// Mesh adaptation (ALGORITHMS.md §6, §12.7): topology invariants, link test, quality after
+// Mesh adaptation (docs/ALGORITHMS.md §6, §12.7): topology invariants, link test, quality after
 // adapting to h, and geometric accuracy of coarsening/refining.
 #include "core/adapt/adapt.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file remesh_loop_support.h
-/// TEST SUPPORT ONLY: the Table 1 protocol loop of ALGORITHMS.md §10.6 (adapt + flips +
+/// TEST SUPPORT ONLY: the Table 1 protocol loop of docs/ALGORITHMS.md §10.6 (adapt + flips +
 /// tangential smoothing, every point placed with the method's placer). It is the paper's
 /// comparison protocol, not the product's loop: the adaptation tests of the product run the
 /// pipeline's adapt stage (adapt_support.h). Not part of the library.

@@ -1,4 +1,4 @@
-// Table 1 of the paper (ALGORITHMS.md §10.6): torus, adapted meshes for h = 0.16, 0.08, 0.04,
+// Table 1 of the paper (docs/ALGORITHMS.md §10.6): torus, adapted meshes for h = 0.16, 0.08, 0.04,
 // curvature L-inf errors with one degree-4 fit for every placement method.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Walton–Meek G1 quartic patches (ALGORITHMS.md §9.2, §12.9).
+// Walton–Meek G1 quartic patches (docs/ALGORITHMS.md §9.2, §12.9).
 #include "core/adapt/walton.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Ellipsoid (1.5, 2, 8) under mean-curvature flow to t = 0.14 (paper Fig. 6, ALGORITHMS.md
+// Ellipsoid (1.5, 2, 8) under mean-curvature flow to t = 0.14 (paper Fig. 6, docs/ALGORITHMS.md
 // §11.5): with the §11.4 adaptation/optimization hook quality stays bounded; without it the
 // points crowd near the tips (printed over time).
 #include <gtest/gtest.h>

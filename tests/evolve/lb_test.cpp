@@ -1,4 +1,4 @@
-// GFD Laplace-Beltrami operator (ALGORITHMS.md §11.2): exactness on polynomials in the graph
+// GFD Laplace-Beltrami operator (docs/ALGORITHMS.md §11.2): exactness on polynomials in the graph
 // setting, L x = M n on spheres with convergence under refinement.
 #include <gtest/gtest.h>
 

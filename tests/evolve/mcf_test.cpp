@@ -1,4 +1,4 @@
-// Mean-curvature flow (ALGORITHMS.md §11.3-11.5): sphere convergence, stability under a too
+// Mean-curvature flow (docs/ALGORITHMS.md §11.3-11.5): sphere convergence, stability under a too
 // large dt, options validation, cancellation, callbacks and the remesh-hook schedule.
 #include <gtest/gtest.h>
 

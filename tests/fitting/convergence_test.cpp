@@ -1,4 +1,4 @@
-// Convergence studies (ALGORITHMS.md §12.3, §12.8, §10.5): WALF projection of tangentially
+// Convergence studies (docs/ALGORITHMS.md §12.3, §12.8, §10.5): WALF projection of tangentially
 // displaced points, vertex normals and curvatures under refinement, degrees 1..6, on the
 // sphere, torus, ellipsoid (1,2,3) and spherical-harmonic surface (eps = 0.5).
 // rate = log(err_1/err_4)/log(h_1/h_4) with h the mean edge length.

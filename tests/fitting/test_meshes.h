@@ -86,7 +86,7 @@ inline TriMesh ico_sphere(int level, double r = 1.0) {
   return mesh_from_arrays(p, f);
 }
 
-/// Lat-long sphere (ALGORITHMS.md §10.4 connectivity) of radius r: valence-n_phi poles.
+/// Lat-long sphere (docs/ALGORITHMS.md §10.4 connectivity) of radius r: valence-n_phi poles.
 inline TriMesh latlong_sphere(int n_theta, int n_phi, double r = 1.0) {
   std::vector<Vec3> p;
   p.emplace_back(0, 0, r);  // north

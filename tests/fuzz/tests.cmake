@@ -1,4 +1,4 @@
-# Fuzzing (STYLE.md §4 item 15): one libFuzzer executable per input path, built only when
+# Fuzzing (docs/STYLE.md §4 item 15): one libFuzzer executable per input path, built only when
 # REMESH_FUZZ is on (clang; CMAKE_CXX_FLAGS carries -fsanitize=fuzzer-no-link,address,undefined).
 # scripts/fuzz.sh configures build-fuzz, builds these, seeds the corpora with fuzz_seed and runs
 # each target for FUZZ_SECONDS. With REMESH_FUZZ_CTEST=ON each target is also a short ctest

@@ -1,4 +1,4 @@
-// ALGORITHMS.md §12 item 6: flip validity and criteria; §5.3 passes.
+// docs/ALGORITHMS.md §12 item 6: flip validity and criteria; §5.3 passes.
 #include "core/ops/edge_flip.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// ALGORITHMS.md §12 item 4: isometry energy, gradient and Hessian (finite differences),
+// docs/ALGORITHMS.md §12 item 4: isometry energy, gradient and Hessian (finite differences),
 // invariance to rotation and scaling.
 #include "core/optimize/isometry_energy.h"
 

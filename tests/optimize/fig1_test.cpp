@@ -1,4 +1,4 @@
-// Paper Fig. 1 / ALGORITHMS.md §10.4: 40x40 lat-long mesh of the spherical-harmonic surface
+// Paper Fig. 1 / docs/ALGORITHMS.md §10.4: 40x40 lat-long mesh of the spherical-harmonic surface
 // (eps = 0.5), optimized with quadratic WALF: vertex count unchanged, min angle >= 30 deg,
 // max angle <= 105 deg, valences 5..7 (paper: 29.9 / 109.1 deg, valences 5-7).
 #include <gtest/gtest.h>

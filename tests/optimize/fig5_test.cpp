@@ -1,4 +1,4 @@
-// Paper Fig. 5 / ALGORITHMS.md §10.5-10.6: marching meshes of the ellipsoid (1, 2, 3) and the
+// Paper Fig. 5 / docs/ALGORITHMS.md §10.5-10.6: marching meshes of the ellipsoid (1, 2, 3) and the
 // torus (1, 0.3) at four levels (grid spacing halves), optimized with WALF of degree d; normals
 // and mean curvatures of the result from a degree-d fit (d_c = d) against the exact values.
 // Average orders (1/3) log2(err_1/err_4): normals >= d - 0.3, mean curvature >= d - 1 - 0.3.
@@ -68,7 +68,7 @@ struct Case {
   const char* spec;
   double g1;
 };
-// Grids of ALGORITHMS.md §10.4: g_1 = 0.2 (ellipsoid) and 0.1 (torus), halved three times
+// Grids of docs/ALGORITHMS.md §10.4: g_1 = 0.2 (ellipsoid) and 0.1 (torus), halved three times
 // (finest: 348k and 337k marching-mesh vertices). The coarser g_1 = 0.4 / 0.2 used before
 // were pre-asymptotic (4 of 12 checks failed there; 2 fail here).
 const Case kCases[] = {{"ellipsoid:a=1,b=2,c=3", 0.2}, {"torus:R=1,r=0.3", 0.1}};

@@ -1,4 +1,4 @@
-// ALGORITHMS.md §12 item 5 and the alpha rule of §4.6 on planar meshes (no fitting needed).
+// docs/ALGORITHMS.md §12 item 5 and the alpha rule of §4.6 on planar meshes (no fitting needed).
 #include "core/optimize/variational_step.h"
 
 #include <gtest/gtest.h>

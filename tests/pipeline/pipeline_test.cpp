@@ -165,7 +165,7 @@ TEST(Pipeline, ProjectionsNoneAndLinearRun) {
   }
 }
 
-// ReferenceSurface (ALGORITHMS.md §2.4): projecting onto the reconstruction of the job's
+// ReferenceSurface (docs/ALGORITHMS.md §2.4): projecting onto the reconstruction of the job's
 // input keeps the vertices at the input reconstruction's accuracy, where the per-iteration
 // reconstruction (the paper's) accumulates the errors of fits on the intermediate meshes. A
 // lat-long sphere with valence-128 poles: its first iterations bunch the poles' vertices.

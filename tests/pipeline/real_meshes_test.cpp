@@ -142,11 +142,15 @@ TEST_P(RealMeshPipeline, CliDefaults) {
     EXPECT_GE(q.min_angle_deg, c.cgal_min_angle) << "min angle lower than CGAL's";
   }
   if (c.distance_gap) std::printf("  distances: a known gap (see the table above)\n");
-  if (!c.distance_gap) EXPECT_LE(d_out, 0.5 * h) << "output vertices away from the input";
+  if (!c.distance_gap) {
+    EXPECT_LE(d_out, 0.5 * h) << "output vertices away from the input";
+  }
   // The other way one mean edge: where the WALF smooths what the faceted input has (the
   // noise of a scan, sharp tips, creases: up to 0.88 h on suzanne, 0.65 h on fandisk) input
   // vertices are over half an edge from the output; a lost part or a new hole is farther.
-  if (!c.distance_gap) EXPECT_LE(d_in, h) << "input vertices away from the output (a part lost)";
+  if (!c.distance_gap) {
+    EXPECT_LE(d_in, h) << "input vertices away from the output (a part lost)";
+  }
   const int64_t si_in = o.result.history.front().self_intersections.value_or(-1);
   const int64_t si_out = o.result.summary.self_intersections.value_or(-1);
   std::printf("  self-intersecting face pairs: input %lld, output %lld\n",

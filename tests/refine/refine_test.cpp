@@ -1,4 +1,4 @@
-// Uniform refinement to 6-/10-node triangles on WALF (ALGORITHMS.md §8, §12.10).
+// Uniform refinement to 6-/10-node triangles on WALF (docs/ALGORITHMS.md §8, §12.10).
 #include "core/refine/refine.h"
 
 #include <gtest/gtest.h>

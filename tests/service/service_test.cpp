@@ -1,4 +1,4 @@
-// Service tests: a real server in-process on 127.0.0.1:0 (STYLE.md §4.11), driven by the
+// Service tests: a real server in-process on 127.0.0.1:0 (docs/STYLE.md §4.11), driven by the
 // real client library: results, formats, size limits, health, auth, TLS and isolation of
 // bad jobs. Scheduling (queue, cancellation, deadlines, shutdown): service_scheduling_test.cpp.
 #include <gtest/gtest.h>
@@ -101,7 +101,7 @@ TEST_F(ServiceTest, BigMeshInManyChunks) {
 }
 
 TEST_F(ServiceTest, MeshOver100MBEndToEnd) {
-  // ARCHITECTURE.md §6: meshes of hundreds of MB must pass. An icosphere of 163,842 vertices
+  // docs/ARCHITECTURE.md §6: meshes of hundreds of MB must pass. An icosphere of 163,842 vertices
   // written as an exporter would (a `vn` per vertex, faces `f v//vn`) behind a large comment
   // block (provenance metadata): more than 100 MB up, about 17 MB of OBJ back.
   // The cost of a job grows with the vertex count, not the bytes, so this stays a few seconds.

@@ -1,4 +1,4 @@
-// Test-shape generators (ALGORITHMS.md §10.4): counts, closed 2-manifolds with the right Euler
+// Test-shape generators (docs/ALGORITHMS.md §10.4): counts, closed 2-manifolds with the right Euler
 // characteristic, outward orientation, vertices on the surface; recorded quality numbers.
 
 #include "core/shapes/generators.h"
@@ -175,7 +175,7 @@ TEST(Perturb, IsReproducibleAndStaysOnTheSurface) {
       count_folds(a), a.n_faces());
 }
 
-// ALGORITHMS.md §10.4's folded ellipsoid. The marching-tetrahedra mesh has many tiny triangles
+// docs/ALGORITHMS.md §10.4's folded ellipsoid. The marching-tetrahedra mesh has many tiny triangles
 // (mean edge 0.55 g), so amplitude g folds thousands of faces; amplitude 0.01 g gives a count in
 // the tens like the paper's 47.
 TEST(Perturb, FoldedEllipsoidOfSection10_4) {

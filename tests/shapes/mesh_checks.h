@@ -67,7 +67,7 @@ inline std::pair<double, double> angle_range_deg(const TriMesh& m) {
   return {lo, hi};
 }
 
-/// ALGORITHMS.md §7.1: face t is folded if N_t . sum_{t' shares a vertex with t, t' != t} N_t' < 0
+/// docs/ALGORITHMS.md §7.1: face t is folded if N_t . sum_{t' shares a vertex with t, t' != t} N_t' < 0
 /// (N = cross product = twice-area-weighted normal).
 inline int count_folds(const TriMesh& m) {
   int folds = 0;

@@ -1,5 +1,5 @@
 // Reference surfaces: hyper-dual derivatives vs closed forms, Goldman curvatures vs the closed
-// forms of ALGORITHMS.md §10.1-10.3, closest points.
+// forms of docs/ALGORITHMS.md §10.1-10.3, closest points.
 
 #include <gtest/gtest.h>
 

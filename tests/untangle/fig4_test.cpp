@@ -1,4 +1,4 @@
-// Paper Fig. 4 / ALGORITHMS.md §10.4: folded ellipsoid (1, 2, 3) marching mesh (g = 0.2),
+// Paper Fig. 4 / docs/ALGORITHMS.md §10.4: folded ellipsoid (1, 2, 3) marching mesh (g = 0.2),
 // perturbed by 0.01 g U(0,1) in random directions and projected back. Untangling removes every
 // fold; the optimization then reaches min angle >= 35 deg and max <= 100 deg while the
 // vertices stay on the surface within the reconstruction's own error.
