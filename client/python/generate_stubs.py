@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Regenerates the checked-in gRPC stubs of remesh_client from proto/remesh/v1/remesh.proto.
 
-    client/python/generate_stubs.py            # rewrite remesh_client/remesh/v1/*.py
+    client/python/generate_stubs.py            # rewrite remesh_client/remesh/v1/*.py, *.pyi
     client/python/generate_stubs.py --check    # regenerate into a temp dir, diff, exit 1 if stale
 
 The stubs are checked in so that installing the package needs only grpcio and protobuf at run
@@ -13,6 +13,11 @@ protobuf-compiler-grpc). grpc_tools' bundled protoc on Debian 12 (3.5) predates 
 that field's presence in the generated class. One fix-up follows protoc: the absolute import
 `from remesh.v1 import remesh_pb2` of the service module becomes relative, so the stubs live
 inside this package (remesh_client.remesh.v1) and claim no top-level `remesh` package.
+
+Type stubs: protoc's `--pyi_out` writes remesh_pb2.pyi; remesh_pb2_grpc.pyi (the plugin of
+grpc 1.51 writes none) is written here from the service descriptor. remesh_docs.py holds the
+proto's comments of every message field (``FIELD_COMMENTS["JobOptions.degree"]``), read from
+protoc's descriptor set with source info: the client's help texts of the job options.
 
 Exit status: 0 ok (or fresh), 1 stale / generator error, 77 protoc or the plugin is missing or
 is another version than the one that made the checked-in stubs (nothing to compare against).
@@ -31,7 +36,10 @@ DEFAULT_PROTO_ROOT = os.path.normpath(os.path.join(HERE, "..", "..", "proto"))
 DEFAULT_PACKAGE = os.path.join(HERE, "remesh_client")
 PROTO = "remesh/v1/remesh.proto"
 # The generated files, relative to the package directory.
-FILES = ("remesh/v1/__init__.py", "remesh/v1/remesh_pb2.py", "remesh/v1/remesh_pb2_grpc.py")
+FILES = ("remesh/v1/__init__.py", "remesh/v1/remesh_pb2.py", "remesh/v1/remesh_pb2_grpc.py",
+         "remesh/v1/remesh_pb2.pyi", "remesh/v1/remesh_pb2_grpc.pyi", "remesh/v1/remesh_docs.py")
+GENERATED_BY_PROTOC = ("remesh/v1/remesh_pb2.py", "remesh/v1/remesh_pb2_grpc.py",
+                       "remesh/v1/remesh_pb2.pyi")
 INIT_TEMPLATE = '''"""Generated gRPC stubs of remesh.v1 (proto/remesh/v1/remesh.proto). DO NOT EDIT.
 
 Regenerate with client/python/generate_stubs.py; generator: {version} + grpc_python_plugin.
@@ -66,19 +74,100 @@ def checked_in_version(package_dir):
     return m.group(1) if m else None
 
 
+def _file_descriptor(data):
+    """The FileDescriptorProto of PROTO in a serialized FileDescriptorSet."""
+    from google.protobuf import descriptor_pb2
+    fds = descriptor_pb2.FileDescriptorSet.FromString(data)
+    for f in fds.file:
+        if f.name == PROTO:
+            return f
+    raise RuntimeError(f"protoc's descriptor set has no {PROTO}")
+
+
+def _comment(loc):
+    text = (loc.leading_comments or loc.trailing_comments).strip() if loc else ""
+    return " ".join(line.strip() for line in text.splitlines() if line.strip())
+
+
+def docs_module(file_proto):
+    """remesh_docs.py: FIELD_COMMENTS, "Message.field" -> the field's comment in the proto
+    ('' when it has none), for every field of every top-level message."""
+    locations = {tuple(loc.path): loc for loc in file_proto.source_code_info.location}
+    lines = [f'"""The comments of the fields of {PROTO}, from protoc\'s source info. DO NOT EDIT.',
+             "",
+             "Regenerate with client/python/generate_stubs.py.",
+             '"""',
+             "from typing import Dict",
+             "",
+             "FIELD_COMMENTS: Dict[str, str] = {"]
+    for mi, msg in enumerate(file_proto.message_type):
+        for fi, field in enumerate(msg.field):
+            # FileDescriptorProto.message_type = 4, DescriptorProto.field = 2
+            text = _comment(locations.get((4, mi, 2, fi)))
+            lines.append(f"    {msg.name + '.' + field.name!r}: {text!r},")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+_CALLABLES = {(False, False): "UnaryUnaryMultiCallable", (False, True): "UnaryStreamMultiCallable",
+              (True, False): "StreamUnaryMultiCallable", (True, True): "StreamStreamMultiCallable"}
+
+
+def grpc_pyi(file_proto):
+    """remesh_pb2_grpc.pyi: the stub, servicer and registration function of each service."""
+    def py_type(full_name):
+        return "_pb2." + full_name.rsplit(".", 1)[-1]
+
+    out = ['"""Type stubs of remesh_pb2_grpc.py (written by generate_stubs.py). DO NOT EDIT."""',
+           "from typing import Any, Iterator",
+           "",
+           "import grpc",
+           "",
+           "from . import remesh_pb2 as _pb2",
+           ""]
+    for svc in file_proto.service:
+        out += ["", f"class {svc.name}Stub:",
+                "    def __init__(self, channel: grpc.Channel) -> None: ..."]
+        for m in svc.method:
+            kind = _CALLABLES[(m.client_streaming, m.server_streaming)]
+            out.append(f"    {m.name}: grpc.{kind}")
+        out += ["", "", f"class {svc.name}Servicer:"]
+        for m in svc.method:
+            req = py_type(m.input_type)
+            req = f"Iterator[{req}]" if m.client_streaming else req
+            resp = py_type(m.output_type)
+            resp = f"Iterator[{resp}]" if m.server_streaming else resp
+            out.append(f"    def {m.name}(self, request: {req}, "
+                       f"context: grpc.ServicerContext) -> {resp}: ...")
+        out += ["", "", f"def add_{svc.name}Servicer_to_server(servicer: {svc.name}Servicer, "
+                        "server: grpc.Server) -> None: ..."]
+        out += ["", "", f"class {svc.name}:"]
+        for m in svc.method:
+            out += ["    @staticmethod",
+                    f"    def {m.name}(*args: Any, **kwargs: Any) -> Any: ..."]
+    return "\n".join(out) + "\n"
+
+
 def generate(proto_root, package_dir):
     """Writes the FILES under package_dir (created as needed) from proto_root/PROTO."""
     protoc, plugin, version = tools()
     with tempfile.TemporaryDirectory(prefix="remesh-stubs-") as tmp:
-        r = subprocess.run([protoc, "-I" + proto_root, "--python_out=" + tmp,
-                            "--grpc_out=" + tmp, "--plugin=protoc-gen-grpc=" + plugin, PROTO],
+        descriptor_set = os.path.join(tmp, "remesh.desc")
+        r = subprocess.run([protoc, "-I" + proto_root, "--python_out=" + tmp, "--pyi_out=" + tmp,
+                            "--grpc_out=" + tmp, "--plugin=protoc-gen-grpc=" + plugin,
+                            "--include_source_info", "--descriptor_set_out=" + descriptor_set,
+                            PROTO],
                            capture_output=True, text=True)
         if r.returncode != 0:
             raise RuntimeError(f"protoc failed on {PROTO}: {r.stderr.strip()}")
         out = {}
-        for name in FILES[1:]:
+        for name in GENERATED_BY_PROTOC:
             with open(os.path.join(tmp, name), encoding="utf-8") as f:
                 out[name] = f.read()
+        with open(descriptor_set, "rb") as f:
+            file_proto = _file_descriptor(f.read())
+    out["remesh/v1/remesh_pb2_grpc.pyi"] = grpc_pyi(file_proto)
+    out["remesh/v1/remesh_docs.py"] = docs_module(file_proto)
     grpc_mod = FILES[2]
     fixed, n = re.subn(r"^from remesh\.v1 import remesh_pb2 as ",
                        "from . import remesh_pb2 as ", out[grpc_mod], flags=re.M)

@@ -130,7 +130,7 @@ def jittered_sphere(level, amount=0.35, seed=1):
 
 
 def read_obj(path):
-    """(vertices, faces) of an OBJ file, written independently of remesh_client.meshio: `v`
+    """(vertices, faces) of an OBJ file, written independently of remesh_client.meshfile: `v`
     records and `f` records (corners `i`, `i/t`, `i//n`, `i/t/n`), polygons fanned."""
     verts, tris = [], []
     with open(path, encoding="utf-8") as fh:

@@ -10,7 +10,7 @@ import tempfile
 import unittest
 
 import support
-from remesh_client import meshio
+from remesh_client import meshfile
 
 SERVER = None
 TMP = None
@@ -42,7 +42,7 @@ def run_cli(*args, timeout=60):
 def write_ply(name, level):
     path = os.path.join(TMP, name)
     with open(path, "wb") as fh:
-        fh.write(b"".join(meshio.encode_ply(*support.icosphere(level))))
+        fh.write(b"".join(meshfile.encode_ply(*support.icosphere(level))))
     return path
 
 
@@ -57,7 +57,7 @@ class Cli(unittest.TestCase):
         lines = [ln for ln in err.splitlines() if ln.startswith("[")]
         self.assertTrue(lines[0].startswith("[input       0] V 2930  min "), lines)
         self.assertTrue(lines[-1].startswith("[optimize "), lines)
-        v, f = meshio.decode_ply(open(out, "rb").read())
+        v, f = meshfile.decode_ply(open(out, "rb").read())
         self.assertEqual((len(v), len(f)), (2930, 5856))
         recs = [json.loads(ln) for ln in open(metrics)]
         self.assertEqual(recs[0]["stage"], "input")

@@ -92,15 +92,23 @@ class Errors(unittest.TestCase):
             with self.assertRaises(RemeshError) as cm:
                 c.remesh(v, f, adapt=True, target_edge=-1)
             self.assertRemeshError(cm, grpc.StatusCode.INVALID_ARGUMENT, "target_edge")
+            # degree is proto3 optional: 0 is sent as an explicit 0, not "the default".
+            with self.assertRaises(RemeshError) as cm:
+                c.remesh(v, f, degree=0)
+            self.assertRemeshError(cm, grpc.StatusCode.INVALID_ARGUMENT, "degree")
+            with self.assertRaises(RemeshError) as cm:
+                c.remesh(v, f, evolve=0.1, adapt_every=0)
+            self.assertRemeshError(cm, grpc.StatusCode.INVALID_ARGUMENT, "adapt_every")
 
     def test_bad_arguments_refused_before_sending(self):
         v, f = support.icosphere(1)
         # No server at all: these never reach the network.
         with remesh_client.Client(f"127.0.0.1:{free_port()}", retries=0) as c:
-            cases = [(dict(degree=0), "degree"), (dict(projection="foo"), "projection"),
+            cases = [(dict(projection="foo"), "projection"),
                      (dict(surface="x"), "surface"), (dict(refine="quartic"), "refine"),
                      (dict(repair="maybe"), "repair"), (dict(output_format="xyz"), "output_format"),
-                     (dict(optimize="many"), "job options")]
+                     (dict(optimize="many"), "optimize_iterations"),
+                     (dict(degree=2.5), "degree"), (dict(smoothness=3), "smoothness")]
             for kw, frag in cases:
                 with self.assertRaises(RemeshError) as cm:
                     c.remesh(v, f, **kw)

@@ -1,6 +1,7 @@
 """`pip install ./client/python` works offline with the system's grpcio / protobuf / numpy
 (pip --no-build-isolation --no-deps --target, setuptools backend), installs the stubs with the
-package, and the installed package runs (import, the CLI's --help). Skipped without pip."""
+package with its type information (py.typed, the stubs' .pyi), and the installed package runs
+(import, the CLI's --help). Skipped without pip."""
 import os
 import shutil
 import subprocess
@@ -31,8 +32,13 @@ class Install(unittest.TestCase):
                                capture_output=True, text=True, env=env, cwd=tmp, timeout=120)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             for rel in ("remesh_client/__init__.py", "remesh_client/client.py",
+                        "remesh_client/options.py", "remesh_client/meshfile.py",
+                        "remesh_client/py.typed",
                         "remesh_client/remesh/v1/remesh_pb2.py",
-                        "remesh_client/remesh/v1/remesh_pb2_grpc.py"):
+                        "remesh_client/remesh/v1/remesh_pb2.pyi",
+                        "remesh_client/remesh/v1/remesh_pb2_grpc.py",
+                        "remesh_client/remesh/v1/remesh_pb2_grpc.pyi",
+                        "remesh_client/remesh/v1/remesh_docs.py"):
                 self.assertTrue(os.path.exists(os.path.join(target, rel)), rel)
             env["PYTHONPATH"] = target
             code = ("import remesh_client, os; from remesh_client.remesh.v1 import remesh_pb2; "
@@ -49,6 +55,7 @@ class Install(unittest.TestCase):
                                capture_output=True, text=True, env=env, cwd=tmp, timeout=60)
             self.assertEqual(r.returncode, 0, r.stderr)
             self.assertIn("--target-edge-rel", r.stdout)
+            self.assertIn("--optimize-iterations N, --optimize N", r.stdout)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ import numpy as np
 
 import support
 import remesh_client
-from remesh_client import meshio
+from remesh_client import meshfile
 from remesh_client.remesh.v1 import remesh_pb2
 
 SPOT = os.path.join(support.REAL_DATA, "spot.obj")
@@ -152,7 +152,7 @@ class RoundTrip(unittest.TestCase):
         with open(out, "rb") as fh:
             data = fh.read()
         self.assertEqual(data, r.data)
-        v, f = meshio.decode_ply(data)
+        v, f = meshfile.decode_ply(data)
         np.testing.assert_array_equal(v, r.vertices)
         out_obj = os.path.join(self.tmp, "spot.obj")
         r2 = self.client.remesh_file(SPOT, out_obj, optimize=1)
@@ -223,7 +223,7 @@ class RoundTrip(unittest.TestCase):
 
     def test_multi_chunk_upload(self):
         v, f = support.icosphere(6)  # 40962 vertices: about 2 MB of PLY, 2+ chunks
-        parts = meshio.encode_ply(v, f)
+        parts = meshfile.encode_ply(v, f)
         total = sum(len(p) for p in parts)
         self.assertGreater(total, remesh_client.CHUNK_BYTES)
         r = self.client.remesh(v, f, tag="multi-chunk")
@@ -242,13 +242,13 @@ class Codec(unittest.TestCase):
 
     def test_ply_round_trip_is_exact(self):
         v, f = support.read_obj(SPOT)
-        data = b"".join(meshio.encode_ply(v, f))
+        data = b"".join(meshfile.encode_ply(v, f))
         self.assertTrue(data.startswith(b"ply\nformat binary_little_endian 1.0\n"))
         self.assertIn(b"property double x\n", data)
         self.assertIn(b"property list uchar int vertex_indices\n", data)
         header_len = data.index(b"end_header\n") + len(b"end_header\n")
         self.assertEqual(len(data) - header_len, 24 * len(v) + 13 * len(f))
-        v2, f2 = meshio.decode_ply(data)
+        v2, f2 = meshfile.decode_ply(data)
         np.testing.assert_array_equal(v2, v)
         np.testing.assert_array_equal(f2, f)
 
@@ -261,17 +261,17 @@ class Codec(unittest.TestCase):
         vr["p"] = v
         fr = np.zeros(len(f), dtype=[("n", "u1"), ("i", ">u4", (3,))])
         fr["n"], fr["i"] = 3, f
-        v2, f2 = meshio.decode_ply(head.encode() + vr.tobytes() + fr.tobytes())
+        v2, f2 = meshfile.decode_ply(head.encode() + vr.tobytes() + fr.tobytes())
         np.testing.assert_allclose(v2, v, atol=1e-7)
         np.testing.assert_array_equal(f2, f)
         text = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
                 "property double z\nelement face 1\nproperty list uchar int vertex_indices\n"
                 "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
-        v3, f3 = meshio.decode_ply(text.encode())
+        v3, f3 = meshfile.decode_ply(text.encode())
         np.testing.assert_array_equal(f3, [[0, 1, 2]])
         self.assertEqual(v3.shape, (3, 3))
         with self.assertRaises(ValueError):
-            meshio.decode_ply(text.replace("3 0 1 2", "4 0 1 2 2").encode())
+            meshfile.decode_ply(text.replace("3 0 1 2", "4 0 1 2 2").encode())
 
     def test_chunks(self):
         from remesh_client.client import _chunks
@@ -288,7 +288,7 @@ class Codec(unittest.TestCase):
         for bad_v, bad_f in [(v[:, :2], f), (v, f[:, :2]), (v, f + len(v)), (v, f - 1),
                              (np.full_like(v, np.nan), f), (v[:0], f)]:
             with self.assertRaises(ValueError):
-                meshio.as_arrays(bad_v, bad_f)
+                meshfile.as_arrays(bad_v, bad_f)
 
 
 if __name__ == "__main__":

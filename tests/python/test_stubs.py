@@ -47,6 +47,21 @@ class Stubs(unittest.TestCase):
                 self.skipTest("another protoc version than the one that made the stubs")
             self.assertEqual(generate_stubs.check(generate_stubs.DEFAULT_PROTO_ROOT, pkg), 1)
 
+    def test_type_stubs_and_field_comments_are_generated(self):
+        from remesh_client.remesh.v1 import remesh_docs
+        v1 = os.path.join(generate_stubs.DEFAULT_PACKAGE, "remesh", "v1")
+        with open(os.path.join(v1, "remesh_pb2.pyi")) as fh:
+            self.assertIn("class JobOptions(_message.Message):", fh.read())
+        with open(os.path.join(v1, "remesh_pb2_grpc.pyi")) as fh:
+            text = fh.read()
+        self.assertIn("class RemesherStub:", text)
+        self.assertIn("Remesh: grpc.StreamStreamMultiCallable", text)
+        self.assertIn("GetServerInfo: grpc.UnaryUnaryMultiCallable", text)
+        from remesh_client.remesh.v1 import remesh_pb2
+        for f in remesh_pb2.JobOptions.DESCRIPTOR.fields:
+            self.assertIn("JobOptions." + f.name, remesh_docs.FIELD_COMMENTS)
+        self.assertIn("1..6", remesh_docs.FIELD_COMMENTS["JobOptions.degree"])
+
     def test_stubs_cover_the_service(self):
         from remesh_client.remesh.v1 import remesh_pb2, remesh_pb2_grpc
         svc = remesh_pb2.DESCRIPTOR.services_by_name["Remesher"]
@@ -59,6 +74,11 @@ class Stubs(unittest.TestCase):
         self.assertFalse(m.HasField("self_intersections"))  # unset (iteration records) != 0
         m.self_intersections = 0
         self.assertTrue(m.HasField("self_intersections"))
+        o = remesh_pb2.JobOptions()
+        for name in ("degree", "adapt_every", "gradation", "feature_angle_deg"):
+            self.assertFalse(o.HasField(name), name)  # unset = the server's default, != 0
+            setattr(o, name, 0)
+            self.assertTrue(o.HasField(name), name)
         e = remesh_pb2.EvolveMetrics()
         self.assertFalse(e.HasField("radius_err"))  # proto3 optional kept its presence
         e.radius_err = 0.0

@@ -42,7 +42,7 @@ import sys
 import threading
 import time
 from dataclasses import dataclass
-from typing import IO, Any, Callable, Dict, Iterable, List, Optional, Union
+from typing import IO, Any, Callable, Dict, Iterable, List, Optional, Tuple, Union
 
 import grpc
 
@@ -144,7 +144,7 @@ def plan(paths: Paths, out_dir: PathLike,
     """
     output_format = _output_format(output_format)
     out_root = os.path.abspath(os.fspath(out_dir))
-    pairs: List[tuple] = []
+    pairs: List[Tuple[str, str]] = []
 
     def by_name(src: str) -> None:
         pairs.append((src, os.path.join(out_root,
@@ -284,7 +284,8 @@ class Batch:
 
     One Client per replica (a comma list) or one with round_robin (one target) is opened with
     ``client``'s token, TLS and timeout and no retries of its own: the batch decides. ``options``
-    are :meth:`Client.remesh`'s job keywords (not ``output_format``, ``progress``, ``report``).
+    are :meth:`Client.remesh`'s keywords (the job options: the proto's JobOptions fields, see
+    :func:`remesh_many`; not ``output_format``, ``progress``, ``report``).
     ``on_record`` is called with each record as its job ends (from the job's thread).
     """
 
@@ -505,7 +506,11 @@ def remesh_many(client: Client, paths: Paths, out_dir: PathLike,
         output_format: the outputs' format and extension (default: each input's own).
         progress: one updating line on stderr (only when it is a terminal).
         on_record: called with each record as its job ends (from the job's thread).
-        **options: the job options of :meth:`Client.remesh` (optimize, adapt, ...).
+        **options: the job options of :meth:`Client.remesh`: the fields of the proto's
+            JobOptions by their names (``optimize_iterations=5, adapt=True, ...``; listed in
+            docs/OPTIONS.md and by ``remesh-client options --json``; the aliases ``optimize``,
+            ``feature_angle``, ``evolve``, ``dt``), plus ``draco_bits``, ``time_limit``,
+            ``tag``, ``timeout``, ``on_metrics``. Options not given are not sent.
 
     Raises ValueError (two inputs to one output, ...) and RemeshError INVALID_ARGUMENT (bad
     job options) before any job runs. KeyboardInterrupt stops the jobs in flight (they are

@@ -8,17 +8,22 @@ attempt, ``authorization: Bearer <token>`` metadata, TLS with given root certifi
 retries with exponential backoff (and the server's ``retry-after-ms`` trailing metadata) on
 UNAVAILABLE and on RESOURCE_EXHAUSTED "queue full" rejections; size limits are not retried.
 """
+from __future__ import annotations
+
 import os
 import random
 import sys
 import time
-
-from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional
+from typing import (TYPE_CHECKING, Any, Callable, Dict, Iterable, Iterator, List, Optional,
+                    Sequence, Tuple, Union)
 
 import grpc
 import numpy as np
+from google.protobuf.message import Message
+from numpy.typing import ArrayLike, NDArray
 
-from . import meshio
+from . import meshfile, options as job_options
+from .errors import RemeshError, invalid as _invalid
 from .remesh.v1 import remesh_pb2 as pb
 from .remesh.v1 import remesh_pb2_grpc as pb_grpc
 
@@ -30,64 +35,28 @@ __all__ = ["Client", "Result", "RemeshError", "message_to_dict", "CHUNK_BYTES"]
 #: Upload chunk size: the proto allows at most 1 MiB of mesh bytes per message.
 CHUNK_BYTES = 1 << 20
 
-_FORMATS = {
+_FORMATS: Dict[str, pb.MeshFormat] = {
     "obj": pb.MESH_FORMAT_OBJ, "drc": pb.MESH_FORMAT_DRACO, "draco": pb.MESH_FORMAT_DRACO,
     "ply": pb.MESH_FORMAT_PLY, "off": pb.MESH_FORMAT_OFF, "stl": pb.MESH_FORMAT_STL,
     "glb": pb.MESH_FORMAT_GLB,
     "msh": pb.MESH_FORMAT_GMSH, "gmsh": pb.MESH_FORMAT_GMSH, "vtu": pb.MESH_FORMAT_VTU,
 }
-_FORMAT_NAMES = {pb.MESH_FORMAT_OBJ: "obj", pb.MESH_FORMAT_DRACO: "drc", pb.MESH_FORMAT_PLY: "ply",
-                 pb.MESH_FORMAT_OFF: "off", pb.MESH_FORMAT_STL: "stl", pb.MESH_FORMAT_GMSH: "msh",
-                 pb.MESH_FORMAT_VTU: "vtu", pb.MESH_FORMAT_GLB: "glb"}
+_FORMAT_NAMES: Dict[int, str] = {
+    pb.MESH_FORMAT_OBJ: "obj", pb.MESH_FORMAT_DRACO: "drc", pb.MESH_FORMAT_PLY: "ply",
+    pb.MESH_FORMAT_OFF: "off", pb.MESH_FORMAT_STL: "stl", pb.MESH_FORMAT_GMSH: "msh",
+    pb.MESH_FORMAT_VTU: "vtu", pb.MESH_FORMAT_GLB: "glb"}
 _INPUT_FORMATS = ("obj", "drc", "draco", "ply", "off", "stl", "glb")
-_REFINE = {None: pb.REFINE_ORDER_NONE, "": pb.REFINE_ORDER_NONE, "none": pb.REFINE_ORDER_NONE,
-           "quadratic": pb.REFINE_ORDER_QUADRATIC, "cubic": pb.REFINE_ORDER_CUBIC}
-_PROJECTION = {"walf": pb.PROJECTION_WALF, "linear": pb.PROJECTION_LINEAR,
-               "walton": pb.PROJECTION_WALTON, "none": pb.PROJECTION_NONE}
-_SURFACE = {"input": pb.REFERENCE_SURFACE_INPUT, "iteration": pb.REFERENCE_SURFACE_ITERATION}
 _HEALTH_STATUS = {0: "UNKNOWN", 1: "SERVING", 2: "NOT_SERVING", 3: "SERVICE_UNKNOWN"}
 
-
-class RemeshError(Exception):
-    """A failed call or a refused job.
-
-    Attributes:
-        code: the ``grpc.StatusCode`` (INVALID_ARGUMENT for bad bytes or parameters, also
-            those this client refuses before sending; FAILED_PRECONDITION, RESOURCE_EXHAUSTED,
-            DEADLINE_EXCEEDED, CANCELLED, UNAUTHENTICATED, UNAVAILABLE, INTERNAL, ...).
-        message: the server's message, unchanged (it names the OBJ line, the parameter, ...).
-        retry_after_ms: the server's ``retry-after-ms`` trailing metadata (0 when absent).
-    """
-
-    def __init__(self, code, message, retry_after_ms=0):
-        super().__init__(code, message)
-        self.code = code
-        self.message = message
-        self.retry_after_ms = retry_after_ms
-
-    def __str__(self):
-        return f"{self.code.name}: {self.message}"
-
-    @classmethod
-    def from_rpc(cls, err):
-        """The RemeshError of a ``grpc.RpcError`` (code, details, trailing metadata)."""
-        code = err.code() if hasattr(err, "code") else grpc.StatusCode.UNKNOWN
-        details = (err.details() if hasattr(err, "details") else None) or str(err)
-        retry = 0
-        try:
-            for k, v in err.trailing_metadata() or ():
-                if k == "retry-after-ms":
-                    retry = int(v)
-        except (AttributeError, TypeError, ValueError):
-            retry = 0
-        return cls(code or grpc.StatusCode.UNKNOWN, details, retry)
+#: A path argument.
+PathLike = Union[str, "os.PathLike[str]"]
+#: A metrics record: one IterationMetrics as a dict (see :func:`message_to_dict`).
+Metrics = Dict[str, Any]
+#: Decoded points and index arrays (None for output this client does not decode).
+_Arrays = Tuple[Optional[NDArray[np.float64]], Optional[NDArray[np.int64]]]
 
 
-def _invalid(message):
-    return RemeshError(grpc.StatusCode.INVALID_ARGUMENT, message)
-
-
-def message_to_dict(msg):
+def message_to_dict(msg: Message) -> Dict[str, Any]:
     """A protobuf message as a dict of plain Python values, keyed by the proto's field names.
 
     Like ``json_format.MessageToDict(msg, preserving_proto_field_name=True,
@@ -95,7 +64,7 @@ def message_to_dict(msg):
     and enums as their names; sub-messages and ``optional`` fields appear only when set (e.g.
     ``ref`` only with a reference surface, ``evolve`` only in the evolve stage).
     """
-    out = {}
+    out: Dict[str, Any] = {}
     for field in msg.DESCRIPTOR.fields:
         name = field.name
         value = getattr(msg, name)
@@ -149,8 +118,9 @@ class Result:
     ``output_format='obj'`` when the result needs full double precision.
     """
 
-    def __init__(self, *, data, fmt, header, metrics, summary, job_id, queue_position, attempts,
-                 report=None):
+    def __init__(self, *, data: bytearray, fmt: str, header: pb.ResultHeader,
+                 metrics: List[Metrics], summary: Dict[str, Any], job_id: str,
+                 queue_position: int, attempts: int, report: Optional[str] = None) -> None:
         self.data = data
         self.report = report
         self.format = fmt
@@ -162,13 +132,14 @@ class Result:
         self.job_id = job_id
         self.queue_position = queue_position
         self.attempts = attempts
-        self._mesh = None
-        self._refined = None
+        self._mesh: Optional[_Arrays] = None
+        self._refined: Optional[_Arrays] = None
 
-    def _decode(self):
+    def _decode(self) -> _Arrays:
         if self._mesh is None:
             if self.format in ("msh", "vtu"):
-                nodes, elements = self.nodes, self.elements
+                nodes, elements = self._decode_refined()
+                assert nodes is not None and elements is not None
                 corners = elements[:, :3]
                 n = self.num_vertices
                 if corners.size and corners.max() < n <= len(nodes):
@@ -178,7 +149,7 @@ class Result:
                     self._mesh = (nodes[used], faces.reshape(-1, 3).astype(np.int64))
             elif self.format in ("ply", "obj", "off"):
                 try:
-                    self._mesh = meshio.decode_mesh(self.data, self.format)
+                    self._mesh = meshfile.decode_mesh(self.data, self.format)
                 except ValueError as e:
                     raise RemeshError(grpc.StatusCode.DATA_LOSS,
                                       f"result {self.format}: {e}") from None
@@ -186,12 +157,12 @@ class Result:
                 self._mesh = (None, None)
         return self._mesh
 
-    def _decode_refined(self):
+    def _decode_refined(self) -> _Arrays:
         if self._refined is None:
             if self.format not in ("msh", "vtu"):
                 self._refined = (None, None)
             else:
-                dec = meshio.decode_msh if self.format == "msh" else meshio.decode_vtu
+                dec = meshfile.decode_msh if self.format == "msh" else meshfile.decode_vtu
                 try:
                     self._refined = dec(self.data)
                 except ValueError as e:
@@ -200,40 +171,40 @@ class Result:
         return self._refined
 
     @property
-    def vertices(self):
+    def vertices(self) -> Optional[NDArray[np.float64]]:
         return self._decode()[0]
 
     @property
-    def faces(self):
+    def faces(self) -> Optional[NDArray[np.int64]]:
         return self._decode()[1]
 
     @property
-    def nodes(self):
+    def nodes(self) -> Optional[NDArray[np.float64]]:
         return self._decode_refined()[0]
 
     @property
-    def elements(self):
+    def elements(self) -> Optional[NDArray[np.int64]]:
         return self._decode_refined()[1]
 
-    def write(self, path):
+    def write(self, path: PathLike) -> None:
         """Writes the raw result bytes to ``path``."""
         with open(path, "wb") as f:
             f.write(self.data)
 
-    def write_report(self, path):
+    def write_report(self, path: PathLike) -> None:
         """Writes the HTML report (the job must have asked for it: ``report=True``)."""
         if self.report is None:
             raise ValueError("no report: submit the job with report=True")
         with open(path, "w", encoding="utf-8") as f:
             f.write(self.report)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"Result(format={self.format!r}, vertices={self.num_vertices}, "
                 f"faces={self.num_faces}, iterations={len(self.metrics)}, "
                 f"status={self.summary.get('status')!r})")
 
 
-def _varint(n):
+def _varint(n: int) -> bytes:
     out = bytearray()
     while True:
         b = n & 0x7F
@@ -243,7 +214,7 @@ def _varint(n):
             return bytes(out)
 
 
-def _health_request(service):
+def _health_request(service: str) -> bytes:
     # grpc.health.v1.HealthCheckRequest{string service = 1}, encoded by hand so that the
     # package registers no second copy of health.proto in protobuf's default pool (it may
     # clash with grpcio-health-checking's).
@@ -251,7 +222,7 @@ def _health_request(service):
     return b"\x0a" + _varint(len(s)) + s if s else b""
 
 
-def _read_varint(data, i):
+def _read_varint(data: bytes, i: int) -> Tuple[int, int]:
     """The varint at data[i:]: (value, index after it)."""
     val, shift = 0, 0
     while True:
@@ -263,7 +234,7 @@ def _read_varint(data, i):
             return val, i
 
 
-def _health_response(data):
+def _health_response(data: bytes) -> int:
     # grpc.health.v1.HealthCheckResponse{ServingStatus status = 1}: the varint of field 1.
     i, status = 0, 0
     while i < len(data):
@@ -285,7 +256,7 @@ def _health_response(data):
     return status
 
 
-def _input_format(path):
+def _input_format(path: PathLike) -> str:
     """The input format of a mesh file from its extension; RemeshError when unknown."""
     fmt = os.path.splitext(os.fspath(path))[1].lower().lstrip(".")
     if fmt not in _INPUT_FORMATS:
@@ -294,7 +265,7 @@ def _input_format(path):
     return fmt
 
 
-def _read_pem(value):
+def _read_pem(value: Union[bytes, str, PathLike]) -> bytes:
     if isinstance(value, bytes):
         return value
     if isinstance(value, str) and value.lstrip().startswith("-----BEGIN"):
@@ -306,7 +277,8 @@ def _read_pem(value):
 class _ProgressBar:
     """tqdm bar when tqdm is importable, else one line per iteration on stderr."""
 
-    def __init__(self, total):
+    def __init__(self, total: Optional[int]) -> None:
+        self._bar: Any
         try:
             from tqdm import tqdm  # optional
         except ImportError:
@@ -314,7 +286,7 @@ class _ProgressBar:
         else:
             self._bar = tqdm(total=total, unit="it", desc="remesh", dynamic_ncols=True)
 
-    def __call__(self, m):
+    def __call__(self, m: Metrics) -> None:
         text = (f"{m['stage']} {m['iteration']}  V {m['vertices']}  "
                 f"min {m['min_angle_deg']:.2f} deg  max {m['max_angle_deg']:.2f} deg")
         if self._bar is None:
@@ -323,17 +295,19 @@ class _ProgressBar:
             self._bar.set_postfix_str(text, refresh=False)
             self._bar.update(1)
 
-    def close(self):
+    def close(self) -> None:
         if self._bar is not None:
             self._bar.close()
 
 
-def _chunks(buffers, chunk_bytes):
+def _chunks(buffers: Sequence[Union[bytes, NDArray[np.uint8]]],
+            chunk_bytes: int) -> Iterator[bytes]:
     """Yields the concatenation of ``buffers`` (bytes or uint8 arrays) as bytes of at most
     ``chunk_bytes``; each chunk is copied out of its buffer only when it is sent."""
-    pending, size = [], 0
+    pending: List[memoryview] = []
+    size = 0
     for buf in buffers:
-        mv = memoryview(buf).cast("B") if not isinstance(buf, bytes) else memoryview(buf)
+        mv = buf.data.cast("B") if isinstance(buf, np.ndarray) else memoryview(buf)
         off = 0
         while off < len(mv):
             take = min(chunk_bytes - size, len(mv) - off)
@@ -347,7 +321,7 @@ def _chunks(buffers, chunk_bytes):
         yield b"".join(pending)
 
 
-def _file_chunks(path, chunk_bytes):
+def _file_chunks(path: PathLike, chunk_bytes: int) -> Iterator[bytes]:
     with open(path, "rb") as f:
         while True:
             b = f.read(chunk_bytes)
@@ -378,26 +352,30 @@ class Client:
     Use as a context manager (``with Client(addr) as c: ...``) or call :meth:`close`.
     """
 
-    def __init__(self, address, *, token=None, tls_root_cert=None, timeout=None, retries=3,
-                 tls_target_name=None, channel_options=None):
+    def __init__(self, address: str, *, token: Optional[str] = None,
+                 tls_root_cert: Union[None, bool, bytes, str, PathLike] = None,
+                 timeout: Optional[float] = None, retries: int = 3,
+                 tls_target_name: Optional[str] = None,
+                 channel_options: Optional[Iterable[Tuple[str, Any]]] = None) -> None:
         self.address = address
         self.replicas = [a.strip() for a in str(address).split(",") if a.strip()]
         if not self.replicas:
             raise ValueError(f"address: {address!r} names no server")
         # What remesh_many needs to open one Client per replica with the same settings.
-        self._settings = dict(token=token, tls_root_cert=tls_root_cert, timeout=timeout,
+        self._settings: Dict[str, Any] = dict(token=token, tls_root_cert=tls_root_cert, timeout=timeout,
                               tls_target_name=tls_target_name,
                               channel_options=[tuple(o) for o in channel_options or ()])
-        self.timeout = timeout
+        self.timeout: Optional[float] = timeout
         self.retries = int(retries)
         self.backoff_s = 0.2
         self.max_backoff_s = 5.0
         self._metadata = (("authorization", "Bearer " + token),) if token else None
-        options = [("grpc.max_receive_message_length", 8 << 20),
-                   ("grpc.max_send_message_length", 8 << 20),
-                   ("grpc.keepalive_time_ms", 30000),
-                   ("grpc.keepalive_timeout_ms", 20000)]
+        options: List[Tuple[str, Any]] = [("grpc.max_receive_message_length", 8 << 20),
+                                          ("grpc.max_send_message_length", 8 << 20),
+                                          ("grpc.keepalive_time_ms", 30000),
+                                          ("grpc.keepalive_timeout_ms", 20000)]
         options += self._settings["channel_options"]
+        self._channel: grpc.Channel
         target = self.replicas[0]
         if tls_root_cert is not None and tls_root_cert is not False:
             pem = None if tls_root_cert is True else _read_pem(tls_root_cert)
@@ -414,20 +392,19 @@ class Client:
 
     # -- lifetime --
 
-    def close(self):
+    def close(self) -> None:
         """Closes the channel (calls in flight are cancelled)."""
         self._channel.close()
 
-    def __enter__(self):
+    def __enter__(self) -> Client:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         self.close()
-        return False
 
     # -- unary calls --
 
-    def info(self):
+    def info(self) -> Dict[str, Any]:
         """GetServerInfo as a dict: ``version``, ``input_formats``, ``output_formats``,
         ``limits`` (``max_mesh_bytes``, ``max_vertices``, ``max_iterations``,
         ``job_time_limit_s``, ``max_message_bytes``, ``max_streams``), ``workers``,
@@ -440,12 +417,12 @@ class Client:
             raise RemeshError.from_rpc(e) from None
         return message_to_dict(r)
 
-    def health(self, service="remesh.v1.Remesher"):
+    def health(self, service: str = "remesh.v1.Remesher") -> str:
         """grpc.health.v1 Check of ``service`` ('' = the whole server): 'SERVING',
         'NOT_SERVING', 'SERVICE_UNKNOWN' or 'UNKNOWN'. Raises RemeshError when the call fails
         (e.g. UNAVAILABLE: nothing listens)."""
         try:
-            status = self._health(service, timeout=self.timeout or 10, metadata=self._metadata)
+            status: int = self._health(service, timeout=self.timeout or 10, metadata=self._metadata)
         except grpc.RpcError as e:
             if e.code() == grpc.StatusCode.NOT_FOUND:
                 return "SERVICE_UNKNOWN"
@@ -454,41 +431,29 @@ class Client:
 
     # -- jobs --
 
-    def remesh(self, vertices, faces=None, *, optimize=0, untangle=False, adapt=False,
-               target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
-               surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
-               feature_angle=60, feature_edges=None, tolerance=0, tolerance_rel=0,
-               draco_bits=0, glb_plain=False, report=False, time_limit=0, on_metrics=None,
-               progress=False, output_format=None, timeout=None, tag="remesh_client"):
+    def remesh(self, vertices: Any, faces: Optional[ArrayLike] = None, *,
+               draco_bits: int = 0, glb_plain: bool = False, report: bool = False,
+               time_limit: float = 0, on_metrics: Optional[Callable[[Metrics], None]] = None,
+               progress: bool = False, output_format: Optional[str] = None,
+               timeout: Optional[float] = None, tag: str = "remesh_client",
+               **options: Any) -> Result:
         """Remeshes a triangle mesh given as numpy arrays; returns a :class:`Result`.
 
         Args:
             vertices: ``(n, 3)`` float array, or one object with ``.vertices`` and ``.faces``
                 (e.g. a ``trimesh.Trimesh``) when ``faces`` is not given.
             faces: ``(m, 3)`` int array of 0-based triangle corners.
-            optimize: outer iterations of variational optimization with edge flips (0 = none).
-            untangle: force the untangle stage (it also runs when folds are found).
-            adapt: run the adapt stage (split/collapse) towards ``target_edge`` or
-                ``target_edge_rel``.
-            target_edge: absolute target edge length for adapt.
-            target_edge_rel: target edge as a factor of the input's mean edge length.
-            refine: None, 'quadratic' (6-node) or 'cubic' (10-node) output triangles; needs
-                ``output_format`` 'msh' (the default then) or 'vtu'.
-            degree: fitting degree 1..6.
-            projection: 'walf' (default), 'linear', 'walton' or 'none'.
-            surface: 'input' (default) or 'iteration': which reconstruction points go on.
-            reference: analytic reference for accuracy metrics, e.g. 'sphere:r=1'.
-            evolve: mean-curvature-flow end time (0 = no evolve stage).
-            dt: mean-curvature-flow time step (0 = automatic).
-            adapt_every: evolve: adapt/optimize every K steps.
-            repair: repair the input first (True, default) or refuse what needs it (False;
-                also 'on' / 'off').
-            feature_angle: creases are edges whose faces turn by more than this many degrees
-                (default 60; 0 = only explicit and boundary features).
-            feature_edges: explicit feature edges, ``(k, 2)`` 0-based vertex index pairs.
-            tolerance: error-driven sizing: adapt so that the triangles are within this
-                distance of the surface (implies ``adapt``); ``tolerance_rel``: the same as a
-                factor of the bounding-box diagonal.
+            **options: the job options: the fields of the proto's ``JobOptions``
+                (proto/remesh/v1/remesh.proto) by their names, e.g. ``optimize_iterations=10,
+                adapt=True, target_edge_rel=0.8, projection="walton", repair=False,
+                feature_edges=[(0, 1)]``. They, their types, ranges and defaults are listed in
+                docs/OPTIONS.md (also ``remesh-client options --json``); how each proto type
+                is given in Python is in :mod:`remesh_client.options`. An option not given
+                (or None) is not sent: the server's default applies. The earlier names are
+                aliases: ``optimize`` (optimize_iterations), ``feature_angle``
+                (feature_angle_deg), ``evolve`` (evolve_time), ``dt`` (evolve_dt). Values are
+                checked for their type here, for their range by the server (its
+                INVALID_ARGUMENT names the option).
             draco_bits: Draco (drc, glb) output quantization bits (0 = lossless).
             glb_plain: GLB output without Draco compression.
             report: also return the job's self-contained HTML report (``Result.report``:
@@ -503,32 +468,32 @@ class Client:
             tag: free text for the server's log line.
 
         The mesh is uploaded as binary little-endian PLY (double coordinates) in 1 MiB
-        chunks. Raises RemeshError (bad arguments: INVALID_ARGUMENT before anything is sent).
-        KeyboardInterrupt during the call cancels the job on the server and propagates.
+        chunks. Raises RemeshError (an unknown option, a value of the wrong type, a bad mesh:
+        INVALID_ARGUMENT before anything is sent). KeyboardInterrupt during the call cancels
+        the job on the server and propagates.
         """
         try:
-            buffers = meshio.encode_ply(vertices, faces)
+            buffers = meshfile.encode_ply(vertices, faces)
         except ValueError as e:
             raise _invalid(str(e)) from None
         spec = self._spec(
             input_format="ply", output_format=output_format, total=sum(len(b) for b in buffers),
-            optimize=optimize, untangle=untangle, adapt=adapt, target_edge=target_edge,
-            target_edge_rel=target_edge_rel, refine=refine, degree=degree, projection=projection,
-            surface=surface, reference=reference, evolve=evolve, dt=dt, adapt_every=adapt_every,
-            repair=repair, feature_angle=feature_angle, feature_edges=feature_edges,
-            tolerance=tolerance, tolerance_rel=tolerance_rel, draco_bits=draco_bits,
-            glb_plain=glb_plain, report=report, time_limit=time_limit, tag=tag)
+            draco_bits=draco_bits, glb_plain=glb_plain, report=report, time_limit=time_limit,
+            tag=tag, **options)
         return self._run(spec, lambda: _chunks(buffers, CHUNK_BYTES), on_metrics=on_metrics,
-                         progress=progress, timeout=timeout, optimize=optimize)
+                         progress=progress, timeout=timeout)
 
-    def remesh_file(self, in_path, out_path, **options):
+    def remesh_file(self, in_path: PathLike, out_path: PathLike, **options: Any) -> Result:
         """Remeshes the mesh file ``in_path`` into ``out_path``; returns a :class:`Result`.
 
         The file's bytes are streamed as they are (no decoding here); the input format comes
         from the extension (.obj .drc .ply .off .stl .glb), the output format from
         ``out_path``'s (also .msh .vtu with ``refine``). ``out_path`` is written only when the
-        job succeeded. Takes the keyword options of :meth:`remesh` (not ``output_format``);
-        ``report`` may also be a path, where the HTML report is written.
+        job succeeded. Takes the keywords of :meth:`remesh` (not ``output_format``): the job
+        options are the fields of the proto's ``JobOptions`` by their names (listed in
+        docs/OPTIONS.md and by ``remesh-client options --json``; aliases ``optimize``,
+        ``feature_angle``, ``evolve``, ``dt``); ``report`` may also be a path, where the
+        HTML report is written.
         """
         _input_format(in_path)
         out_fmt = os.path.splitext(os.fspath(out_path))[1].lower().lstrip(".")
@@ -555,7 +520,11 @@ class Client:
                     **options: Any) -> List[Dict[str, Any]]:
         """Remeshes many mesh files, ``jobs`` at a time, over this client's server(s); returns
         one record (dict) per input. See :func:`remesh_client.batch.remesh_many`: the outputs,
-        the retries on other replicas, ``out_dir/manifest.jsonl`` and resuming from it."""
+        the retries on other replicas, ``out_dir/manifest.jsonl`` and resuming from it.
+        ``options`` are the job options of :meth:`remesh`: the fields of the proto's
+        ``JobOptions`` by their names (listed in docs/OPTIONS.md and by ``remesh-client
+        options --json``; aliases ``optimize``, ``feature_angle``, ``evolve``, ``dt``); only
+        those given are sent."""
         from . import batch
         return batch.remesh_many(self, paths, out_dir, jobs=jobs, attempts=attempts,
                                  output_format=output_format, progress=progress,
@@ -563,7 +532,7 @@ class Client:
 
     # -- internals --
 
-    def _file_job(self, in_path, out_fmt, options):
+    def _file_job(self, in_path: PathLike, out_fmt: str, options: Dict[str, Any]) -> Result:
         """One job on the file ``in_path`` with output format ``out_fmt``: the Result (the
         caller writes it). ``options`` are remesh()'s keywords (also on_metrics, progress,
         timeout; not output_format)."""
@@ -579,69 +548,45 @@ class Client:
         options.setdefault("tag", os.path.basename(os.fspath(in_path)))
         spec = self._spec(input_format=in_fmt, output_format=out_fmt, total=total, **options)
         return self._run(spec, lambda: _file_chunks(in_path, CHUNK_BYTES),
-                         on_metrics=on_metrics, progress=progress, timeout=timeout,
-                         optimize=options.get("optimize", 0))
+                         on_metrics=on_metrics, progress=progress, timeout=timeout)
 
     @staticmethod
-    def _spec(*, input_format, output_format, total, optimize=0, untangle=False, adapt=False,
-              target_edge=0, target_edge_rel=0, refine=None, degree=2, projection="walf",
-              surface="input", reference="", evolve=0, dt=0, adapt_every=5, repair=True,
-              feature_angle=60, feature_edges=None, tolerance=0, tolerance_rel=0, draco_bits=0,
-              glb_plain=False, report=False, time_limit=0, tag=""):
-        """The JobSpec; bad names and types raise RemeshError(INVALID_ARGUMENT) here."""
-        def pick(table, value, what):
+    def _spec(*, input_format: str, output_format: Optional[str], total: int,
+              draco_bits: int = 0, glb_plain: bool = False, report: bool = False,
+              time_limit: float = 0, tag: str = "", **options: Any) -> pb.JobSpec:
+        """The JobSpec: ``options`` are job options (:mod:`remesh_client.options`), only
+        those given are set. Unknown names and wrong types raise RemeshError
+        (INVALID_ARGUMENT) here."""
+        def pick(value: str, what: str) -> pb.MeshFormat:
             key = value.lower() if isinstance(value, str) else value
-            if key not in table:
-                names = "|".join(k for k in table if isinstance(k, str) and k)
-                raise _invalid(f"{what}: {value!r} is not one of {names}")
-            return table[key]
+            if key not in _FORMATS:
+                raise _invalid(f"{what}: {value!r} is not one of {'|'.join(_FORMATS)}")
+            return _FORMATS[key]
 
-        refine_v = pick(_REFINE, refine, "refine")
+        o = job_options.job_options(options)
         if output_format is None:
-            output_format = "msh" if refine_v != pb.REFINE_ORDER_NONE else "ply"
-        if isinstance(repair, str):
-            if repair.lower() not in ("on", "off"):
-                raise _invalid(f"repair: {repair!r} is not one of on|off")
-            repair = repair.lower() == "on"
+            output_format = "msh" if o.refine != pb.REFINE_ORDER_NONE else "ply"
         if total <= 0:
             raise _invalid("mesh: the upload is empty")
         try:
-            degree = int(degree)
-            o = pb.JobOptions(
-                optimize_iterations=int(optimize), untangle=bool(untangle), adapt=bool(adapt),
-                target_edge=float(target_edge), target_edge_rel=float(target_edge_rel),
-                refine=refine_v, degree=degree,
-                projection=pick(_PROJECTION, projection, "projection"),
-                reference=str(reference or ""), evolve_time=float(evolve), evolve_dt=float(dt),
-                adapt_every=int(adapt_every), surface=pick(_SURFACE, surface, "surface"),
-                repair=pb.REPAIR_MODE_ON if repair else pb.REPAIR_MODE_OFF,
-                feature_angle_deg=float(feature_angle), tolerance=float(tolerance),
-                tolerance_rel=float(tolerance_rel))
-            if feature_edges is not None:
-                for pair in feature_edges:
-                    a, b = (int(x) for x in pair)
-                    o.feature_edges.extend((a, b))
-            spec = pb.JobSpec(
-                options=o, input_format=pick(_FORMATS, input_format, "input_format"),
-                output_format=pick(_FORMATS, output_format, "output_format"),
+            return pb.JobSpec(
+                options=o, input_format=pick(input_format, "input_format"),
+                output_format=pick(output_format, "output_format"),
                 draco_quantization_bits=int(draco_bits), time_limit_s=float(time_limit),
                 total_bytes=int(total), client_tag=str(tag or ""),
                 glb_uncompressed=bool(glb_plain), report=bool(report))
         except (TypeError, ValueError) as e:
             raise _invalid(f"job options: {e}") from None
-        # On the wire degree 0 means "the default (2)": refuse it here as the server and the
-        # C++ client refuse any other out-of-range degree, instead of silently running 2.
-        if degree == 0:
-            raise _invalid("degree: 0 is out of range (1..6)")
-        return spec
 
-    def _run(self, spec, make_chunks, *, on_metrics, progress, timeout, optimize):
+    def _run(self, spec: pb.JobSpec, make_chunks: Callable[[], Iterable[bytes]], *,
+             on_metrics: Optional[Callable[[Metrics], None]], progress: bool,
+             timeout: Optional[float]) -> Result:
         bar = None
         if progress:
             o = spec.options
             simple = not (o.adapt or o.tolerance > 0 or o.tolerance_rel > 0 or o.evolve_time > 0
                           or o.untangle)
-            bar = _ProgressBar(1 + int(optimize) if simple else None)
+            bar = _ProgressBar(1 + o.optimize_iterations if simple else None)
         backoff = self.backoff_s
         try:
             for attempt in range(1, self.retries + 2):
@@ -663,14 +608,20 @@ class Client:
                 bar.close()
         raise AssertionError("unreachable")
 
-    def _attempt(self, spec, make_chunks, on_metrics, bar, timeout, attempt):
-        def requests():
+    def _attempt(self, spec: pb.JobSpec, make_chunks: Callable[[], Iterable[bytes]],
+                 on_metrics: Optional[Callable[[Metrics], None]], bar: Optional[_ProgressBar],
+                 timeout: Optional[float], attempt: int) -> Result:
+        def requests() -> Iterator[pb.RemeshRequest]:
             yield pb.RemeshRequest(spec=spec)
             for chunk in make_chunks():
                 yield pb.RemeshRequest(mesh_chunk=chunk)
 
         call = self._stub.Remesh(requests(), timeout=timeout, metadata=self._metadata)
-        metrics, result, header, summary, report = [], None, None, None, bytearray()
+        metrics: List[Metrics] = []
+        result: Optional[bytearray] = None
+        header: Optional[pb.ResultHeader] = None
+        summary: Optional[Dict[str, Any]] = None
+        report = bytearray()
         job_id, position, received = "", 0, 0
         try:
             for ev in call:
@@ -694,8 +645,8 @@ class Client:
                 elif kind == "accepted":
                     job_id, position = ev.accepted.job_id, ev.accepted.queue_position
                 elif kind == "result_header":
-                    header = ev.result_header
-                    result = bytearray(header.total_bytes)  # filled in place: no second copy
+                    header = h = ev.result_header
+                    result = bytearray(h.total_bytes)  # filled in place: no second copy
                 elif kind == "summary":
                     summary = message_to_dict(ev.summary)
         except grpc.RpcError as e:
@@ -708,6 +659,7 @@ class Client:
                               f"incomplete result: {received} of "
                               f"{header.total_bytes if header else '?'} bytes, summary "
                               f"{'received' if summary else 'missing'}")
+        assert result is not None  # made with the header
         return Result(data=result, fmt=_FORMAT_NAMES.get(header.format, "ply"), header=header,
                       metrics=metrics, summary=summary, job_id=job_id, queue_position=position,
                       attempts=attempt,

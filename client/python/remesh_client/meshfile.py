@@ -13,9 +13,18 @@
 All decoders return float64 ``(n, 3)`` points and int64, 0-based index arrays, and raise
 ``ValueError`` on anything they cannot read.
 """
+from __future__ import annotations
+
 import re
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+#: Bytes the decoders read.
+Buffer = Union[bytes, bytearray, memoryview]
+#: (vertices float64 (n, 3), faces int64 (m, 3)), or (nodes, elements) of refined output.
+Mesh = Tuple[NDArray[np.float64], NDArray[np.int64]]
 
 __all__ = ["encode_ply", "decode_ply", "decode_obj", "decode_off", "decode_msh", "decode_vtu",
            "decode_mesh", "as_arrays"]
@@ -28,7 +37,7 @@ _PLY_TYPES = {
 }
 
 
-def as_arrays(vertices, faces=None):
+def as_arrays(vertices: Any, faces: Optional[ArrayLike] = None) -> Mesh:
     """Checks and converts a mesh to (float64 (n,3) C-contiguous, int32-safe int (m,3)).
 
     ``vertices`` may be an object with ``.vertices`` and ``.faces`` (e.g. a ``trimesh.Trimesh``)
@@ -63,7 +72,8 @@ def as_arrays(vertices, faces=None):
     return v, f
 
 
-def encode_ply(vertices, faces):
+def encode_ply(vertices: Any,
+               faces: Optional[ArrayLike]) -> List[Union[bytes, NDArray[np.uint8]]]:
     """Binary little-endian PLY of a triangle mesh as a list of buffers (header, vertices, faces).
 
     Vertices are written as ``double`` (no precision lost), faces as ``list uchar int``. The
@@ -85,14 +95,19 @@ def encode_ply(vertices, faces):
     return [header, vbuf, rec.view(np.uint8)]
 
 
-def _ply_header(data):
+#: A PLY element: (name, count, [(property, list count type or None, value type)]).
+_Element = Tuple[str, int, List[Tuple[str, Optional[str], str]]]
+
+
+def _ply_header(data: bytes) -> Tuple[Optional[str], List[_Element], int]:
     end = data.find(b"end_header", 0, 1 << 16)
     if not data.startswith(b"ply") or end < 0:
         raise ValueError("PLY: no 'ply' magic or no end_header within 64 KiB")
     eol = data.find(b"\n", end)
     if eol < 0:
         raise ValueError("PLY: input ends after end_header")
-    fmt, elements = None, []
+    fmt: Optional[str] = None
+    elements: List[_Element] = []
     for line in data[:end].decode("ascii", "replace").splitlines()[1:]:
         t = line.split()
         if not t or t[0] in ("comment", "obj_info"):
@@ -118,12 +133,13 @@ def _ply_header(data):
     return fmt, elements, eol + 1
 
 
-def _ply_binary(data, pos, elements, endian):
+def _ply_binary(data: Buffer, pos: int, elements: List[_Element],
+                endian: str) -> Dict[str, Any]:
     """Reads every element; a face list is read as fixed-size triangles (checked)."""
-    out = {}
+    out: Dict[str, Any] = {}
     view = memoryview(data)
     for name, count, props in elements:
-        fields = []
+        fields: List[Any] = []
         for pname, count_t, t in props:
             if count_t is None:
                 fields.append((pname, endian + t))
@@ -144,8 +160,8 @@ def _ply_binary(data, pos, elements, endian):
     return out
 
 
-def _ply_ascii(data, pos, elements):
-    out = {}
+def _ply_ascii(data: bytes, pos: int, elements: List[_Element]) -> Dict[str, Any]:
+    out: Dict[str, Any] = {}
     lines = data[pos:].decode("ascii").split("\n")
     li = 0
     for name, count, props in elements:
@@ -159,7 +175,8 @@ def _ply_ascii(data, pos, elements):
             raise ValueError(f"PLY: element '{name}': rows are not all of {width} values "
                              "(only triangles are supported)")
         table = table.reshape(count, width)
-        cols, k = {}, 0
+        cols: Dict[str, NDArray[np.float64]] = {}
+        k = 0
         for pname, count_t, _ in props:
             if count_t is None:
                 cols[pname] = table[:, k]
@@ -173,7 +190,7 @@ def _ply_ascii(data, pos, elements):
     return out
 
 
-def decode_ply(data):
+def decode_ply(data: Buffer) -> Mesh:
     """(vertices float64 (n,3), faces int64 (m,3)) of PLY bytes (binary or ASCII triangles)."""
     data = bytes(data) if not isinstance(data, (bytes, bytearray, memoryview)) else data
     fmt, elements, pos = _ply_header(bytes(data[:1 << 16]))
@@ -204,7 +221,7 @@ _OBJ_V = re.compile(rb"^v[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)", re.M)
 _OBJ_F = re.compile(rb"^f[ \t]+(.*?)[ \t]*\r?$", re.M)
 
 
-def decode_obj(data):
+def decode_obj(data: Buffer) -> Mesh:
     """(vertices, faces) of OBJ bytes: ``v`` records and triangle ``f`` records (1-based,
     ``i``, ``i/t``, ``i//n`` or ``i/t/n`` corners); polygons are fanned into triangles."""
     data = bytes(data)
@@ -214,6 +231,7 @@ def decode_obj(data):
         return v, np.zeros((0, 3), dtype=np.int64)
     # Fast path: every face a triangle of plain indices (what the server writes).
     text = b"\n".join(face_lines)
+    f: Optional[NDArray[np.int64]]
     if b"/" not in text:
         flat = np.array(text.split(), dtype=np.int64)
         if flat.size == 3 * len(face_lines):
@@ -223,7 +241,7 @@ def decode_obj(data):
     else:
         f = None
     if f is None:
-        tris = []
+        tris: List[Tuple[int, int, int]] = []
         for ln in face_lines:
             idx = [int(c.split(b"/")[0]) for c in ln.split()]
             tris += [(idx[0], idx[i], idx[i + 1]) for i in range(1, len(idx) - 1)]
@@ -236,7 +254,7 @@ def decode_obj(data):
     return v, f
 
 
-def decode_off(data):
+def decode_off(data: Buffer) -> Mesh:
     """(vertices, faces) of ASCII OFF bytes with triangle faces."""
     text = re.sub(rb"#[^\n]*", b"", bytes(data))
     tok = text.split()
@@ -251,13 +269,13 @@ def decode_off(data):
     return v, fl.reshape(-1, 4)[:, 1:].copy()
 
 
-def decode_msh(data):
+def decode_msh(data: Buffer) -> Mesh:
     """(nodes float64 (k,3), elements int64 (m,6|10), 0-based) of Gmsh 4.1 ASCII bytes.
 
     Elements keep Gmsh's node order (corners first, then edge nodes, then a face node)."""
     text = bytes(data).decode("ascii")
 
-    def section(name):
+    def section(name: str) -> List[str]:
         m = re.search(r"\$" + name + r"\n(.*?)\$End" + name, text, re.S)
         if not m:
             raise ValueError(f"MSH: no ${name} section")
@@ -268,19 +286,22 @@ def decode_msh(data):
         raise ValueError(f"MSH: version {fmt[0] if fmt else '?'} (expected 4.1 ASCII)")
     lines = section("Nodes")
     num_blocks = int(lines[0].split()[0])
-    tags, coords, i = [], [], 1
+    tag_blocks: List[NDArray[np.int64]] = []
+    coords: List[NDArray[np.float64]] = []
+    i = 1
     for _ in range(num_blocks):
         n = int(lines[i].split()[3])
         i += 1
-        tags.append(np.array(" ".join(lines[i:i + n]).split(), dtype=np.int64))
+        tag_blocks.append(np.array(" ".join(lines[i:i + n]).split(), dtype=np.int64))
         i += n
         coords.append(np.array(" ".join(lines[i:i + n]).split(), dtype=np.float64).reshape(n, -1)[:, :3])
         i += n
-    tags = np.concatenate(tags) if tags else np.zeros(0, np.int64)
+    tags = np.concatenate(tag_blocks) if tag_blocks else np.zeros(0, np.int64)
     nodes = np.concatenate(coords) if coords else np.zeros((0, 3))
     lines = section("Elements")
     num_blocks = int(lines[0].split()[0])
-    blocks, i = [], 1
+    blocks: List[NDArray[np.int64]] = []
+    i = 1
     for _ in range(num_blocks):
         _, _, etype, n = (int(x) for x in lines[i].split())
         i += 1
@@ -300,12 +321,12 @@ def decode_msh(data):
     return nodes, index[elements]
 
 
-def decode_vtu(data):
+def decode_vtu(data: Buffer) -> Mesh:
     """(points float64 (k,3), cells int64 (m,6|10), 0-based) of VTK XML unstructured-grid
     bytes with ASCII data arrays (VTK's node order)."""
     text = bytes(data).decode("utf-8")
 
-    def array(name):
+    def array(name: str) -> List[str]:
         m = re.search(r'<DataArray[^>]*Name="' + name + r'"[^>]*>(.*?)</DataArray>', text, re.S)
         if not m:
             raise ValueError(f"VTU: no ASCII DataArray {name!r}")
@@ -324,10 +345,10 @@ def decode_vtu(data):
     return points, conn.reshape(-1, int(sizes[0]))
 
 
-_DECODERS = {"ply": decode_ply, "obj": decode_obj, "off": decode_off}
+_DECODERS: Dict[str, Callable[[Buffer], Mesh]] = {"ply": decode_ply, "obj": decode_obj, "off": decode_off}
 
 
-def decode_mesh(data, fmt):
+def decode_mesh(data: Buffer, fmt: str) -> Mesh:
     """(vertices, faces) of linear-mesh bytes in format ``fmt`` ('ply', 'obj', 'off')."""
     if fmt not in _DECODERS:
         raise ValueError(f"cannot decode {fmt!r} output (decodable: ply, obj, off)")
