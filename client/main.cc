@@ -4,11 +4,13 @@
 //   batch IN_DIR|LIST OUT_DIR [--server TARGET] [--jobs N] [...]   a collection (client/batch.h)
 //   health / info [--server H:P]
 //   generate SHAPE OUT                      test meshes (latlong-harmonic, latlong-sphere, ...)
+//   options [--json|--markdown]             the job options (pipeline::job_option_table())
 // Exit codes: 0 ok, 1 the job or call failed (reason on one line on stderr), 2 bad usage.
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -36,61 +38,52 @@ namespace pipeline = remesh::pipeline;
 
 namespace {
 
+/// The job options' flags (derived from pipeline::job_option_table()) and the CLI's own.
 struct JobArgs {
-  int optimize = 0;
-  bool untangle = false, adapt = false, quiet = false;
-  double target_edge = 0, target_edge_rel = 0;
-  std::string refine, projection = "walf", surface = "input", reference, repair = "on";
-  int degree = 2;
-  double evolve = 0, dt = 0;
-  int adapt_every = 5;
+  struct Given {
+    const pipeline::OptionSpec* spec;
+    CLI::Option* option;
+    std::string text;  ///< the value (flags: unused)
+    bool flag = false;
+  };
+  std::deque<Given> options;  ///< stable addresses: CLI11 writes into `text` and `flag`
+  bool quiet = false;
   std::string metrics_file;
   int draco_bits = 0;
   bool glb_plain = false;
   std::string report_file;
-  double feature_angle = 60;
-  std::string features_file;
-  double tolerance = 0, tolerance_rel = 0, min_edge = 0, max_edge = 0, gradation = 1.5;
 };
 
+/// "--optimize,--optimize-iterations": the short flag first, as the help shows it.
+std::string cli_names(const pipeline::OptionSpec& s) {
+  const std::string long_flag = pipeline::option_long_flag(s);
+  return s.flag.empty() ? long_flag : "--" + std::string(s.flag) + "," + long_flag;
+}
+
+std::string cli_help(const pipeline::OptionSpec& s) {
+  std::string h(s.help);
+  const std::string range = pipeline::option_range_text(s);
+  const std::string def = pipeline::option_text(pipeline::get_option(pipeline::JobOptions{}, s));
+  if (s.type == pipeline::OptionType::boolean) return h;
+  if (!range.empty()) h += "; " + range;
+  if (!def.empty()) h += "; default " + def;
+  return h;
+}
+
 void add_job_options(CLI::App* c, JobArgs& a) {
-  c->add_option("--optimize", a.optimize, "variational optimization iterations (with flips)");
-  c->add_flag("--untangle", a.untangle, "force untangling (it also runs when folds are found)");
-  c->add_flag("--adapt", a.adapt, "split/collapse towards --target-edge or --target-edge-rel");
-  c->add_option("--target-edge", a.target_edge, "absolute target edge length H");
-  c->add_option("--target-edge-rel", a.target_edge_rel, "target edge = F x input mean edge");
-  c->add_option("--refine", a.refine, "output 6- or 10-node triangles (.msh or .vtu)")
-      ->check(CLI::IsMember({"quadratic", "cubic"}));
-  c->add_option("--degree", a.degree, "fitting degree 1..6");
-  c->add_option("--projection", a.projection, "walf|linear|walton|none")
-      ->check(CLI::IsMember({"walf", "linear", "walton", "none"}));
-  c->add_option("--surface", a.surface,
-                "put points on the reconstruction of the input (input, default) or of every "
-                "iteration (iteration)")
-      ->check(CLI::IsMember({"input", "iteration"}));
-  c->add_option("--repair", a.repair,
-                "repair the input first (on, default: welding, duplicate and zero-area faces, "
-                "orientation, non-manifold edges and vertices) or refuse what needs it (off)")
-      ->check(CLI::IsMember({"on", "off"}));
-  c->add_option("--feature-angle", a.feature_angle,
-                "creases: edges whose faces turn by more than DEG (default 60; 0 = only explicit "
-                "and boundary features)");
-  c->add_option("--features", a.features_file,
-                "explicit feature edges: a text file of 0-based vertex index pairs, one pair per "
-                "line (OBJ inputs may also carry `l` polylines)");
-  c->add_option("--tolerance", a.tolerance,
-                "error-driven sizing: adapt so that the triangles are within EPS of the surface "
-                "(local edge from the curvature; implies --adapt)");
-  c->add_option("--tolerance-rel", a.tolerance_rel, "the same, EPS = F x the bounding-box diagonal");
-  c->add_option("--min-edge", a.min_edge, "sizing: smallest edge (default 1e-3 x the diagonal)");
-  c->add_option("--max-edge", a.max_edge, "sizing: largest edge (default 0.2 x the diagonal)");
-  c->add_option("--gradation", a.gradation,
-                "sizing: neighbouring sizes grow by at most (G - 1) x their distance (default 1.5)");
-  c->add_option("--reference", a.reference,
-                "sphere:r=1 | torus:R=1,r=0.3 | ellipsoid:a=1,b=2,c=3 | harmonic:eps=0.5");
-  c->add_option("--evolve", a.evolve, "mean-curvature flow end time T");
-  c->add_option("--dt", a.dt, "mean-curvature flow time step (0 = automatic)");
-  c->add_option("--adapt-every", a.adapt_every, "evolve: adapt/optimize every K steps");
+  for (const auto& spec : pipeline::job_option_table()) {
+    auto& g = a.options.emplace_back(JobArgs::Given{&spec, nullptr, {}});
+    g.option = spec.type == pipeline::OptionType::boolean
+                   ? c->add_flag(cli_names(spec), g.flag, cli_help(spec))
+                   : c->add_option(cli_names(spec), g.text, cli_help(spec));
+    switch (spec.type) {
+      case pipeline::OptionType::integer: g.option->type_name("INT"); break;
+      case pipeline::OptionType::real: g.option->type_name("REAL"); break;
+      case pipeline::OptionType::choice: g.option->type_name("NAME"); break;
+      case pipeline::OptionType::pairs: g.option->type_name("FILE"); break;
+      default: break;
+    }
+  }
   c->add_option("--metrics", a.metrics_file, "JSON Lines: one object per iteration, then summary");
   c->add_option("--draco-bits", a.draco_bits,
                  "Draco (.drc, .glb) output quantization bits (0 = lossless)");
@@ -100,34 +93,21 @@ void add_job_options(CLI::App* c, JobArgs& a) {
   c->add_flag("--quiet", a.quiet, "no progress on stderr");
 }
 
+/// The options given on the command line over the defaults, each checked by the table (the
+/// same checks as the server's, so run and submit refuse the same values).
 pipeline::JobOptions job_options(const JobArgs& a) {
-  // The same check for run and submit: on the wire degree 0 would mean "the default", so
-  // without it `submit --degree 0` would silently run degree 2 where `run` refuses.
-  if (a.degree < 1 || a.degree > 6)
-    throw remesh::InvalidInput("--degree: " + std::to_string(a.degree) +
-                               " is out of range (1..6)");
   pipeline::JobOptions o;
-  o.optimize_iterations = a.optimize;
-  o.untangle = a.untangle;
-  o.adapt = a.adapt;
-  o.target_edge = a.target_edge;
-  o.target_edge_rel = a.target_edge_rel;
-  o.refine = pipeline::parse_refine(a.refine);
-  o.degree = a.degree;
-  o.projection = pipeline::parse_projection(a.projection);
-  o.surface = pipeline::parse_surface(a.surface);
-  o.repair = a.repair == "on";
-  o.reference = a.reference;
-  o.evolve_time = a.evolve;
-  o.evolve_dt = a.dt;
-  o.adapt_every = a.adapt_every;
-  o.feature_angle_deg = a.feature_angle;
-  o.tolerance = a.tolerance;
-  o.tolerance_rel = a.tolerance_rel;
-  o.min_edge = a.min_edge;
-  o.max_edge = a.max_edge;
-  o.gradation = a.gradation;
-  if (!a.features_file.empty()) o.feature_edges = cli::read_feature_pairs(a.features_file);
+  for (const auto& g : a.options) {
+    if (g.option->count() == 0) continue;
+    const std::string shown =
+        g.spec->flag.empty() ? pipeline::option_long_flag(*g.spec) : "--" + std::string(g.spec->flag);
+    if (g.spec->type == pipeline::OptionType::boolean)
+      pipeline::set_option(o, *g.spec, g.flag, shown);
+    else if (g.spec->type == pipeline::OptionType::pairs)
+      pipeline::set_option(o, *g.spec, cli::read_feature_pairs(g.text), shown);
+    else
+      pipeline::set_option_text(o, *g.spec, g.text, shown);
+  }
   return o;
 }
 
@@ -274,6 +254,20 @@ int cmd_batch(const std::string& in, const std::string& out_dir, const JobArgs& 
 }
 #endif
 
+int cmd_options(bool json, bool markdown) {
+  if (json && markdown) throw remesh::InvalidInput("options: give --json or --markdown, not both");
+  if (json) {
+    std::cout << pipeline::option_table_json() << "\n";
+  } else if (markdown) {
+    std::cout << pipeline::option_table_markdown();
+  } else {
+    for (const auto& s : pipeline::job_option_table()) {
+      std::cout << "  " << cli_names(s) << "\n      " << cli_help(s) << "\n";
+    }
+  }
+  return 0;
+}
+
 int cmd_generate(const std::string& shape, const std::string& out, int n, double eps) {
   remesh::TriMesh mesh;
   if (shape == "latlong-harmonic") {
@@ -351,6 +345,11 @@ int main(int argc, char** argv) {
   auto* info = app.add_subcommand("info", "server version, limits, formats, workers");
   add_conn(info);
 
+  bool options_json = false, options_markdown = false;
+  auto* options = app.add_subcommand("options", "the job options: flags, types, defaults, ranges");
+  options->add_flag("--json", options_json, "as JSON (one object per option)");
+  options->add_flag("--markdown", options_markdown, "as Markdown (docs/OPTIONS.md)");
+
   std::string shape, gen_out;
   int gen_n = 40;
   double gen_eps = 0.5;
@@ -374,6 +373,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return cmd_run(run_in, run_out, run_args);
     if (*gen) return cmd_generate(shape, gen_out, gen_n, gen_eps);
+    if (*options) return cmd_options(options_json, options_markdown);
 #if REMESH_WITH_SERVICE
     if (*submit)
       return cmd_submit(sub_in, sub_out, submit_args,

@@ -236,9 +236,6 @@ JobOutcome attempt(v1::Remesher::Stub& stub, const ClientOptions& o, const v1::J
 
 JobOutcome RemeshClient::submit(const Job& job, const ProgressCallback& progress,
                                 const CancelToken* cancel) {
-  // 0 is the wire's "default degree"; a JobOptions degree of 0 is out of range (core), so it
-  // must not turn into the default on the way.
-  if (job.options.degree == 0) throw InvalidInput("degree: 0 is out of range (1..6)");
   v1::JobSpec spec;
   *spec.mutable_options() = convert::to_proto(job.options);
   spec.set_input_format(format_by_name(job.input_format, "input_format"));

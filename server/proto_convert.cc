@@ -5,6 +5,8 @@
 #include <string>
 
 #include "core/util/errors.h"
+#include "google/protobuf/descriptor.h"
+#include "google/protobuf/reflection.h"
 
 namespace remesh::convert {
 namespace {
@@ -18,95 +20,113 @@ std::string lower(std::string_view s) {
 
 }  // namespace
 
+namespace {
+
+namespace pb = google::protobuf;
+
+/// The enum type's value prefix by the proto style rule: "RefineOrder" -> "REFINE_ORDER_".
+std::string enum_prefix(const pb::EnumDescriptor& e) {
+  std::string r;
+  for (const char c : e.name()) {
+    if (std::isupper(static_cast<unsigned char>(c)) && !r.empty()) r += '_';
+    r += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  }
+  return r + "_";
+}
+
+/// The field of v1::JobOptions that carries `spec` (same name). A table row without its field
+/// is a build that does not match its proto: the tests check there is none.
+const pb::FieldDescriptor& field_of(const pipeline::OptionSpec& spec) {
+  const auto* f = v1::JobOptions::descriptor()->FindFieldByName(std::string(spec.name));
+  if (!f) throw SolverError("job option " + std::string(spec.name) + " has no proto field");
+  return *f;
+}
+
+/// The option's value on the wire; nullopt when the field is unset (no presence: 0/empty is
+/// its value; enums: 0 is the default; proto3 optional: not present).
+std::optional<pipeline::OptionValue> wire_value(const v1::JobOptions& p,
+                                                const pipeline::OptionSpec& spec) {
+  const auto& f = field_of(spec);
+  const auto* r = p.GetReflection();
+  if (f.is_repeated()) {
+    const int n = r->FieldSize(p, &f);
+    if (n % 2 != 0)
+      throw InvalidInput(std::string(spec.name) + ": " + std::to_string(n) +
+                         " indices is not a list of pairs");
+    pipeline::IndexPairs pairs;
+    for (int i = 0; i + 1 < n; i += 2)
+      pairs.emplace_back(r->GetRepeatedInt32(p, &f, i), r->GetRepeatedInt32(p, &f, i + 1));
+    return pairs;
+  }
+  if (f.has_presence() && !r->HasField(p, &f)) return std::nullopt;
+  switch (f.cpp_type()) {
+    case pb::FieldDescriptor::CPPTYPE_BOOL: return r->GetBool(p, &f);
+    case pb::FieldDescriptor::CPPTYPE_INT32: return static_cast<long long>(r->GetInt32(p, &f));
+    case pb::FieldDescriptor::CPPTYPE_INT64: return static_cast<long long>(r->GetInt64(p, &f));
+    case pb::FieldDescriptor::CPPTYPE_DOUBLE: return r->GetDouble(p, &f);
+    case pb::FieldDescriptor::CPPTYPE_FLOAT: return static_cast<double>(r->GetFloat(p, &f));
+    case pb::FieldDescriptor::CPPTYPE_STRING: return r->GetString(p, &f);
+    case pb::FieldDescriptor::CPPTYPE_ENUM: {
+      const int v = r->GetEnumValue(p, &f);
+      if (v == 0) return std::nullopt;  // UNSPECIFIED (or the enum's default, e.g. NONE)
+      const auto* ev = f.enum_type()->FindValueByNumber(v);
+      const std::string prefix = enum_prefix(*f.enum_type());
+      if (!ev || ev->name().rfind(prefix, 0) != 0)
+        throw InvalidInput(std::string(spec.name) + ": unknown enum value " + std::to_string(v));
+      return lower(ev->name().substr(prefix.size()));
+    }
+    default: break;
+  }
+  throw SolverError("job option " + std::string(spec.name) + ": unsupported proto field type");
+}
+
+void set_wire_value(v1::JobOptions& p, const pipeline::OptionSpec& spec,
+                    const pipeline::OptionValue& v) {
+  const auto& f = field_of(spec);
+  const auto* r = p.GetReflection();
+  if (const auto* pairs = std::get_if<pipeline::IndexPairs>(&v)) {
+    for (const auto& [a, b] : *pairs) {
+      r->AddInt32(&p, &f, a);
+      r->AddInt32(&p, &f, b);
+    }
+    return;
+  }
+  switch (f.cpp_type()) {
+    case pb::FieldDescriptor::CPPTYPE_BOOL: return r->SetBool(&p, &f, std::get<bool>(v));
+    case pb::FieldDescriptor::CPPTYPE_INT32:
+      return r->SetInt32(&p, &f, static_cast<int32_t>(std::get<long long>(v)));
+    case pb::FieldDescriptor::CPPTYPE_INT64: return r->SetInt64(&p, &f, std::get<long long>(v));
+    case pb::FieldDescriptor::CPPTYPE_DOUBLE: return r->SetDouble(&p, &f, std::get<double>(v));
+    case pb::FieldDescriptor::CPPTYPE_FLOAT:
+      return r->SetFloat(&p, &f, static_cast<float>(std::get<double>(v)));
+    case pb::FieldDescriptor::CPPTYPE_STRING:
+      return r->SetString(&p, &f, std::get<std::string>(v));
+    case pb::FieldDescriptor::CPPTYPE_ENUM: {
+      std::string name = enum_prefix(*f.enum_type()) + std::get<std::string>(v);
+      std::transform(name.begin(), name.end(), name.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+      const auto* ev = f.enum_type()->FindValueByName(name);
+      if (!ev) throw SolverError("job option " + std::string(spec.name) + ": no enum value " + name);
+      return r->SetEnumValue(&p, &f, ev->number());
+    }
+    default: break;
+  }
+  throw SolverError("job option " + std::string(spec.name) + ": unsupported proto field type");
+}
+
+}  // namespace
+
 pipeline::JobOptions to_core(const v1::JobOptions& p) {
   pipeline::JobOptions o;
-  o.optimize_iterations = p.optimize_iterations();
-  o.untangle = p.untangle();
-  o.adapt = p.adapt();
-  o.target_edge = p.target_edge();
-  o.target_edge_rel = p.target_edge_rel();
-  switch (p.refine()) {
-    case v1::REFINE_ORDER_NONE: o.refine = pipeline::RefineOrder::none; break;
-    case v1::REFINE_ORDER_QUADRATIC: o.refine = pipeline::RefineOrder::quadratic; break;
-    case v1::REFINE_ORDER_CUBIC: o.refine = pipeline::RefineOrder::cubic; break;
-    default: throw InvalidInput("refine: unknown enum value " + std::to_string(p.refine()));
-  }
-  if (p.degree() != 0) o.degree = p.degree();
-  switch (p.projection()) {
-    case v1::PROJECTION_UNSPECIFIED:
-    case v1::PROJECTION_WALF: o.projection = pipeline::Projection::walf; break;
-    case v1::PROJECTION_LINEAR: o.projection = pipeline::Projection::linear; break;
-    case v1::PROJECTION_WALTON: o.projection = pipeline::Projection::walton; break;
-    case v1::PROJECTION_NONE: o.projection = pipeline::Projection::none; break;
-    default: throw InvalidInput("projection: unknown enum value " + std::to_string(p.projection()));
-  }
-  switch (p.surface()) {
-    case v1::REFERENCE_SURFACE_UNSPECIFIED:
-    case v1::REFERENCE_SURFACE_INPUT: o.surface = pipeline::ReferenceSurface::input; break;
-    case v1::REFERENCE_SURFACE_ITERATION: o.surface = pipeline::ReferenceSurface::iteration; break;
-    default: throw InvalidInput("surface: unknown enum value " + std::to_string(p.surface()));
-  }
-  switch (p.repair()) {
-    case v1::REPAIR_MODE_UNSPECIFIED:
-    case v1::REPAIR_MODE_ON: o.repair = true; break;
-    case v1::REPAIR_MODE_OFF: o.repair = false; break;
-    default: throw InvalidInput("repair: unknown enum value " + std::to_string(p.repair()));
-  }
-  if (p.has_feature_angle_deg()) o.feature_angle_deg = p.feature_angle_deg();
-  o.tolerance = p.tolerance();
-  o.tolerance_rel = p.tolerance_rel();
-  o.min_edge = p.min_edge();
-  o.max_edge = p.max_edge();
-  if (p.gradation() != 0) o.gradation = p.gradation();
-  if (p.feature_edges_size() % 2 != 0)
-    throw InvalidInput("feature_edges: " + std::to_string(p.feature_edges_size()) +
-                       " indices is not a list of pairs");
-  for (int i = 0; i + 1 < p.feature_edges_size(); i += 2)
-    o.feature_edges.emplace_back(p.feature_edges(i), p.feature_edges(i + 1));
-  o.reference = p.reference();
-  o.evolve_time = p.evolve_time();
-  o.evolve_dt = p.evolve_dt();
-  if (p.adapt_every() != 0) o.adapt_every = p.adapt_every();
+  for (const auto& spec : pipeline::job_option_table())
+    if (const auto v = wire_value(p, spec)) pipeline::set_option(o, spec, *v);
   return o;
 }
 
 v1::JobOptions to_proto(const pipeline::JobOptions& o) {
   v1::JobOptions p;
-  p.set_optimize_iterations(o.optimize_iterations);
-  p.set_untangle(o.untangle);
-  p.set_adapt(o.adapt);
-  p.set_target_edge(o.target_edge);
-  p.set_target_edge_rel(o.target_edge_rel);
-  switch (o.refine) {
-    case pipeline::RefineOrder::none: p.set_refine(v1::REFINE_ORDER_NONE); break;
-    case pipeline::RefineOrder::quadratic: p.set_refine(v1::REFINE_ORDER_QUADRATIC); break;
-    case pipeline::RefineOrder::cubic: p.set_refine(v1::REFINE_ORDER_CUBIC); break;
-  }
-  p.set_degree(o.degree);
-  switch (o.projection) {
-    case pipeline::Projection::walf: p.set_projection(v1::PROJECTION_WALF); break;
-    case pipeline::Projection::linear: p.set_projection(v1::PROJECTION_LINEAR); break;
-    case pipeline::Projection::walton: p.set_projection(v1::PROJECTION_WALTON); break;
-    case pipeline::Projection::none: p.set_projection(v1::PROJECTION_NONE); break;
-  }
-  p.set_surface(o.surface == pipeline::ReferenceSurface::input
-                    ? v1::REFERENCE_SURFACE_INPUT
-                    : v1::REFERENCE_SURFACE_ITERATION);
-  p.set_repair(o.repair ? v1::REPAIR_MODE_ON : v1::REPAIR_MODE_OFF);
-  p.set_feature_angle_deg(o.feature_angle_deg);
-  p.set_tolerance(o.tolerance);
-  p.set_tolerance_rel(o.tolerance_rel);
-  p.set_min_edge(o.min_edge);
-  p.set_max_edge(o.max_edge);
-  p.set_gradation(o.gradation);
-  for (const auto& [a, b] : o.feature_edges) {
-    p.add_feature_edges(a);
-    p.add_feature_edges(b);
-  }
-  p.set_reference(o.reference);
-  p.set_evolve_time(o.evolve_time);
-  p.set_evolve_dt(o.evolve_dt);
-  p.set_adapt_every(o.adapt_every);
+  for (const auto& spec : pipeline::job_option_table())
+    set_wire_value(p, spec, pipeline::get_option(o, spec));
   return p;
 }
 

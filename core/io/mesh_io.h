@@ -1,8 +1,8 @@
 #pragma once
 /// @file mesh_io.h
 /// Mesh encoding and decoding, in memory (bytes <-> TriMesh) and on files.
-/// Formats: OBJ (own fast reader/writer), Draco (libdraco), PLY/OFF/STL (OpenMesh IO,
-/// with our own checks), glTF 2.0 (tinygltf; see below). Every decoder rejects what a 2-manifold
+/// Formats: OBJ (own fast reader/writer), Draco (libdraco), PLY/OFF/STL (our own readers,
+/// OpenMesh's writers; see below), glTF 2.0 (tinygltf; see below). Every decoder rejects what a 2-manifold
 /// half-edge mesh cannot represent with InvalidInput/TopologyError naming the element (OBJ: the
 /// line number).
 ///

@@ -225,35 +225,25 @@ DisplayMesh display_mesh(const TriMesh& mesh, const shapes::ImplicitSurface* ref
 }
 
 std::vector<std::pair<std::string, std::string>> option_rows(const pipeline::JobOptions& o) {
-  const auto num = [](double v) { return number(v); };
+  // Every option of the table, by its CLI flag; the sizing options only where sizing is on,
+  // the evolve options only with evolve.
+  const bool sizing = o.tolerance > 0 || o.tolerance_rel > 0;
   std::vector<std::pair<std::string, std::string>> r;
-  r.emplace_back("optimize", std::to_string(o.optimize_iterations));
-  r.emplace_back("untangle", o.untangle ? "forced" : "when folded");
-  r.emplace_back("adapt", pipeline::adapts(o) ? "yes" : "no");
-  if (o.target_edge > 0) r.emplace_back("target-edge", num(o.target_edge));
-  if (o.target_edge_rel > 0) r.emplace_back("target-edge-rel", num(o.target_edge_rel));
-  if (o.tolerance > 0) r.emplace_back("tolerance", num(o.tolerance));
-  if (o.tolerance_rel > 0) r.emplace_back("tolerance-rel", num(o.tolerance_rel));
-  if (o.tolerance > 0 || o.tolerance_rel > 0) {
-    r.emplace_back("min-edge", o.min_edge > 0 ? num(o.min_edge) : "default");
-    r.emplace_back("max-edge", o.max_edge > 0 ? num(o.max_edge) : "default");
-    r.emplace_back("gradation", num(o.gradation));
-  }
-  r.emplace_back("refine", o.refine == pipeline::RefineOrder::none        ? "none"
-                           : o.refine == pipeline::RefineOrder::quadratic ? "quadratic"
-                                                                          : "cubic");
-  r.emplace_back("degree", std::to_string(o.degree));
-  r.emplace_back("projection", std::string(pipeline::projection_name(o.projection)));
-  r.emplace_back("surface", std::string(pipeline::surface_name(o.surface)));
-  r.emplace_back("repair", o.repair ? "on" : "off");
-  r.emplace_back("feature-angle", num(o.feature_angle_deg));
-  if (!o.feature_edges.empty())
-    r.emplace_back("features", std::to_string(o.feature_edges.size()) + " explicit edges");
-  if (!o.reference.empty()) r.emplace_back("reference", o.reference);
-  if (o.evolve_time > 0) {
-    r.emplace_back("evolve", num(o.evolve_time));
-    r.emplace_back("dt", o.evolve_dt > 0 ? num(o.evolve_dt) : "automatic");
-    r.emplace_back("adapt-every", std::to_string(o.adapt_every));
+  for (const auto& spec : pipeline::job_option_table()) {
+    const std::string_view n = spec.name;
+    if ((n == "min_edge" || n == "max_edge" || n == "gradation") && !sizing) continue;
+    if ((n == "evolve_dt" || n == "adapt_every") && o.evolve_time == 0) continue;
+    const auto value = pipeline::get_option(o, spec);
+    std::string text = pipeline::option_text(value);
+    if (const auto* pairs = std::get_if<pipeline::IndexPairs>(&value))
+      text = std::to_string(pairs->size()) + " explicit edges";
+    else if (const auto* x = std::get_if<double>(&value))
+      text = number(*x);
+    if (text.empty()) text = "none";
+    if (n == "adapt") text = pipeline::adapts(o) ? "true" : "false";
+    r.emplace_back(spec.flag.empty() ? pipeline::option_long_flag(spec).substr(2)
+                                     : std::string(spec.flag),
+                   text);
   }
   r.emplace_back("max-iterations", std::to_string(o.max_iterations));
   return r;

@@ -85,7 +85,7 @@ printf '0 1\n2 x\n' >bad_features.txt
 expect_error run_bad_features 1 "bad_features.txt line 2" "$CLIENT" run cyl.obj x.obj --quiet --features bad_features.txt
 printf '0 99999\n' >far_features.txt
 expect_error run_far_features 1 "feature_edges: \(0, 99999\)" "$CLIENT" run cyl.obj x.obj --quiet --features far_features.txt
-expect_error run_bad_feature_angle 1 "feature_angle" "$CLIENT" run cyl.obj x.obj --quiet --feature-angle 200
+expect_error run_bad_feature_angle 1 "error: --feature-angle: 200 is out of range" "$CLIENT" run cyl.obj x.obj --quiet --feature-angle 200
 
 # Error-driven sizing: --tolerance implies adapt and reports the faceted error estimate.
 expect_ok run_tolerance "$CLIENT" run harmonic.obj tol.obj --quiet --tolerance 3e-3 --reference harmonic:eps=0.5 --metrics tol.jsonl
@@ -168,7 +168,10 @@ if [[ $WITH_SERVICE == 1 || $WITH_SERVICE == ON || $WITH_SERVICE == true ]]; the
     expect_error submit_degree_zero 1 "error: --degree: 0 is out of range" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --degree 0
     [[ -e x.obj ]] && fail "submit --degree 0 wrote an output"
     # A parameter only the server checks: INVALID_ARGUMENT naming it.
-    expect_error submit_bad_param 1 "INVALID_ARGUMENT.*target_edge_rel" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --target-edge-rel 5000
+    # A value out of its range is refused by the CLI (the table's check, as run); a rule
+    # between options is the server's (validate_options), mapped to INVALID_ARGUMENT.
+    expect_error submit_bad_range 1 "error: --target-edge-rel: 5000 is out of range" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --target-edge-rel 5000
+    expect_error submit_bad_param 1 "INVALID_ARGUMENT.*target_edge and target_edge_rel" "$CLIENT" submit in.obj x.obj --server "$ADDR" --quiet --adapt --target-edge 0.1 --target-edge-rel 1
     grep -q '"event":"job"' server.log || fail "server wrote no job log line"
     # Graceful stop: SIGTERM -> exit 0.
     kill -TERM "$SERVER_PID"

@@ -12,3 +12,9 @@ if(REMESH_BUILD_SERVICE)
             ${PROJECT_SOURCE_DIR}/tests/data)
   set_tests_properties(cli_batch_test PROPERTIES TIMEOUT 240 LABELS "cli;service")
 endif()
+# The job options' table: docs/OPTIONS.md current, every option a flag, ranges enforced.
+add_test(NAME cli_options_test
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/options_test.sh
+          $<TARGET_FILE_DIR:remesh-client> ${CMAKE_CURRENT_BINARY_DIR}/options_test_work
+          ${PROJECT_SOURCE_DIR}/docs/OPTIONS.md)
+set_tests_properties(cli_options_test PROPERTIES TIMEOUT 120 LABELS "cli")

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "core/util/errors.h"
 
 namespace remesh {
@@ -44,6 +49,78 @@ TEST(ProtoConvert, UnsetFieldsTakeCoreDefaults) {
   EXPECT_EQ(o.projection, pipeline::Projection::walf);
   EXPECT_EQ(o.surface, pipeline::ReferenceSurface::input);
   EXPECT_EQ(o.refine, pipeline::RefineOrder::none);
+}
+
+// The table of job options (core/pipeline/options.h) and the proto's JobOptions name the same
+// options: a field without a row, or a row without a field, fails here.
+TEST(ProtoConvert, EveryProtoFieldIsAJobOptionAndBack) {
+  const auto* d = v1::JobOptions::descriptor();
+  std::set<std::string> fields;
+  for (int i = 0; i < d->field_count(); ++i) fields.insert(d->field(i)->name());
+  std::set<std::string> rows;
+  for (const auto& s : pipeline::job_option_table()) rows.insert(std::string(s.name));
+  EXPECT_EQ(fields, rows);
+  // Options whose default is not 0 must be proto3 optional (or an enum whose 0 is the
+  // default), so that "unset" differs from 0 on the wire.
+  const pipeline::JobOptions defaults;
+  for (const auto& s : pipeline::job_option_table()) {
+    const auto* f = d->FindFieldByName(std::string(s.name));
+    ASSERT_NE(f, nullptr) << s.name;
+    const auto v = pipeline::get_option(defaults, s);
+    const bool zero_default =
+        (std::holds_alternative<long long>(v) && std::get<long long>(v) == 0) ||
+        (std::holds_alternative<double>(v) && std::get<double>(v) == 0) ||
+        (std::holds_alternative<bool>(v) && !std::get<bool>(v)) ||
+        (std::holds_alternative<std::string>(v) && s.type == pipeline::OptionType::text &&
+         std::get<std::string>(v).empty()) ||
+        std::holds_alternative<pipeline::IndexPairs>(v) ||
+        s.type == pipeline::OptionType::choice;
+    if (!zero_default) {
+      EXPECT_TRUE(f->has_presence()) << s.name << " needs `optional`";
+    }
+  }
+}
+
+TEST(ProtoConvert, EveryOptionCrossesTheWireAndUnsetIsTheDefault) {
+  const pipeline::JobOptions defaults;
+  const auto unset = convert::to_core(v1::JobOptions{});
+  for (const auto& s : pipeline::job_option_table()) {
+    EXPECT_EQ(pipeline::get_option(unset, s), pipeline::get_option(defaults, s)) << s.name;
+    // A value that is not the default: the option's largest, or the last choice, ...
+    pipeline::JobOptions o;
+    pipeline::OptionValue v;
+    switch (s.type) {
+      case pipeline::OptionType::boolean: v = true; break;
+      case pipeline::OptionType::integer: v = static_cast<long long>(s.max ? *s.max : 4); break;
+      case pipeline::OptionType::real: v = s.max ? *s.max : 1.25; break;
+      case pipeline::OptionType::text: v = std::string("sphere:r=2"); break;
+      case pipeline::OptionType::choice: v = std::string(s.choices.back()); break;
+      case pipeline::OptionType::pairs: v = pipeline::IndexPairs{{3, 4}}; break;
+    }
+    pipeline::set_option(o, s, v);
+    const auto back = convert::to_core(convert::to_proto(o));
+    EXPECT_EQ(pipeline::get_option(back, s), v) << s.name;
+  }
+}
+
+TEST(ProtoConvert, OutOfRangeOnTheWireIsRefusedNamingTheOption) {
+  for (const auto& [name, set] :
+       std::vector<std::pair<std::string, void (*)(v1::JobOptions&)>>{
+           {"degree", [](v1::JobOptions& p) { p.set_degree(0); }},
+           {"gradation", [](v1::JobOptions& p) { p.set_gradation(1); }},
+           {"adapt_every", [](v1::JobOptions& p) { p.set_adapt_every(0); }},
+           {"feature_angle_deg", [](v1::JobOptions& p) { p.set_feature_angle_deg(181); }},
+           {"optimize_iterations", [](v1::JobOptions& p) { p.set_optimize_iterations(-1); }},
+           {"feature_edges", [](v1::JobOptions& p) { p.add_feature_edges(1); }}}) {
+    v1::JobOptions p;
+    set(p);
+    try {
+      convert::to_core(p);
+      ADD_FAILURE() << name << ": accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ProtoConvert, UnknownEnumIsInvalidInputNamingTheField) {

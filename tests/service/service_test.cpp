@@ -165,17 +165,18 @@ TEST_F(ServiceTest, MeshOver100MBEndToEnd) {
   EXPECT_EQ(out.n_faces(), sphere.n_faces());
 }
 
-TEST_F(ServiceTest, ClientRefusesDegreeZero) {
-  // On the wire 0 means "the default degree"; a JobOptions degree of 0 is out of range.
+TEST_F(ServiceTest, DegreeZeroIsRefusedNotTakenAsTheDefault) {
+  // degree is proto3 optional: unset is the default (2), an explicit 0 is out of range.
   start();
   auto j = job(sphere_obj(1));
   j.options.degree = 0;
   client::RemeshClient c(client_options());
   try {
     c.submit(j);
-    FAIL() << "degree 0 was sent";
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("degree"), std::string::npos) << e.what();
+    FAIL() << "degree 0 was accepted";
+  } catch (const client::RemeshError& e) {
+    EXPECT_EQ(e.code_name, "INVALID_ARGUMENT");
+    EXPECT_NE(e.message.find("degree: 0 is out of range (1..6)"), std::string::npos) << e.what();
   }
 }
 
