@@ -64,7 +64,8 @@ std::string cli_help(const pipeline::OptionSpec& s) {
   std::string h(s.help);
   const std::string range = pipeline::option_range_text(s);
   const std::string def = pipeline::option_text(pipeline::get_option(pipeline::JobOptions{}, s));
-  if (s.type == pipeline::OptionType::boolean) return h;
+  if (s.type == pipeline::OptionType::boolean)
+    return def == "true" ? h + "; default true (" + pipeline::option_long_flag(s) + "=false: off)" : h;
   if (!range.empty()) h += "; " + range;
   if (!def.empty()) h += "; default " + def;
   return h;

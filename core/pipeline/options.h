@@ -58,6 +58,7 @@ struct JobOptions {
   double min_edge = 0;
   double max_edge = 0;
   double gradation = 1.5;
+  bool guard_intersections = true;
 };
 
 /// The kinds of option values. `choice` is one of a list of names (an enum, or on/off);

@@ -118,6 +118,7 @@ optimize::OptimizeOptions stage_optimize_options(const JobOptions& options) {
   oo.fit = job_fit_options(options);
   oo.projection = projection_kind(options.projection);
   oo.surface_factory = step_surface_factory(options);
+  oo.guard_intersections = options.guard_intersections;
   return oo;
 }
 

@@ -162,16 +162,17 @@ class Spec(unittest.TestCase):
                 fields = [f.name for f, _ in spec(**{name: sample(opt)}).options.ListFields()]
                 self.assertEqual(fields, [name])
 
-    def test_optional_fields_are_sent_as_an_explicit_zero(self):
+    def test_optional_fields_are_sent_as_an_explicit_zero(self):  # (or False)
         optional = [f.name for f in FIELDS.values()
                     if f.containing_oneof is not None and f.containing_oneof.name == "_" + f.name]
         self.assertTrue({"degree", "adapt_every", "gradation", "feature_angle_deg"}
                         <= set(optional), optional)
         for name in optional:
             with self.subTest(option=name):
-                o = spec(**{name: 0}).options
+                zero = False if options.OPTIONS[name].kind == "bool" else 0
+                o = spec(**{name: zero}).options
                 self.assertTrue(o.HasField(name))
-                self.assertEqual(getattr(o, name), 0)
+                self.assertEqual(getattr(o, name), zero)
 
     def test_values_by_type(self):
         o = spec(projection="WALTON", repair=False, surface="iteration", refine="cubic",
