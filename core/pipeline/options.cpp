@@ -158,9 +158,9 @@ const std::vector<OptionSpec> kTable = [] {
       {.min = 1, .above_min = true}));
   t.push_back(row<&JobOptions::guard_intersections>(
       "guard_intersections", "", boolean,
-      "refuse every split, contraction, flip and vertex move that would make two triangles "
-      "intersect (exact predicates); false skips the check (faster, for output that no volume "
-      "mesher or simulation needs)"));
+      "refuse every flip and vertex move that would make two triangles intersect (exact "
+      "predicates); false skips the check (faster, for output that no volume mesher or "
+      "simulation needs)"));
   return t;
 }();
 

@@ -26,7 +26,7 @@ FIELD_COMMENTS: Dict[str, str] = {
     'JobOptions.min_edge': 'Sizing: smallest / largest target edge (0 = 1e-3 / 0.2 x the bounding-box diagonal).',
     'JobOptions.max_edge': '',
     'JobOptions.gradation': 'Sizing: neighbouring sizes grow by at most (gradation - 1) x their distance, >= 1 (unset = 1.5).',
-    'JobOptions.guard_intersections': 'Refuse every split, contraction, flip and vertex move that would make two triangles intersect (exact predicates); false skips the check (unset = true).',
+    'JobOptions.guard_intersections': 'Refuse every flip and vertex move that would make two triangles intersect (exact predicates); false skips the check (unset = true).',
     'JobSpec.options': 'Pipeline options.',
     'JobSpec.input_format': 'Encoding of the uploaded mesh bytes (required).',
     'JobSpec.output_format': 'Encoding of the result; UNSPECIFIED = the input format.',
