@@ -37,7 +37,7 @@ bool is_flip_valid(const TriMesh& mesh, EdgeHandle e, const FlipPolicy& policy =
 /// (primary, secondary). Lower is better.
 struct FlipMeasure {
   double before = 0, after = 0;
-  double before2 = 0, after2 = 0;  ///< tie-break (valence: sum of squared deviations)
+  double before2 = 0, after2 = 0;  ///< tie-break (valence: sum of (valence - 6)^4)
 };
 
 /// Measure of the criterion for edge e (does not check validity).
