@@ -122,6 +122,7 @@ class RemesherService::Job final
     spec_ = spec;
     const auto& lim = service_->options_;
     plan_job(spec, lim.max_mesh_bytes, lim.max_iterations, plan_);
+    scan_.emplace(plan_.input);
     if (!service_->pool_.has_room()) queue_full();  // refuse before the upload
     input_.reserve(spec.total_bytes());
   }
@@ -132,6 +133,7 @@ class RemesherService::Job final
       throw InvalidInput("mesh_chunk: more bytes than JobSpec.total_bytes (" +
                          std::to_string(spec_.total_bytes()) + ") were sent");
     input_ += chunk;
+    scan_->feed(chunk);  // the declared size, a message at a time (end_of_upload checks it)
   }
 
   void end_of_upload() {
@@ -142,13 +144,14 @@ class RemesherService::Job final
                          std::to_string(spec_.total_bytes()));
     if (service_->draining_)
       throw RpcError(grpc::StatusCode::UNAVAILABLE, "server is shutting down; retry elsewhere");
-    // The upload is decoded by the job itself (in its worker process), not here: a reaction
-    // must stay fast, and a decoder that crashes must not take the server with it. Only the
-    // vertex count an OBJ or PLY declares is scanned, so that a mesh over max_vertices is
-    // refused at once instead of after waiting for a worker.
+    // The upload is decoded by the job itself (run(): in its worker process, or on the pool
+    // thread), not here: a reaction must stay fast, and a decoder that crashes must not take
+    // the server with it. This reaction only checks the vertex count an OBJ or PLY declares,
+    // scanned message by message as the chunks arrived (handle_chunk), so that a mesh over
+    // max_vertices is refused at once instead of after waiting for a worker; then it queues.
     io::DecodeOptions limits;
     limits.max_vertices = service_->options_.max_vertices;
-    io::check_declared_size(input_, plan_.input, limits);
+    scan_->check(limits);
     admitted_ = Clock::now();
     refs_.fetch_add(1);  // the worker's reference
     std::optional<int> position;
@@ -395,6 +398,7 @@ class RemesherService::Job final
   v1::JobSpec spec_;
   JobPlan plan_;  // the checked JobSpec (formats, options)
   std::string input_;  // the upload, handed to the job (decoded there)
+  std::optional<io::DeclaredSizeScan> scan_;  // what the upload declares (set with the spec)
 
   // Statistics for the log line (written by the worker before succeed/fail, read under mu_).
   Clock::time_point admitted_{}, started_{}, finished_run_{};

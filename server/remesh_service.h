@@ -7,6 +7,9 @@
 /// only that job. Constructible without main (tests register the same object).
 /// The service layer holds no geometry: proto -> core (proto_convert), execute_job (decode,
 /// run_pipeline, encode), exceptions -> status (status.h).
+/// Threads (docs/ARCHITECTURE.md §6): the reactions, on gRPC's callback threads, only check
+/// the JobSpec, collect the chunks (scanning each for the vertex count it declares) and queue
+/// the job; its decode and everything after run on a pool thread or its worker process.
 
 #include <atomic>
 #include <chrono>

@@ -1,8 +1,10 @@
 // Service tests of scheduling: queue admission, concurrency on the worker pool, retries,
 // cancellation, deadlines, job time limits and graceful shutdown, against a real server
 // in-process on 127.0.0.1:0 (fixture: service_support.h).
+#include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include "remesh/v1/remesh.grpc.pb.h"
 #include "service_support.h"
 
 namespace remesh::service_test {
@@ -76,6 +78,99 @@ TEST_F(ServiceTest, OverLimitJobIsRefusedBeforeItTakesAQueueSlot) {
   EXPECT_EQ(server_->service().queue_depth(), 0);  // it never took the slot
   cancel_a.cancel();
   EXPECT_EQ(a.get(), "CANCELLED");
+}
+
+TEST_F(ServiceTest, UploadIsAcceptedBeforeItsDecodeAndOtherCallsAnswerDuringIt) {
+  // The reaction that sees the end of an upload only checks it and queues the job; the decode
+  // runs on the pool thread (docs/ARCHITECTURE.md §6). So the Accepted event of a large upload
+  // comes long before a decode of it could have ended, and Info and Health on the same server
+  // answer while the decode runs. The runner is called once the input is decoded: `decoded`
+  // marks the end of the decode. Bounds are relative to a decode of the same bytes here.
+  std::atomic<bool> decoded{false};
+  server::ServiceOptions so;
+  so.workers = 1;
+  so.runner = [&decoded, inner = slow_runner()](TriMesh mesh, const pipeline::JobOptions& o,
+                                                const pipeline::ProgressCallback& progress,
+                                                const CancelToken* cancel) {
+    decoded = true;
+    return inner(std::move(mesh), o, progress, cancel);
+  };
+  start(so);
+  // 163,842 vertices with a normal each (read past): about 24 MB of OBJ.
+  const TriMesh sphere = shapes::icosphere(7);
+  const auto nv = static_cast<int64_t>(sphere.n_vertices());
+  std::string mesh = io::encode_mesh(sphere, io::MeshFormat::obj);
+  char buf[96];
+  for (const auto v : sphere.vertices()) {
+    const Vec3 n = sphere.point(v).normalized();
+    const int k = std::snprintf(buf, sizeof buf, "vn %.9f %.9f %.9f\n", n.x(), n.y(), n.z());
+    mesh.append(buf, static_cast<size_t>(k));
+  }
+  ASSERT_GT(mesh.size(), 20u << 20);
+  auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
+  const auto d0 = Clock::now();
+  {
+    io::DecodeOptions d;
+    d.repair = true;  // as the job decodes it (JobOptions::repair is on by default)
+    ASSERT_EQ(static_cast<int64_t>(io::decode_mesh(mesh, io::MeshFormat::obj, d).n_vertices()), nv);
+  }
+  const double decode_ms = ms(Clock::now() - d0);
+
+  // The job on a raw stream, to see when Accepted comes.
+  auto stub = v1::Remesher::NewStub(grpc::CreateChannel(
+      "127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + 300s);
+  auto stream = stub->Remesh(&ctx);
+  v1::RemeshRequest req;
+  req.mutable_spec()->set_input_format(v1::MESH_FORMAT_OBJ);
+  req.mutable_spec()->set_total_bytes(mesh.size());
+  req.mutable_spec()->mutable_options()->set_optimize_iterations(1);
+  ASSERT_TRUE(stream->Write(req));
+  constexpr size_t kChunk = 1u << 20;
+  for (size_t at = 0; at < mesh.size(); at += kChunk) {
+    req.Clear();
+    req.set_mesh_chunk(mesh.substr(at, kChunk));
+    ASSERT_TRUE(stream->Write(req));
+  }
+  ASSERT_TRUE(stream->WritesDone());
+  const auto uploaded = Clock::now();
+  v1::RemeshEvent ev;
+  ASSERT_TRUE(stream->Read(&ev));
+  const auto accepted = Clock::now();
+  ASSERT_TRUE(ev.has_accepted()) << ev.ShortDebugString();
+  const bool decoded_at_acceptance = decoded;
+  client::RemeshClient c(client_options());
+  const auto info = c.info();
+  const std::string health = c.health();
+  const auto answered = Clock::now();
+  const bool decoded_when_answered = decoded;
+
+  int64_t input_vertices = -1, summary_vertices = -1;
+  uint64_t result_bytes = 0, declared_result_bytes = 0;
+  while (stream->Read(&ev)) {
+    if (ev.has_metrics() && input_vertices < 0) input_vertices = ev.metrics().vertices();
+    if (ev.has_result_header()) declared_result_bytes = ev.result_header().total_bytes();
+    if (ev.has_result_chunk()) result_bytes += ev.result_chunk().size();
+    if (ev.has_summary()) summary_vertices = ev.summary().metrics().vertices();
+  }
+  const grpc::Status status = stream->Finish();
+  std::printf("decode of %.1f MB: %.0f ms; Accepted %.1f ms after the half-close; Info and Health "
+              "answered %.1f ms after Accepted\n",
+              mesh.size() / 1e6, decode_ms, ms(accepted - uploaded), ms(answered - accepted));
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_LT(ms(accepted - uploaded), decode_ms / 4) << "the reaction waited for the decode";
+  EXPECT_FALSE(decoded_at_acceptance) << "the job was accepted only after its decode";
+  EXPECT_FALSE(decoded_when_answered)
+      << "Info and Health were answered only after the decode (" << ms(answered - accepted)
+      << " ms after Accepted; a decode takes " << decode_ms << " ms)";
+  EXPECT_EQ(info.running_jobs + info.queue_depth, 1);
+  EXPECT_EQ(health, "SERVING");
+  // Nothing was lost on the way: every vertex reached the decoder, the whole result came back.
+  EXPECT_EQ(input_vertices, nv);
+  EXPECT_EQ(summary_vertices, nv);
+  EXPECT_GT(result_bytes, 0u);
+  EXPECT_EQ(result_bytes, declared_result_bytes);
 }
 
 TEST_F(ServiceTest, EightConcurrentJobsOnTwoWorkersAndFourQueueSlots) {

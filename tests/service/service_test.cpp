@@ -197,6 +197,25 @@ TEST_F(ServiceTest, MaxVerticesIsEnforced) {
   EXPECT_EQ(e.code_name, "RESOURCE_EXHAUSTED") << e.what();
 }
 
+TEST_F(ServiceTest, MaxVerticesIsEnforcedWhereverTheChunksCutTheLines) {
+  // The declared vertex count is scanned chunk by chunk as the upload arrives; 7-byte chunks
+  // cut `v` statements everywhere, and the count is still the decoder's.
+  server::ServiceOptions so;
+  so.max_vertices = 161;
+  start(so);
+  auto o = client_options();
+  o.chunk_bytes = 7;
+  const auto e = submit_error(job(sphere_obj(2)), o);  // 162 vertices
+  EXPECT_EQ(e.code_name, "RESOURCE_EXHAUSTED") << e.what();
+  EXPECT_NE(e.message.find("max_vertices"), std::string::npos) << e.message;
+  server_->shutdown(100ms, 100ms);
+  so.max_vertices = 162;
+  start(so);
+  o = client_options();
+  o.chunk_bytes = 7;
+  EXPECT_EQ(client::RemeshClient(o).submit(job(sphere_obj(2))).history.front().vertices, 162);
+}
+
 TEST_F(ServiceTest, HealthAndServerInfo) {
   server::ServiceOptions so;
   so.workers = 2;
