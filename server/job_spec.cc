@@ -16,6 +16,35 @@ namespace remesh::server {
 
 bool have_refined_writers() { return REMESH_HAVE_REFINED_WRITERS; }
 
+namespace {
+
+std::vector<std::string> names_of(const std::vector<io::MeshFormat>& formats) {
+  std::vector<std::string> names;
+  for (const io::MeshFormat f : formats) names.emplace_back(io::format_name(f));
+  return names;
+}
+
+/// "a, b or c".
+std::string listing(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t i = 0; i < names.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> input_format_names() { return names_of(io::readable_formats()); }
+
+std::vector<std::string> output_format_names() {
+  std::vector<std::string> names = names_of(io::writable_formats());
+#if REMESH_HAVE_REFINED_WRITERS
+  const auto& refined = refine::refined_format_names();
+  names.insert(names.end(), refined.begin(), refined.end());
+#endif
+  return names;
+}
+
 void plan_job(const v1::JobSpec& spec, uint64_t max_mesh_bytes, int max_iterations, JobPlan& plan) {
   if (spec.total_bytes() == 0)
     throw InvalidInput("total_bytes: must be > 0 (the exact size of the mesh upload)");
@@ -29,7 +58,7 @@ void plan_job(const v1::JobSpec& spec, uint64_t max_mesh_bytes, int max_iteratio
                        (v1::MeshFormat_IsValid(spec.input_format())
                             ? std::string(convert::format_name(spec.input_format()))
                             : "unknown enum value " + std::to_string(spec.input_format())) +
-                       " cannot be decoded (expected obj, draco, ply, off, stl or glb)");
+                       " cannot be decoded (expected " + listing(input_format_names()) + ")");
   plan.input = *in;
   plan.output = spec.output_format() == v1::MESH_FORMAT_UNSPECIFIED ? spec.input_format()
                                                                      : spec.output_format();

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/io/mesh_io.h"
 #include "core/pipeline/pipeline.h"
@@ -30,5 +31,12 @@ std::string encode_job_result(const pipeline::JobResult& result, const JobPlan& 
 
 /// Whether this build has the refined-mesh writers (.msh, .vtu).
 bool have_refined_writers();
+
+/// The input formats a job may name, by name: core's readable formats (io::readable_formats).
+std::vector<std::string> input_format_names();
+/// The output formats a job may ask for, by name: core's writable formats
+/// (io::writable_formats), then, with the refined-mesh writers, core/refine's
+/// (refine::refined_format_names).
+std::vector<std::string> output_format_names();
 
 }  // namespace remesh::server

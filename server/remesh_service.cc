@@ -11,6 +11,7 @@
 
 #include "core/io/mesh_io.h"
 #include "core/io/mesh_peek.h"
+#include "core/pipeline/stages.h"
 #include "core/util/errors.h"
 #include "core/util/json.h"
 #include "server/job_spec.h"
@@ -461,14 +462,8 @@ grpc::ServerUnaryReactor* RemesherService::GetServerInfo(grpc::CallbackServerCon
     return reactor;
   }
   r->set_version(REMESH_VERSION);
-  for (const char* f : {"obj", "draco", "ply", "off", "stl", "glb"}) {
-    r->add_input_formats(f);
-    r->add_output_formats(f);
-  }
-  if (have_refined_writers()) {
-    r->add_output_formats("msh");
-    r->add_output_formats("vtu");
-  }
+  for (const auto& f : input_format_names()) r->add_input_formats(f);
+  for (const auto& f : output_format_names()) r->add_output_formats(f);
   auto* l = r->mutable_limits();
   l->set_max_mesh_bytes(options_.max_mesh_bytes);
   l->set_max_vertices(options_.max_vertices);
@@ -480,7 +475,7 @@ grpc::ServerUnaryReactor* RemesherService::GetServerInfo(grpc::CallbackServerCon
   r->set_queue_capacity(pool_.capacity());
   r->set_queue_depth(pool_.queue_depth());
   r->set_running_jobs(pool_.running());
-  for (const char* s : {"untangle", "optimize", "adapt", "refine", "evolve"}) r->add_stages(s);
+  for (const auto& s : pipeline::stage_names()) r->add_stages(s);
   r->set_auth_required(!options_.auth_token.empty());
   r->set_tls(options_.tls);
   reactor->Finish(grpc::Status::OK);

@@ -74,6 +74,13 @@ MeshFormat parse_format(std::string_view name) {
                      "' (expected obj, draco, ply, off, stl, glb)");
 }
 
+std::vector<MeshFormat> readable_formats() {
+  return {MeshFormat::obj, MeshFormat::draco, MeshFormat::ply,
+          MeshFormat::off, MeshFormat::stl,   MeshFormat::glb};
+}
+
+std::vector<MeshFormat> writable_formats() { return readable_formats(); }
+
 TriMesh decode_mesh(std::string_view bytes, MeshFormat format, const DecodeOptions& options,
                     DecodeReport* report) {
   if (report) *report = DecodeReport{};

@@ -62,6 +62,10 @@ MeshFormat format_from_path(std::string_view path);
 /// "obj", "draco", ...; and back (@throws InvalidInput on an unknown name; "drc" is accepted).
 std::string_view format_name(MeshFormat f);
 MeshFormat parse_format(std::string_view name);
+/// Every format decode_mesh reads, in MeshFormat order (glb: the .glb and .gltf containers).
+std::vector<MeshFormat> readable_formats();
+/// Every format encode_mesh writes, in MeshFormat order.
+std::vector<MeshFormat> writable_formats();
 
 struct DecodeOptions {
   int64_t max_vertices = 0;  ///< refuse meshes with more vertices (0 = no limit); LimitExceeded

@@ -19,6 +19,12 @@
 
 namespace remesh::pipeline {
 
+const std::vector<std::string>& stage_names() {
+  static const std::vector<std::string> names{"untangle", "optimize", "adapt", "refine",
+                                              "evolve"};
+  return names;
+}
+
 optimize::ProjectionKind projection_kind(Projection p) {
   switch (p) {
     case Projection::walf: return optimize::ProjectionKind::walf;

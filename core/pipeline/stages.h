@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/adapt/sizing.h"
 #include "core/evolve/mcf.h"
@@ -18,6 +19,11 @@
 #include "core/pipeline/pipeline.h"
 
 namespace remesh::pipeline {
+
+/// The stages run_pipeline can run, by the name their metrics records and timings carry
+/// (IterationMetrics::stage; the other names are "input" and "summary"), in the order of
+/// docs/ARCHITECTURE.md §3. The server's GetServerInfo lists these.
+const std::vector<std::string>& stage_names();
 
 struct StageContext {
   const JobOptions& options;

@@ -67,6 +67,11 @@ std::vector<T> numbers(const std::string& text) {
 
 }  // namespace
 
+const std::vector<std::string>& refined_format_names() {
+  static const std::vector<std::string> names{"msh", "vtu"};
+  return names;
+}
+
 int gmsh_element_type(int order) {
   if (order == 1) return 2;
   if (order == 2) return 9;

@@ -6,10 +6,14 @@
 /// Both formats use the node order of refine.h (docs/ALGORITHMS.md §8, R:S6).
 
 #include <string>
+#include <vector>
 
 #include "core/refine/high_order_mesh.h"
 
 namespace remesh::refine {
+
+/// The curved-mesh formats written here, by name: "msh" (msh_string), "vtu" (vtu_string).
+const std::vector<std::string>& refined_format_names();
 
 /// Gmsh element type of an order-1/2/3 triangle (2, 9, 21). @throws InvalidInput otherwise.
 int gmsh_element_type(int order);

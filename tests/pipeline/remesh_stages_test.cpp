@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <string>
 
 #include "core/pipeline/pipeline.h"
+#include "core/pipeline/stages.h"
 #include "core/quality/quality.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
@@ -163,6 +166,38 @@ TEST(RefineStage, QuadraticAndCubicElementsOnTheSurface) {
     for (const auto& p : r.refined->nodes) worst = std::max(worst, std::abs(p.norm() - 1));
     EXPECT_LT(worst, 2e-4);  // nodes on the degree-4 WALF of a level-2 icosphere
   }
+}
+
+TEST(StageNames, AreTheStagesJobsRun) {
+  // stage_names() (what the server's GetServerInfo lists) names every stage a job can run,
+  // and only those: the union of the records' and timings' stages over jobs that turn each
+  // stage on, less "input" and "summary".
+  std::set<std::string> seen;
+  auto run = [&](const JobOptions& o) {
+    const auto r = run_pipeline(shapes::icosphere(2), o);
+    for (const auto& m : r.history) seen.insert(m.stage);
+    for (const auto& t : r.timings) seen.insert(t.stage);
+  };
+  JobOptions untangle_optimize;
+  untangle_optimize.untangle = true;
+  untangle_optimize.optimize_iterations = 1;
+  run(untangle_optimize);
+  JobOptions adapt;
+  adapt.adapt = true;
+  adapt.target_edge_rel = 1;
+  adapt.optimize_iterations = 1;
+  run(adapt);
+  JobOptions evolve;
+  evolve.evolve_time = 0.01;
+  run(evolve);
+  JobOptions refine;
+  refine.refine = RefineOrder::quadratic;
+  run(refine);
+  seen.erase("input");
+  seen.erase("summary");
+  const auto& names = stage_names();
+  EXPECT_EQ(seen, std::set<std::string>(names.begin(), names.end()));
+  EXPECT_EQ(names.size(), seen.size()) << "a stage is listed twice";
 }
 
 }  // namespace

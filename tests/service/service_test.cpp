@@ -3,6 +3,9 @@
 // bad jobs. Scheduling (queue, cancellation, deadlines, shutdown): service_scheduling_test.cpp.
 #include <gtest/gtest.h>
 
+#include "core/pipeline/stages.h"
+#include "core/refine/high_order_io.h"
+#include "server/job_spec.h"
 #include "service_support.h"
 
 namespace remesh::service_test {
@@ -244,6 +247,23 @@ TEST_F(ServiceTest, HealthAndServerInfo) {
   server_->set_serving(false);
   EXPECT_EQ(c.health(), "NOT_SERVING");
   EXPECT_EQ(client::RemeshClient(ho).health(), "NOT_SERVING");
+}
+
+TEST_F(ServiceTest, ServerInfoListsCoreFormatsAndStages) {
+  // The lists come from core, not from a copy in the server: what io decodes and encodes (and
+  // refine's curved-mesh formats, in a build with their writers), and the pipeline's stages.
+  start();
+  const auto info = client::RemeshClient(client_options()).info();
+  std::vector<std::string> in, out;
+  for (const auto f : io::readable_formats()) in.emplace_back(io::format_name(f));
+  for (const auto f : io::writable_formats()) out.emplace_back(io::format_name(f));
+  if (server::have_refined_writers())
+    out.insert(out.end(), refine::refined_format_names().begin(),
+               refine::refined_format_names().end());
+  EXPECT_EQ(info.input_formats, in);
+  EXPECT_EQ(info.output_formats, out);
+  EXPECT_EQ(info.stages, pipeline::stage_names());
+  EXPECT_EQ(in, (std::vector<std::string>{"obj", "draco", "ply", "off", "stl", "glb"}));
 }
 
 TEST_F(ServiceTest, AuthTokenRequiredWhenConfigured) {
