@@ -83,17 +83,32 @@ TEST_F(ServiceTest, OverLimitJobIsRefusedBeforeItTakesAQueueSlot) {
 TEST_F(ServiceTest, UploadIsAcceptedBeforeItsDecodeAndOtherCallsAnswerDuringIt) {
   // The reaction that sees the end of an upload only checks it and queues the job; the decode
   // runs on the pool thread (docs/ARCHITECTURE.md §6). So the Accepted event of a large upload
-  // comes long before a decode of it could have ended, and Info and Health on the same server
-  // answer while the decode runs. The runner is called once the input is decoded: `decoded`
-  // marks the end of the decode. Bounds are relative to a decode of the same bytes here.
+  // reaches the client with most of a decode still to come, and Info and Health, called only
+  // then, are answered while it runs. The runner is called once the input is decoded: it marks
+  // the end of the decode. The bound is relative to a decode of the same bytes in the test
+  // (with the decode in the reaction, the job was queued decoded and the runner started a few
+  // milliseconds after Accepted). The runner reports the decoded size and returns a small mesh,
+  // so that no large result has to be encoded and streamed back.
   std::atomic<bool> decoded{false};
+  std::atomic<Clock::rep> decoded_at{0};
   server::ServiceOptions so;
   so.workers = 1;
-  so.runner = [&decoded, inner = slow_runner()](TriMesh mesh, const pipeline::JobOptions& o,
-                                                const pipeline::ProgressCallback& progress,
-                                                const CancelToken* cancel) {
+  so.runner = [&decoded, &decoded_at](TriMesh mesh, const pipeline::JobOptions&,
+                                      const pipeline::ProgressCallback& progress,
+                                      const CancelToken*) {
+    decoded_at = Clock::now().time_since_epoch().count();
     decoded = true;
-    return inner(std::move(mesh), o, progress, cancel);
+    pipeline::JobResult r;
+    pipeline::IterationMetrics m;
+    m.stage = "input";
+    m.vertices = static_cast<int64_t>(mesh.n_vertices());
+    m.faces = static_cast<int64_t>(mesh.n_faces());
+    if (progress) progress(m);
+    r.history.push_back(m);
+    r.summary = m;
+    r.summary.stage = "summary";
+    r.mesh = shapes::icosphere(0);
+    return r;
   };
   start(so);
   // 163,842 vertices with a normal each (read past): about 24 MB of OBJ.
@@ -125,7 +140,6 @@ TEST_F(ServiceTest, UploadIsAcceptedBeforeItsDecodeAndOtherCallsAnswerDuringIt) 
   v1::RemeshRequest req;
   req.mutable_spec()->set_input_format(v1::MESH_FORMAT_OBJ);
   req.mutable_spec()->set_total_bytes(mesh.size());
-  req.mutable_spec()->mutable_options()->set_optimize_iterations(1);
   ASSERT_TRUE(stream->Write(req));
   constexpr size_t kChunk = 1u << 20;
   for (size_t at = 0; at < mesh.size(); at += kChunk) {
@@ -134,12 +148,11 @@ TEST_F(ServiceTest, UploadIsAcceptedBeforeItsDecodeAndOtherCallsAnswerDuringIt) 
     ASSERT_TRUE(stream->Write(req));
   }
   ASSERT_TRUE(stream->WritesDone());
-  const auto uploaded = Clock::now();
   v1::RemeshEvent ev;
   ASSERT_TRUE(stream->Read(&ev));
   const auto accepted = Clock::now();
-  ASSERT_TRUE(ev.has_accepted()) << ev.ShortDebugString();
   const bool decoded_at_acceptance = decoded;
+  ASSERT_TRUE(ev.has_accepted()) << ev.ShortDebugString();
   client::RemeshClient c(client_options());
   const auto info = c.info();
   const std::string health = c.health();
@@ -155,15 +168,17 @@ TEST_F(ServiceTest, UploadIsAcceptedBeforeItsDecodeAndOtherCallsAnswerDuringIt) 
     if (ev.has_summary()) summary_vertices = ev.summary().metrics().vertices();
   }
   const grpc::Status status = stream->Finish();
-  std::printf("decode of %.1f MB: %.0f ms; Accepted %.1f ms after the half-close; Info and Health "
-              "answered %.1f ms after Accepted\n",
-              mesh.size() / 1e6, decode_ms, ms(accepted - uploaded), ms(answered - accepted));
+  const auto decode_end = Clock::time_point(Clock::duration(decoded_at.load()));
+  std::printf("a decode of %.1f MB takes %.0f ms; after Accepted, Info and Health were answered in "
+              "%.1f ms and the job's decode ended in %.0f ms\n",
+              mesh.size() / 1e6, decode_ms, ms(answered - accepted), ms(decode_end - accepted));
   ASSERT_TRUE(status.ok()) << status.error_message();
-  EXPECT_LT(ms(accepted - uploaded), decode_ms / 4) << "the reaction waited for the decode";
   EXPECT_FALSE(decoded_at_acceptance) << "the job was accepted only after its decode";
+  EXPECT_GT(ms(decode_end - accepted), decode_ms / 4)
+      << "the decode was (mostly) over when Accepted came: the reaction waited for it";
   EXPECT_FALSE(decoded_when_answered)
-      << "Info and Health were answered only after the decode (" << ms(answered - accepted)
-      << " ms after Accepted; a decode takes " << decode_ms << " ms)";
+      << "Info and Health were answered only after the decode (in " << ms(answered - accepted)
+      << " ms; the decode ended " << ms(decode_end - accepted) << " ms after Accepted)";
   EXPECT_EQ(info.running_jobs + info.queue_depth, 1);
   EXPECT_EQ(health, "SERVING");
   // Nothing was lost on the way: every vertex reached the decoder, the whole result came back.
