@@ -3,6 +3,9 @@
 // bad jobs. Scheduling (queue, cancellation, deadlines, shutdown): service_scheduling_test.cpp.
 #include <gtest/gtest.h>
 
+#include "core/pipeline/stages.h"
+#include "core/refine/high_order_io.h"
+#include "server/job_spec.h"
 #include "service_support.h"
 
 namespace remesh::service_test {
@@ -198,6 +201,25 @@ TEST_F(ServiceTest, MaxVerticesIsEnforced) {
   EXPECT_EQ(e.code_name, "RESOURCE_EXHAUSTED") << e.what();
 }
 
+TEST_F(ServiceTest, MaxVerticesIsEnforcedWhereverTheChunksCutTheLines) {
+  // The declared vertex count is scanned chunk by chunk as the upload arrives; 7-byte chunks
+  // cut `v` statements everywhere, and the count is still the decoder's.
+  server::ServiceOptions so;
+  so.max_vertices = 161;
+  start(so);
+  auto o = client_options();
+  o.chunk_bytes = 7;
+  const auto e = submit_error(job(sphere_obj(2)), o);  // 162 vertices
+  EXPECT_EQ(e.code_name, "RESOURCE_EXHAUSTED") << e.what();
+  EXPECT_NE(e.message.find("max_vertices"), std::string::npos) << e.message;
+  server_->shutdown(100ms, 100ms);
+  so.max_vertices = 162;
+  start(so);
+  o = client_options();
+  o.chunk_bytes = 7;
+  EXPECT_EQ(client::RemeshClient(o).submit(job(sphere_obj(2))).history.front().vertices, 162);
+}
+
 TEST_F(ServiceTest, HealthAndServerInfo) {
   server::ServiceOptions so;
   so.workers = 2;
@@ -226,6 +248,23 @@ TEST_F(ServiceTest, HealthAndServerInfo) {
   server_->set_serving(false);
   EXPECT_EQ(c.health(), "NOT_SERVING");
   EXPECT_EQ(client::RemeshClient(ho).health(), "NOT_SERVING");
+}
+
+TEST_F(ServiceTest, ServerInfoListsCoreFormatsAndStages) {
+  // The lists come from core, not from a copy in the server: what io decodes and encodes (and
+  // refine's curved-mesh formats, in a build with their writers), and the pipeline's stages.
+  start();
+  const auto info = client::RemeshClient(client_options()).info();
+  std::vector<std::string> in, out;
+  for (const auto f : io::readable_formats()) in.emplace_back(io::format_name(f));
+  for (const auto f : io::writable_formats()) out.emplace_back(io::format_name(f));
+  if (server::have_refined_writers())
+    out.insert(out.end(), refine::refined_format_names().begin(),
+               refine::refined_format_names().end());
+  EXPECT_EQ(info.input_formats, in);
+  EXPECT_EQ(info.output_formats, out);
+  EXPECT_EQ(info.stages, pipeline::stage_names());
+  EXPECT_EQ(in, (std::vector<std::string>{"obj", "draco", "ply", "off", "stl", "glb"}));
 }
 
 TEST_F(ServiceTest, AuthTokenRequiredWhenConfigured) {
