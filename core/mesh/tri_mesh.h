@@ -29,13 +29,14 @@ struct MeshTraits : public OpenMesh::DefaultTraits {
 /// OpenMesh's array-kernel triangle mesh with a constant-time move.
 /// OpenMesh 9 declares no move constructor or move assignment (nor a swap), so std::move of
 /// its meshes copies every element and property: 0.58 s for a 1M-vertex mesh, and a job went
-/// through four such copies between reading the file and writing the result. Every member of
-/// the kernel is a std::vector, a property container (a vector of owned pointers), a property
-/// handle or a counter, and none points into the mesh object itself, so exchanging two
-/// meshes' object bytes exchanges their contents (mesh_test's MeshMove tests check that both
-/// meshes stay fully usable, properties, status bits and garbage collection included).
-/// Moving leaves the source an empty mesh (construction) or the target's old contents
-/// (assignment, a swap).
+/// through four such copies between reading the file and writing the result. Every data
+/// member of the kernel is a std::vector, a property container (a vector of owned pointers),
+/// a property handle or a counter, and none points into the mesh object itself, so swap()
+/// exchanges them member by member (std::swap of each; tri_mesh.cpp lists them and fails to
+/// compile if OpenMesh's layout gains one). mesh_test's MeshMove tests check that both meshes
+/// stay fully usable, properties, status bits and garbage collection included;
+/// bench/mesh_bench.cpp times it. Moving leaves the source an empty mesh (construction) or the
+/// target's old contents (assignment, a swap).
 class TriMesh : public OpenMesh::TriMesh_ArrayKernelT<MeshTraits> {
  public:
   using Base = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;

@@ -67,5 +67,37 @@ TEST(MeshMove, MoveAssignmentSwapsAndBothMeshesKeepWorking) {
   static_assert(std::is_nothrow_move_constructible_v<TriMesh>);
 }
 
+TEST(MeshMove, SwapExchangesStandardPropertiesAndTheirHandles) {
+  // a has vertex and face normals (requested after a custom property, so its standard
+  // handles differ from b's) and b has none: each keeps working with the other's set.
+  OpenMesh::VPropHandleT<int> tag;
+  TriMesh a = marked_icosphere(1, tag);
+  a.request_vertex_normals();
+  a.request_face_normals();
+  a.update_normals();
+  TriMesh b = shapes::icosphere(2);
+  const size_t na = a.n_vertices(), nb = b.n_vertices();
+  a.swap(b);
+  EXPECT_EQ(a.n_vertices(), nb);
+  EXPECT_EQ(b.n_vertices(), na);
+  EXPECT_FALSE(a.has_vertex_normals());
+  EXPECT_TRUE(b.has_vertex_normals());
+  EXPECT_TRUE(b.has_face_normals());
+  EXPECT_NEAR(b.normal(VertexHandle(3)).dot(b.point(VertexHandle(3)).normalized()), 1, 1e-2);
+  EXPECT_EQ(b.property(tag, VertexHandle(4)), 12);
+  b.release_vertex_normals();
+  b.release_face_normals();
+  EXPECT_FALSE(b.has_vertex_normals());
+  a.request_face_normals();
+  a.request_vertex_normals();
+  a.update_normals();
+  EXPECT_TRUE(a.has_vertex_normals());
+  EXPECT_NEAR(a.normal(VertexHandle(3)).dot(a.point(VertexHandle(3)).normalized()), 1, 1e-2);
+  a.swap(a);  // self-swap: nothing changes
+  EXPECT_EQ(a.n_vertices(), nb);
+  EXPECT_TRUE(validate(a).ok());
+  EXPECT_TRUE(validate(b).ok());
+}
+
 }  // namespace
 }  // namespace remesh
