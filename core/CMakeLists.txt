@@ -11,7 +11,9 @@ target_include_directories(remesh_core SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 target_compile_definitions(remesh_core PUBLIC _USE_MATH_DEFINES)
 
 # Each module lists its own sources in core/<module>/sources.cmake (target_sources on remesh_core).
-foreach(module mesh util geometry io quality features shapes fitting differential ops optimize untangle adapt refine evolve pipeline report)
+# The list is the layering, bottom first: a module includes only modules before it
+# (docs/ARCHITECTURE.md §1.1).
+foreach(module util mesh geometry io quality features shapes fitting ops optimize untangle adapt refine evolve pipeline report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
   endif()

@@ -9,7 +9,7 @@ function(remesh_add_test name)
 endfunction()
 
 # Each area lists its own tests in tests/<area>/tests.cmake.
-foreach(area mesh util geometry io quality features shapes fitting differential ops optimize untangle adapt refine pipeline evolve report cli service python deploy fuzz hostile reliability load)
+foreach(area util mesh geometry io quality features shapes fitting ops optimize untangle adapt refine pipeline evolve report cli service python deploy fuzz hostile reliability load)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/tests.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/tests.cmake)
   endif()

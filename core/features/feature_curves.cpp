@@ -5,17 +5,15 @@
 #include <cmath>
 
 #include "core/features/features.h"
+#include "core/geometry/angles.h"
 #include "core/mesh/curve.h"
 
 namespace remesh::features {
 namespace {
 
 double smallest_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
-  auto at = [](const Vec3& apex, const Vec3& p, const Vec3& q) {
-    const Vec3 u = p - apex, v = q - apex;
-    return std::atan2(u.cross(v).norm(), u.dot(v));
-  };
-  return std::min({at(a, b, c), at(b, c, a), at(c, a, b)});
+  const auto t = geometry::triangle_angles(a, b, c);
+  return std::min({t[0], t[1], t[2]});
 }
 
 /// Worst angle of v's faces and whether none flips, with v at p (old normals from `mesh`).

@@ -5,29 +5,16 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/geometry/angles.h"
 #include "core/mesh/curve.h"
 #include "core/quality/quality.h"
+#include "core/util/disjoint_sets.h"
 #include "core/util/errors.h"
 
 namespace remesh::features {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-/// Union-find over 0..n-1 with path halving.
-class DisjointSets {
- public:
-  explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int find(int i) {
-    while (parent_[static_cast<size_t>(i)] != i)
-      i = parent_[static_cast<size_t>(i)] = parent_[static_cast<size_t>(parent_[static_cast<size_t>(i)])];
-    return i;
-  }
-  void unite(int a, int b) { parent_[static_cast<size_t>(find(a))] = find(b); }
-
- private:
-  std::vector<int> parent_;
-};
 
 /// Corners from the current bits: other than two feature edges, or a turn above the angle.
 int64_t mark_corners(TriMesh& m, double corner_angle_deg) {
@@ -54,11 +41,8 @@ bool is_sliver(const TriMesh& m, FaceHandle f) {
   std::array<Vec3, 3> x;
   size_t i = 0;
   for (VertexHandle v : m.fv_range(f)) x[i++] = m.point(v);
-  for (size_t k = 0; k < 3; ++k) {
-    const Vec3 u = x[(k + 1) % 3] - x[k], w = x[(k + 2) % 3] - x[k];
-    const double a = std::atan2(u.cross(w).norm(), u.dot(w));
+  for (double a : geometry::triangle_angles(x[0], x[1], x[2]))
     if (a < 5 * kDeg || a > 170 * kDeg) return true;
-  }
   return false;
 }
 
@@ -154,7 +138,7 @@ int64_t extend_creases(TriMesh& m, const FeatureOptions& o, const std::vector<ch
         if (is_sliver(m, m.face_handle(h)) || is_sliver(m, m.opposite_face_handle(h))) continue;
         if (!(dihedral(m, e) > min_dihedral)) continue;
         const Vec3 d = m.point(w) - m.point(v);
-        const double turn = std::atan2(dir.cross(d).norm(), dir.dot(d));
+        const double turn = geometry::angle_between(dir, d);
         if (turn < best_turn) best_turn = turn, best = h;
       }
       if (!best.is_valid()) break;

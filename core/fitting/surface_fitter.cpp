@@ -13,6 +13,8 @@
 #include "core/util/parallel.h"
 #include "core/fitting/stencil.h"
 #include "core/fitting/vertex_grid.h"
+#include "core/geometry/frame.h"
+#include "core/geometry/vertex_normals.h"
 #include "core/util/errors.h"
 
 namespace remesh::fitting {
@@ -21,21 +23,7 @@ namespace {
 
 constexpr double kTau = 1e-6;  // §2.3 classification tolerance
 
-struct Frame {
-  Vec3 t1, t2, w;
-};
-
-// §1.2
-Frame make_frame(const Vec3& n) {
-  Frame fr;
-  fr.w = n;
-  const Vec3 e = (std::abs(n.x()) > std::abs(n.y()) && std::abs(n.x()) > std::abs(n.z()))
-                     ? Vec3(0, 1, 0)
-                     : Vec3(1, 0, 0);
-  fr.t1 = (e - e.dot(n) * n).normalized();
-  fr.t2 = n.cross(fr.t1);
-  return fr;
-}
+using geometry::Frame;
 
 // Per-thread scratch for building fits.
 struct BuildContext {
@@ -128,24 +116,7 @@ void SurfaceFitter::Impl::build() {
   mean_edge = adj.vv.empty() ? 0.0 : esum / static_cast<double>(adj.vv.size());
 
   // §1.1 area-weighted normals (twice-area weights), guarded against degenerate fans.
-  std::vector<Vec3> normals(nv, Vec3::Zero());
-  std::vector<Vec3> unit_sum(nv, Vec3::Zero());
-  for (const auto& t : adj.faces) {
-    const Vec3 n = (pts[t[1]] - pts[t[0]]).cross(pts[t[2]] - pts[t[0]]);
-    const double len = n.norm();
-    for (int i : t) {
-      normals[i] += n;
-      if (len > 0) unit_sum[i] += n / len;
-    }
-  }
-  for (int i = 0; i < nv; ++i) {
-    double len = normals[i].norm();
-    if (!(len > 0) || !std::isfinite(len)) {
-      normals[i] = unit_sum[i];
-      len = normals[i].norm();
-    }
-    normals[i] = (len > 0 && std::isfinite(len)) ? Vec3(normals[i] / len) : Vec3(0, 0, 1);
-  }
+  std::vector<Vec3> normals = geometry::area_weighted_normals(mesh);
 
   fits.assign(nv, VertexFit{});
   std::vector<std::unique_ptr<BuildContext>> ctx(threads());
@@ -219,7 +190,7 @@ int SurfaceFitter::Impl::fit_stencil(int v, const Frame& fr, const std::vector<V
 void SurfaceFitter::Impl::fit_vertex(int v, const std::vector<Vec3>& normals, BuildContext& c,
                                      StencilCache& cache) {
   const int d = opt.degree;
-  const Frame fr = make_frame(normals[v]);
+  const Frame fr = geometry::tangent_frame(normals[v]);  // §1.2
   const double r0 = default_ring(d, opt.noisy);
   double ring = r0;
   const int chunk = v / kChunk, local = v - chunk * kChunk;

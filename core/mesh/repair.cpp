@@ -3,32 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <numeric>
 #include <unordered_map>
 #include <unordered_set>
+
+#include "core/util/disjoint_sets.h"
 
 namespace remesh {
 namespace {
 
 using Tri = std::array<int, 3>;
-
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[static_cast<size_t>(x)] != x) {
-      auto& p = parent[static_cast<size_t>(x)];
-      p = parent[static_cast<size_t>(p)];
-      x = p;
-    }
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
-  }
-};
 
 struct PosHash {
   size_t operator()(const Vec3& p) const {

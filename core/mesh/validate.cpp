@@ -3,34 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <numeric>
 #include <string>
 #include <unordered_map>
 #include <utility>
 
+#include "core/util/disjoint_sets.h"
 #include "core/util/errors.h"
+#include "core/util/format.h"
 
 namespace remesh {
 namespace {
 
 std::string str(int i) { return std::to_string(i); }
-
-class UnionFind {
- public:
-  explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int find(int x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
 
 // Collects issues into a report, storing at most max_issues.
 class Collector {
@@ -55,9 +40,9 @@ bool is_degenerate_area(const Vec3& a, const Vec3& b, const Vec3& c, double rel)
 }
 
 std::string point_str(const Vec3& p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.17g, %.17g, %.17g)", p[0], p[1], p[2]);
-  return buf;
+  std::string s(1, '(');
+  for (int i = 0; i < 3; ++i) s.append(i ? ", " : "").append(decimal_17g(p[i]));
+  return s += ')';
 }
 
 std::string face_str(int f, const std::array<int, 3>& t) {
@@ -176,7 +161,7 @@ ValidationReport validate_soup(const std::vector<Vec3>& points,
   std::sort(hes.begin(), hes.end(), [](const HalfEdge& x, const HalfEdge& y) {
     return x.key != y.key ? x.key < y.key : x.face < y.face;
   });
-  UnionFind boundary(points.size());
+  DisjointSets boundary(points.size());
   std::vector<bool> on_boundary(points.size(), false);
   for (size_t i = 0; i < hes.size();) {
     size_t j = i;
@@ -226,7 +211,7 @@ ValidationReport validate_soup(const std::vector<Vec3>& points,
       for (int i : faces[incident[start[v] + l]])
         if (i != v) link.emplace_back(i, l);
     std::sort(link.begin(), link.end());
-    UnionFind fan(static_cast<size_t>(d));
+    DisjointSets fan(static_cast<size_t>(d));
     for (size_t m = 1; m < link.size(); ++m)
       if (link[m].first == link[m - 1].first) fan.unite(link[m].second, link[m - 1].second);
     int n_fans = 0;
@@ -238,7 +223,7 @@ ValidationReport validate_soup(const std::vector<Vec3>& points,
   }
 
   int n_used = 0;
-  UnionFind comp(points.size());
+  DisjointSets comp(points.size());
   for (int f : good) {
     comp.unite(faces[f][0], faces[f][1]);
     comp.unite(faces[f][0], faces[f][2]);

@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/geometry/angles.h"
 #include "core/quality/intersection_guard.h"
 #include "core/quality/quality.h"
 
@@ -25,13 +26,11 @@ Quad quad_of(const TriMesh& mesh, EdgeHandle e) {
           mesh.to_vertex_handle(mesh.next_halfedge_handle(o))};
 }
 
-double angle_at(const Vec3& p, const Vec3& q, const Vec3& r) {  // angle at p in (p, q, r)
-  const Vec3 u = q - p, w = r - p;
-  return std::atan2(u.cross(w).norm(), u.dot(w));
-}
+using geometry::corner_angle;
 
 double max_angle(const Vec3& p, const Vec3& q, const Vec3& r) {
-  return std::max({angle_at(p, q, r), angle_at(q, r, p), angle_at(r, p, q)});
+  const auto a = geometry::triangle_angles(p, q, r);
+  return std::max({a[0], a[1], a[2]});
 }
 
 int effective_valence(const TriMesh& mesh, VertexHandle v, int delta) {
@@ -175,8 +174,8 @@ FlipMeasure flip_measure(const TriMesh& mesh, EdgeHandle e, FlipCriterion criter
     case FlipCriterion::angle: {
       const Vec3 &a = mesh.point(q.a), &b = mesh.point(q.b), &c = mesh.point(q.c),
                  &d = mesh.point(q.d);
-      m.before = angle_at(c, a, b) + angle_at(d, b, a);
-      m.after = angle_at(a, d, c) + angle_at(b, c, d);
+      m.before = corner_angle(c, a, b) + corner_angle(d, b, a);
+      m.after = corner_angle(a, d, c) + corner_angle(b, c, d);
       break;
     }
   }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/geometry/angles.h"
+
 namespace remesh::quality {
 namespace {
 
@@ -18,13 +20,7 @@ std::array<Vec3, 3> face_points(const TriMesh& mesh, FaceHandle f) {
 
 // Interior angles of a triangle, radians (0 for a degenerate corner).
 std::array<double, 3> triangle_angles(const std::array<Vec3, 3>& p) {
-  std::array<double, 3> a{};
-  for (int i = 0; i < 3; ++i) {
-    const Vec3 u = p[(i + 1) % 3] - p[i];
-    const Vec3 w = p[(i + 2) % 3] - p[i];
-    a[i] = std::atan2(u.cross(w).norm(), u.dot(w));
-  }
-  return a;
+  return geometry::triangle_angles(p[0], p[1], p[2]);
 }
 
 }  // namespace

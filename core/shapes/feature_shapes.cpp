@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/util/errors.h"
+#include "core/util/format.h"
 
 namespace remesh::shapes {
 namespace {
@@ -77,9 +78,7 @@ Eigen::AlignedBox3d CappedCylinder::bounding_box() const {
 }
 
 std::string CappedCylinder::spec() const {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "cylinder:r=%.17g,L=%.17g", r_, l_);
-  return buf;
+  return "cylinder:r=" + decimal_17g(r_) + ",L=" + decimal_17g(l_);
 }
 
 std::optional<double> CappedCylinder::feature_distance(const Vec3& p) const {

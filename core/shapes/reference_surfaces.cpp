@@ -1,12 +1,12 @@
 #include "core/shapes/reference_surfaces.h"
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <string>
 
 #include "core/shapes/hyper_dual.h"
 #include "core/util/errors.h"
+#include "core/util/format.h"
 
 namespace remesh::shapes {
 namespace {
@@ -48,17 +48,10 @@ Vec3 direction(double theta, double phi) {
   return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
 }
 
-// Shortest round-trip decimal form of a double ("1", "0.3").
-std::string fmt(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
 void require_positive(const char* shape, const char* name, double v) {
   if (!std::isfinite(v) || v <= 0.0)
     throw InvalidInput(std::string(shape) + ": " + name +
-                       " must be a finite positive radius (got " + fmt(v) + ")");
+                       " must be a finite positive radius (got " + shortest_decimal(v) + ")");
 }
 
 }  // namespace
@@ -81,7 +74,7 @@ Vec3 Sphere::closest_point(const Vec3& p) const {
 Eigen::AlignedBox3d Sphere::bounding_box() const {
   return {Vec3::Constant(-r_), Vec3::Constant(r_)};
 }
-std::string Sphere::spec() const { return "sphere:r=" + fmt(r_); }
+std::string Sphere::spec() const { return "sphere:r=" + shortest_decimal(r_); }
 std::optional<Vec3> Sphere::radial_point(double theta, double phi) const {
   return r_ * direction(theta, phi);
 }
@@ -92,8 +85,8 @@ Torus::Torus(double major_radius, double minor_radius) : big_r_(major_radius), r
   require_positive("torus", "R", big_r_);
   require_positive("torus", "r", r_);
   if (r_ >= big_r_)
-    throw InvalidInput("torus: the tube radius r must be smaller than R (got R=" + fmt(big_r_) +
-                       ", r=" + fmt(r_) + ")");
+    throw InvalidInput("torus: the tube radius r must be smaller than R (got R=" + shortest_decimal(big_r_) +
+                       ", r=" + shortest_decimal(r_) + ")");
 }
 double Torus::value(const Vec3& x) const { return torus_f(arr(x), big_r_, r_); }
 Vec3 Torus::gradient(const Vec3& x) const {
@@ -115,7 +108,7 @@ Eigen::AlignedBox3d Torus::bounding_box() const {
   const double e = big_r_ + r_;
   return {Vec3(-e, -e, -r_), Vec3(e, e, r_)};
 }
-std::string Torus::spec() const { return "torus:R=" + fmt(big_r_) + ",r=" + fmt(r_); }
+std::string Torus::spec() const { return "torus:R=" + shortest_decimal(big_r_) + ",r=" + shortest_decimal(r_); }
 
 // ---- Ellipsoid -----------------------------------------------------------------------------
 
@@ -135,7 +128,7 @@ Eigen::AlignedBox3d Ellipsoid::bounding_box() const {
   return {Vec3(-a_, -b_, -c_), Vec3(a_, b_, c_)};
 }
 std::string Ellipsoid::spec() const {
-  return "ellipsoid:a=" + fmt(a_) + ",b=" + fmt(b_) + ",c=" + fmt(c_);
+  return "ellipsoid:a=" + shortest_decimal(a_) + ",b=" + shortest_decimal(b_) + ",c=" + shortest_decimal(c_);
 }
 std::optional<Vec3> Ellipsoid::radial_point(double theta, double phi) const {
   const Vec3 d = direction(theta, phi);
@@ -147,7 +140,7 @@ std::optional<Vec3> Ellipsoid::radial_point(double theta, double phi) const {
 
 HarmonicSurface::HarmonicSurface(double eps) : eps_(eps) {
   if (!std::isfinite(eps) || std::abs(eps) >= 2.5)
-    throw InvalidInput("harmonic: eps must be finite with |eps| < 2.5 (got " + fmt(eps) + ")");
+    throw InvalidInput("harmonic: eps must be finite with |eps| < 2.5 (got " + shortest_decimal(eps) + ")");
 }
 double HarmonicSurface::value(const Vec3& x) const { return harmonic_f(arr(x), eps_); }
 Vec3 HarmonicSurface::gradient(const Vec3& x) const {
@@ -161,7 +154,7 @@ Eigen::AlignedBox3d HarmonicSurface::bounding_box() const {
   const double e = 1.0 + 0.385 * std::abs(eps_);
   return {Vec3::Constant(-e), Vec3::Constant(e)};
 }
-std::string HarmonicSurface::spec() const { return "harmonic:eps=" + fmt(eps_); }
+std::string HarmonicSurface::spec() const { return "harmonic:eps=" + shortest_decimal(eps_); }
 std::optional<Vec3> HarmonicSurface::radial_point(double theta, double phi) const {
   return parametrization(theta, phi);
 }
