@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     for (const auto& [solver, sname] : solvers) {
       TriMesh mesh = input;
       evolve::EvolveOptions o;
-      o.degree = degree;
+      o.fit.degree = degree;
       o.solver = solver;
       o.dt = 0;  // automatic
       // Run exactly `steps` steps: t_end = steps * dt.

@@ -32,11 +32,10 @@ void BM_OptimizeIteration(benchmark::State& state) {
   optimize::OptimizeOptions o;
   o.fit.degree = 2;
   o.threads = threads;
-  std::unique_ptr<fitting::SurfaceFitter> input;
-  if (state.range(1) == 1) {
-    input = std::make_unique<fitting::SurfaceFitter>(sphere_mesh(), fitting::FitOptions{.degree = 2});
-    o.fixed_reference = input.get();
-  }
+  if (state.range(1) == 1)
+    o.reconstruction = fitting::reference_reconstruction(
+        std::make_shared<const fitting::SurfaceFitter>(sphere_mesh(), fitting::FitOptions{.degree = 2}),
+        fitting::ReconstructionKind::walf, /*hints=*/true);
   for (auto _ : state) {
     state.PauseTiming();
     TriMesh m = sphere_mesh();
@@ -65,11 +64,10 @@ void BM_AccuracyAfterFiveIterations(benchmark::State& state) {
     o.fit.degree = static_cast<int>(state.range(0));
     o.threads = 2;
     const bool fixed = state.range(1) == 1;
-    std::unique_ptr<fitting::SurfaceFitter> input;
-    if (fixed) {
-      input = std::make_unique<fitting::SurfaceFitter>(m, o.fit);
-      o.fixed_reference = input.get();
-    }
+    if (fixed)
+      o.reconstruction = fitting::reference_reconstruction(
+          std::make_shared<const fitting::SurfaceFitter>(m, o.fit), fitting::ReconstructionKind::walf,
+          /*hints=*/true);
     const auto q0 = quality::quality_report(m);
     for (int it = 0; it < 5; ++it) {
       optimize::optimize_iteration(m, o);

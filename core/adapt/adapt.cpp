@@ -1,4 +1,5 @@
 #include "core/adapt/adapt.h"
+#include "core/adapt/detail/passes.h"
 
 #include <algorithm>
 #include <array>
@@ -71,7 +72,8 @@ bool wants_contract(const EdgeStats& s, const AdaptThresholds& t, double l_mesh)
   return s.lmax < t.R * l_mesh && s.lmax < t.l;          // relative small triangle
 }
 
-using LazyPlacer = std::function<const PointPlacer&()>;
+/// The pass's reconstruction, built when the pass first needs a point.
+using LazySurface = std::function<const fitting::Reconstruction&()>;
 
 /// The thresholds at edge e: scaled by the local size at its midpoint (sizing), else t.
 AdaptThresholds local(const TriMesh& mesh, EdgeHandle e, const AdaptThresholds& t) {
@@ -129,7 +131,7 @@ bool split_allowed(const TriMesh& mesh, EdgeHandle e, const Vec3& p,
 
 /// Splits the candidates (sorted here, longest first), at most one split per face.
 int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle>> cand,
-                         const PointPlacer& pl, bool boundary_curves, bool guarded) {
+                         const fitting::Reconstruction& surface, bool boundary_curves, bool guarded) {
   std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
     return x.first > y.first || (x.first == y.first && x.second.idx() < y.second.idx());
   });
@@ -149,7 +151,7 @@ int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle
     const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
     // Feature edges are split on their curve, the rest on the surface.
     const bool on_curve = mesh.is_boundary(e) ? boundary_curves : mesh.status(e).feature();
-    const Vec3 p = on_curve ? features::feature_edge_point(mesh, e) : pl.edge_point(a, b, 0.5);
+    const Vec3 p = on_curve ? features::feature_edge_point(mesh, e) : surface.edge_point(a, b, 0.5);
     if (guarded && !split_allowed(mesh, e, p, &*guard)) continue;
     const VertexHandle m = features::split_feature_edge(mesh, e, p);
     std::vector<FaceHandle> around;
@@ -160,14 +162,14 @@ int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle
   return n;
 }
 
-int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazyPlacer& placer) {
+int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazySurface& lazy_surface) {
   std::vector<std::pair<double, EdgeHandle>> cand;
   for (EdgeHandle e : mesh.edges()) {
     const EdgeStats s = edge_stats(mesh, e);
     if (wants_split(s, local(mesh, e, t))) cand.emplace_back(s.len, e);
   }
   if (cand.empty()) return 0;
-  return split_candidates(mesh, std::move(cand), placer(), t.boundary, t.guarded);
+  return split_candidates(mesh, std::move(cand), lazy_surface(), t.boundary, t.guarded);
 }
 
 /// The guard of a contraction of halfedge h (from_vertex into to_vertex, placed at p) [ours]:
@@ -197,7 +199,7 @@ bool collapse_guarded(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p,
 }
 
 std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresholds& t,
-                                               const LazyPlacer& placer,
+                                               const LazySurface& lazy_surface,
                                                const std::function<bool(VertexHandle)>& fixed) {
   double l_mesh = 0;
   std::vector<std::pair<double, EdgeHandle>> cand;
@@ -211,7 +213,7 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
   std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
     return x.first < y.first || (x.first == y.first && x.second.idx() < y.second.idx());
   });
-  const PointPlacer& pl = placer();
+  const fitting::Reconstruction& surface = lazy_surface();
   auto modified = OpenMesh::makeTemporaryProperty<VertexHandle, bool>(mesh);
   for (VertexHandle v : mesh.vertices()) modified[v] = false;
   int64_t live = static_cast<int64_t>(mesh.n_vertices());
@@ -254,11 +256,11 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
       p = mesh.point(b);
     } else {
       tries = {h, mesh.opposite_halfedge_handle(h)};
-      p = pl.edge_point(a, b, 0.5);
+      p = surface.edge_point(a, b, 0.5);
     }
     bool done = false;
     for (HalfedgeHandle hc : tries) {
-      if (!collapse_valid(mesh, hc, p, te)) continue;
+      if (!detail::collapse_valid(mesh, hc, p, te)) continue;
       if (guard && !collapse_guarded(mesh, hc, p, *guard)) continue;
       const VertexHandle keep = mesh.to_vertex_handle(hc);
       const features::FeatureEdgeMemo memo(mesh, hc);
@@ -322,11 +324,12 @@ AdaptThresholds scaled(const AdaptThresholds& t, double s) {
   return u;
 }
 
-int64_t split_edges(TriMesh& mesh, std::vector<EdgeHandle> edges, const PointPlacer& placer) {
+int64_t split_edges(TriMesh& mesh, std::vector<EdgeHandle> edges,
+                    const fitting::Reconstruction& surface) {
   std::vector<std::pair<double, EdgeHandle>> cand;
   for (EdgeHandle e : edges)
     if (!mesh.status(e).deleted()) cand.emplace_back(mesh.calc_edge_length(e), e);
-  return split_candidates(mesh, std::move(cand), placer, true, true);
+  return split_candidates(mesh, std::move(cand), surface, true, true);
 }
 
 bool link_condition(const TriMesh& mesh, HalfedgeHandle h) {
@@ -345,6 +348,8 @@ bool link_condition(const TriMesh& mesh, HalfedgeHandle h) {
   }
   return common == opp.size();
 }
+
+namespace detail {
 
 bool collapse_valid(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p, const AdaptThresholds& t) {
   const EdgeHandle e = mesh.edge_handle(h);
@@ -409,36 +414,42 @@ bool collapse_valid(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p, const 
   return true;
 }
 
-int64_t split_pass(TriMesh& mesh, const AdaptThresholds& t, const PointPlacer& placer) {
-  return split_pass_impl(mesh, t, [&]() -> const PointPlacer& { return placer; });
+int64_t split_pass(TriMesh& mesh, const AdaptThresholds& t, const fitting::Reconstruction& surface) {
+  return split_pass_impl(mesh, t, [&]() -> const fitting::Reconstruction& { return surface; });
 }
 
 std::pair<int64_t, int64_t> contract_pass(TriMesh& mesh, const AdaptThresholds& t,
-                                          const PointPlacer& placer,
+                                          const fitting::Reconstruction& surface,
                                           const std::function<bool(VertexHandle)>& is_fixed) {
-  return contract_pass_impl(mesh, t, [&]() -> const PointPlacer& { return placer; }, is_fixed);
+  return contract_pass_impl(mesh, t, [&]() -> const fitting::Reconstruction& { return surface; },
+                            is_fixed);
 }
 
-AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options, const PointPlacerFactory& factory) {
+}  // namespace detail
+
+AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options,
+                  const fitting::ReconstructionFactory& factory) {
   const AdaptThresholds t = resolve_thresholds(options);
-  const PointPlacerFactory make =
-      factory ? factory : placer_factory(options.placement, options.degree);
+  const fitting::ReconstructionFactory make =
+      factory ? factory
+              : fitting::reconstruction_factory(fitting::ReconstructionKind::walf,
+                                                fitting::FitOptions{.degree = options.degree});
   AdaptResult res;
   mesh.garbage_collection();
   for (int round = 0; round < options.max_rounds; ++round) {
     ++res.rounds;
     int64_t changes = 0;
-    std::unique_ptr<PointPlacer> placer;
-    auto lazy = [&]() -> const PointPlacer& {
-      if (!placer) placer = make(mesh);
-      return *placer;
+    std::unique_ptr<fitting::Reconstruction> surface;
+    auto lazy = [&]() -> const fitting::Reconstruction& {
+      if (!surface) surface = make(mesh);
+      return *surface;
     };
     if (options.split) {
       const int64_t n = split_pass_impl(mesh, t, lazy);
       res.n_splits += n;
       changes += n;
       mesh.garbage_collection();
-      placer.reset();
+      surface.reset();
       if (options.max_vertices > 0 && static_cast<int64_t>(mesh.n_vertices()) > options.max_vertices)
         break;
     }
@@ -448,7 +459,7 @@ AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options, const PointPlacerF
       res.n_rejected += rej;
       changes += n;
       mesh.garbage_collection();
-      placer.reset();
+      surface.reset();
     }
     if (changes == 0) {
       res.converged = true;

@@ -1,16 +1,17 @@
 #pragma once
 /// @file adapt.h
 /// Mesh adaptation by edge split and edge contraction (docs/ALGORITHMS.md §6; paper §3.3,
-/// criteria of Jiao et al. [9]). Every new or merged point is placed by a PointPlacer built
-/// on the mesh as it was at the start of the pass (WALF by default), so adaptation keeps the
-/// geometry to the placer's order of accuracy.
+/// criteria of Jiao et al. [9]). Every new or merged point is placed on a
+/// fitting::Reconstruction built on the mesh as it was at the start of the pass (WALF by
+/// default; or a fixed reference's, §2.4), so adaptation keeps the geometry to the
+/// reconstruction's order of accuracy. The passes themselves are in detail/passes.h.
 
 #include <cstdint>
 #include <functional>
 #include <utility>
 #include <vector>
 
-#include "core/adapt/point_placer.h"
+#include "core/fitting/reconstruction.h"
 #include "core/mesh/tri_mesh.h"
 
 namespace remesh::adapt {
@@ -18,8 +19,7 @@ namespace remesh::adapt {
 /// Parameters; every length/angle left at 0 takes its §6.2 default relative to h.
 struct AdaptOptions {
   double h = 0;                 ///< target edge length (required, > 0)
-  int degree = 2;               ///< WALF fitting degree for the default placer
-  Placement placement = Placement::walf;  ///< default placer (when no factory is given)
+  int degree = 2;               ///< fitting degree of the default WALF (when no factory is given)
   int max_rounds = 10;          ///< split + contract rounds (stops early without change)
   double long_abs = 0;          ///< L: absolute longness (default 1.5 h)
   double long_min_short = 0;    ///< s: min shortest edge for relative longness (0.267 h)
@@ -47,8 +47,8 @@ struct AdaptOptions {
   /// position of the endpoint where the boundary turns more (a corner stays a corner), so the
   /// boundary stays on the input's polyline; and split boundary edges at their midpoint on the
   /// boundary curve (cubic through four boundary vertices, one-sided at corners) instead of
-  /// the surface placer's point. Off: boundary edges are never contracted and are split with
-  /// the placer.
+  /// the reconstruction's edge point. Off: boundary edges are never contracted and are split
+  /// with the reconstruction.
   bool contract_boundary = false;
   /// Guard every split and contraction [ours]: one whose new triangles would add a folded
   /// triangle (quality::fold_change, the fold metric's rule, in its neighbourhood) or
@@ -84,36 +84,24 @@ struct AdaptResult {
 };
 
 /// Splits and contracts edges of `mesh` towards the target length (§6.3): per round, a split
-/// pass (decreasing length) then a contraction pass (increasing length), each with a placer
-/// built on the current mesh. The mesh is garbage-collected at the end of each pass (vertex
-/// and face handles are not preserved across the call).
-/// @param factory builds the placer for each pass; empty => placer_factory(options.placement,
-///        options.degree).
+/// pass (decreasing length) then a contraction pass (increasing length), each with a
+/// reconstruction built on the current mesh. The mesh is garbage-collected at the end of each
+/// pass (vertex and face handles are not preserved across the call).
+/// @param factory builds the reconstruction of each pass (on the mesh at its start); empty =>
+///        the WALF of degree options.degree (fitting::reconstruction_factory).
 /// @pre closed or bordered 2-manifold triangle mesh.
 /// @throws InvalidInput for bad options.
-AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options, const PointPlacerFactory& factory = {});
+AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options,
+                  const fitting::ReconstructionFactory& factory = {});
 
 /// Splits the given edges (longest first, at most one split per face), feature and boundary
-/// edges at their curve's midpoint (features.h), the others at the placer's edge point.
-/// @return number of splits.
-int64_t split_edges(TriMesh& mesh, std::vector<EdgeHandle> edges, const PointPlacer& placer);
-
-/// One split pass (exposed for tests and custom loops). @return number of splits.
-int64_t split_pass(TriMesh& mesh, const AdaptThresholds& t, const PointPlacer& placer);
-/// One contraction pass. @return (collapses, rejected candidates).
-std::pair<int64_t, int64_t> contract_pass(TriMesh& mesh, const AdaptThresholds& t,
-                                          const PointPlacer& placer,
-                                          const std::function<bool(VertexHandle)>& is_fixed = {});
+/// edges at their curve's midpoint (features.h), the others at the reconstruction's edge
+/// point (its domain: `mesh`). @return number of splits.
+int64_t split_edges(TriMesh& mesh, std::vector<EdgeHandle> edges,
+                    const fitting::Reconstruction& surface);
 
 /// Link condition of §6.4: link(a) ∩ link(b) = {c, d} for the edge of halfedge h (for a
 /// boundary edge: the single opposite vertex). False means the contraction changes topology.
 bool link_condition(const TriMesh& mesh, HalfedgeHandle h);
-
-/// All contraction checks of §6.4 for moving from_vertex(h) into to_vertex(h) and placing the
-/// merged vertex at p: OpenMesh is_collapse_ok, link condition, valence(c, d) > 3, > 4
-/// vertices left, interior edge (or, with t.boundary, a boundary edge whose face's third vertex
-/// keeps valence > 2 and whose loop keeps more than 3 edges), surviving triangles keep n_new . n_old >= normal_cos and
-/// twice-area > 1e-12 l^2, no new edge longer than L.
-bool collapse_valid(const TriMesh& mesh, HalfedgeHandle h, const Vec3& p, const AdaptThresholds& t);
 
 }  // namespace remesh::adapt

@@ -1,5 +1,3 @@
 target_sources(remesh_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/adapt.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/point_placer.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/sizing.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/walton.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/sizing.cpp)

@@ -62,8 +62,8 @@ void validate(const TriMesh& mesh, const EvolveOptions& o) {
   if (!std::isfinite(o.t_end) || o.t_end < 0) bad("t_end must be finite and >= 0");
   if (!std::isfinite(o.dt) || o.dt < 0) bad("dt must be finite and >= 0 (0 = automatic)");
   if (!std::isfinite(o.dt_factor) || o.dt_factor <= 0) bad("dt_factor must be > 0");
-  if (o.degree < 2 || o.degree > 6)
-    bad("degree = " + std::to_string(o.degree) + " is outside 2..6 (the Laplace-Beltrami "
+  if (o.fit.degree < 2 || o.fit.degree > 6)
+    bad("degree = " + std::to_string(o.fit.degree) + " is outside 2..6 (the Laplace-Beltrami "
         "operator needs second derivatives)");
   if (o.adapt_every < 0) bad("adapt_every must be >= 0");
   if (!std::isfinite(o.h) || o.h < 0) bad("h must be finite and >= 0");
@@ -204,15 +204,10 @@ EvolveResult evolve(TriMesh& mesh, const EvolveOptions& o, const StepCallback& o
   if (!(dt > 0)) throw InvalidInput("evolve: automatic dt is 0 (the mesh has a zero-length edge)");
   res.dt_initial = dt;
 
-  fitting::FitOptions fo;
-  fo.degree = o.degree;
-  fo.mode = o.mode;
-  fo.normal_refinements = o.normal_refinements;
-  fo.safeguard = o.safeguard;
-  fo.threads = o.threads;
+  const fitting::FitOptions& fo = o.fit;
   LaplaceBeltramiOptions lo;
   lo.graph_correction = o.graph_correction;
-  lo.threads = o.threads;
+  lo.threads = o.fit.threads;
 
   double t = 0;
   const double t_eps = 1e-12 * std::max(o.t_end, 1.0);
@@ -276,7 +271,7 @@ EvolveResult evolve(TriMesh& mesh, const EvolveOptions& o, const StepCallback& o
     rep.min_angle_deg = quality::min_angle(mesh) * 180.0 / M_PI;
     if (hook) {
       const EdgeStats es = edge_stats(mesh);
-      RemeshRequest req{res.steps, t, h, o.degree, ""};
+      RemeshRequest req{res.steps, t, h, o.fit.degree, ""};
       if (o.adapt_every > 0 && res.steps % o.adapt_every == 0)
         req.reason = "schedule";
       else if (o.trigger_min_angle_deg > 0 && rep.min_angle_deg < o.trigger_min_angle_deg)

@@ -36,12 +36,11 @@ struct EvolveOptions {
   double t_end = 0;         ///< end time (>= 0); 0 = nothing to do
   double dt = 0;            ///< time step; 0 = dt_factor * h_min^2 (h_min of the input)
   double dt_factor = 0.1;   ///< c in the automatic dt = c h_min^2 (§11.3)
-  int degree = 2;           ///< fitting degree 2..6 (the operator needs second derivatives)
-  fitting::FitMode mode = fitting::FitMode::interpolatory;
-  int normal_refinements = 1;  ///< fitted-normal passes of the fits (§1.1)
-  bool safeguard = true;       ///< §1.7 guard for the geometric fits (never for L, §11.2)
+  /// The geometric fits of every step: degree 2..6 (the operator needs second derivatives),
+  /// mode, normal refinements (§1.1), the §1.7 safeguard (never used for L, §11.2); its
+  /// `threads` (0 = hardware threads) also run the operator's assembly.
+  fitting::FitOptions fit;
   bool graph_correction = true;  ///< §11.2 step 2 (false: phi_uu + phi_vv)
-  int threads = 0;               ///< 0 = hardware threads
 
   LinearSolver solver = LinearSolver::bicgstab_diagonal;
   double solver_tol = 1e-12;       ///< relative residual (BiCGSTAB)

@@ -98,56 +98,6 @@ std::vector<std::pair<int, int>> put_back_new_intersections(
 
 }  // namespace
 
-FixedReference::FixedReference(const fitting::SurfaceFitter& reference, const TriMesh& mesh,
-                               bool hints)
-    : ref_(&reference), mesh_(&mesh), hint_(hints ? reference.mesh().n_vertices() : 0) {
-  for (size_t i = 0; i < hint_.size(); ++i) hint_[i] = VertexHandle(static_cast<int>(i));
-}
-
-fitting::Location FixedReference::locate(VertexHandle v, const Vec3& p) {
-  const bool hinted = static_cast<size_t>(v.idx()) < hint_.size();
-  auto loc = hinted ? ref_->locate(hint_[v.idx()], p) : ref_->locate_global(p);
-  // A vertex that drifted beyond the 2-ring of its hint: spatial search.
-  if (hinted && loc.fallback) loc = ref_->locate_global(p);
-  if (hinted && loc.face.is_valid()) {
-    // Remember the corner with the largest barycentric for the next search.
-    int k = 0;
-    loc.bary.maxCoeff(&k);
-    auto it = ref_->mesh().cfv_iter(loc.face);
-    for (int i = 0; i < k; ++i) ++it;
-    hint_[v.idx()] = *it;
-  }
-  return loc;
-}
-
-StepSurface FixedReference::surface(ProjectionKind kind) {
-  StepSurface s;
-  // Tangent planes from the reference's fitted normals at the vertex's location, blended with
-  // the barycentrics: O(h^d) + O(h^2) accurate where the moved mesh's own area-weighted
-  // normals are not (clusters of slivers at lat-long poles).
-  s.normal = [this](VertexHandle v) -> Vec3 {
-    const auto loc = locate(v, mesh_->point(v));
-    if (!loc.face.is_valid()) return Vec3(0, 0, 1);
-    Vec3 n = Vec3::Zero();
-    auto it = ref_->mesh().cfv_iter(loc.face);
-    for (int i = 0; i < 3; ++i, ++it) n += loc.bary[i] * ref_->normal(*it);
-    const double l = n.norm();
-    return l > 0 ? Vec3(n / l) : Vec3(0, 0, 1);
-  };
-  if (kind == ProjectionKind::none) return s;
-  s.project = [this, kind](VertexHandle v, const Vec3& p) -> Vec3 {
-    const auto loc = locate(v, p);
-    if (!loc.face.is_valid()) return p;
-    if (kind == ProjectionKind::walf) return ref_->evaluate(loc.face, loc.bary);
-    const auto& m = ref_->mesh();
-    Vec3 q = Vec3::Zero();
-    auto jt = m.cfv_iter(loc.face);
-    for (int i = 0; i < 3; ++i, ++jt) q += loc.bary[i] * m.point(*jt);
-    return q;
-  };
-  return s;
-}
-
 OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions& options) {
   OptimizeIterationResult r;
   if (options.valence_flips)
@@ -181,26 +131,17 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
   }
   if (features && !curves) curves = &own_curves.emplace(mesh, options.fit.degree);
   {
-    std::optional<fitting::SurfaceFitter> fitter;
-    std::unique_ptr<FixedReference> fixed;
-    OwnedStepSurface owned;
-    StepSurface surface;
-    if (options.fixed_reference) {
-      fixed = std::make_unique<FixedReference>(*options.fixed_reference, mesh,
-                                               options.fixed_reference_hints);
-      surface = fixed->surface(options.projection);
-    } else if (options.surface_factory) {
-      owned = options.surface_factory(mesh);
-      surface = owned.surface;
+    std::unique_ptr<fitting::Reconstruction> surface;
+    if (options.reconstruction) {
+      surface = options.reconstruction(mesh);
     } else {
       auto fit = options.fit;
       fit.threads = options.threads;
-      fitter.emplace(mesh, fit);
-      surface = make_step_surface(*fitter, options.projection);
+      surface = fitting::make_reconstruction(mesh, fitting::ReconstructionKind::walf, fit);
     }
     if (amin < options.smoothing_below_deg) {
       r.smoothed = true;
-      const auto s = smoothing_step(mesh, surface, options.threads, step_options.locked,
+      const auto s = smoothing_step(mesh, surface.get(), options.threads, step_options.locked,
                                     /*guard_folds=*/true);
       r.max_displacement = s.max_displacement;
       if (options.guard_intersections)
@@ -208,13 +149,13 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     } else {
       auto step = step_options;
       step.threads = options.threads;
-      r.step = variational_step(mesh, surface, step);
+      r.step = variational_step(mesh, surface.get(), step);
       r.max_displacement = r.step.max_displacement;
       put_back_new_folds(mesh, old);
       if (options.guard_intersections)
         intersecting_now = put_back_new_intersections(mesh, old, intersecting_before);
     }
-    if (fitter) r.fallbacks = fitter->fallback_count();
+    r.fallbacks = surface->fallback_count();
   }
   r.min_angle_after_deg = quality::min_angle(mesh) * kRadToDeg;
   // Acceptance (§4.8).

@@ -25,24 +25,24 @@ Vec3 laplacian_displacement(const TriMesh& mesh, VertexHandle v) {
   return wsum > 0 ? Vec3(sum / wsum) : Vec3::Zero();
 }
 
-SmoothingResult smoothing_step(TriMesh& mesh, const optimize::StepSurface& surface, int threads,
+SmoothingResult smoothing_step(TriMesh& mesh, const fitting::Reconstruction* surface, int threads,
                                const std::vector<char>* locked, bool guard_folds) {
   const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
   const auto free = optimize::free_vertices(mesh, locked);
   std::vector<Vec3> normals;
-  if (!surface.normal) normals = optimize::area_weighted_normals(mesh);
+  if (!surface) normals = optimize::area_weighted_normals(mesh);
   std::vector<Vec3> y(nv);
   parallel_for(nv, threads, [&](int64_t b, int64_t e) {
     for (int64_t i = b; i < e; ++i) {
       const VertexHandle v(static_cast<int>(i));
       y[i] = mesh.point(v);
       if (!free[i]) continue;
-      const Vec3 n = surface.normal ? surface.normal(v) : normals[i];
+      const Vec3 n = surface ? surface->normal(v) : normals[i];
       Vec3 d = laplacian_displacement(mesh, v);
       d -= d.dot(n) * n;
       if (!(d.squaredNorm() > 0)) continue;
       const Vec3 p = y[i] + d;
-      const Vec3 q = surface.project ? surface.project(v, p) : p;
+      const Vec3 q = surface ? surface->project(v, p) : p;
       if (q.allFinite()) y[i] = q;
     }
   });

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/fitting/reconstruction.h"
 #include "core/mesh/tri_mesh.h"
-#include "core/optimize/step_surface.h"
 
 namespace remesh::optimize {
 
@@ -22,11 +22,12 @@ struct SmoothingResult {
 };
 
 /// One Jacobi sweep of §7.2: every free vertex (not boundary/locked) moves by its tangential
-/// displacement (normal component removed with surface.normal), full step, then
-/// surface.project. No alpha rule (its barrier would block unfolding). With `guard_folds`
-/// (used when the optimizer smooths an unfolded mesh, §4.8) vertices of triangles whose normal
-/// would turn by more than 90 degrees are put back [ours].
-SmoothingResult smoothing_step(TriMesh& mesh, const StepSurface& surface,
+/// displacement (normal component removed with surface->normal; null: area-weighted
+/// normals), full step, then surface->project (null: none); `surface`'s domain is `mesh`. No
+/// alpha rule (its barrier would block unfolding). With `guard_folds` (used when the optimizer
+/// smooths an unfolded mesh, §4.8) vertices of triangles whose normal would turn by more than
+/// 90 degrees are put back [ours].
+SmoothingResult smoothing_step(TriMesh& mesh, const fitting::Reconstruction* surface,
                                int threads = 0, const std::vector<char>* locked = nullptr,
                                bool guard_folds = false);
 

@@ -3,5 +3,4 @@ target_sources(remesh_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/optimize.cpp
   ${CMAKE_CURRENT_LIST_DIR}/smoothing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/step_scaling.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/step_surface.cpp
   ${CMAKE_CURRENT_LIST_DIR}/variational_step.cpp)

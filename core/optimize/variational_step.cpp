@@ -48,7 +48,8 @@ Vec3 newton_direction(const TriMesh& mesh, VertexHandle v, const Vec3& normal) {
   return t * step;
 }
 
-StepResult variational_step(TriMesh& mesh, const StepSurface& surface, const StepOptions& options) {
+StepResult variational_step(TriMesh& mesh, const fitting::Reconstruction* surface,
+                            const StepOptions& options) {
   StepResult r;
   const int64_t nv = static_cast<int64_t>(mesh.n_vertices());
   const auto free = free_vertices(mesh, options.locked);
@@ -56,7 +57,7 @@ StepResult variational_step(TriMesh& mesh, const StepSurface& surface, const Ste
   std::vector<Vec3> x(nv);
   for (auto v : mesh.vertices()) x[v.idx()] = mesh.point(v);
   std::vector<Vec3> normals;
-  if (!surface.normal) normals = area_weighted_normals(mesh);
+  if (!surface) normals = area_weighted_normals(mesh);
 
   // Newton directions from the old positions (block Jacobi, §4.7).
   std::vector<Vec3> d(nv, Vec3::Zero());
@@ -64,7 +65,7 @@ StepResult variational_step(TriMesh& mesh, const StepSurface& surface, const Ste
     for (int64_t i = b; i < e; ++i) {
       if (!free[i]) continue;
       const VertexHandle v(static_cast<int>(i));
-      const Vec3 n = surface.normal ? surface.normal(v) : normals[i];
+      const Vec3 n = surface ? surface->normal(v) : normals[i];
       d[i] = newton_direction(mesh, v, n);
     }
   });
@@ -80,7 +81,7 @@ StepResult variational_step(TriMesh& mesh, const StepSurface& surface, const Ste
   auto place = [&](int64_t i) {
     const VertexHandle v(static_cast<int>(i));
     const Vec3 p = x[i] + alpha[i] * d[i];
-    y[i] = (surface.project && alpha[i] > 0) ? surface.project(v, p) : p;
+    y[i] = (surface && alpha[i] > 0) ? surface->project(v, p) : p;
     if (!y[i].allFinite()) y[i] = x[i], alpha[i] = 0;
   };
   parallel_for(nv, options.threads, [&](int64_t b, int64_t e) {
@@ -133,6 +134,31 @@ StepResult variational_step(TriMesh& mesh, const StepSurface& surface, const Ste
   }
   r.energy_after = total_energy(mesh);
   return r;
+}
+
+std::vector<Vec3> area_weighted_normals(const TriMesh& mesh) {
+  std::vector<Vec3> n(mesh.n_vertices(), Vec3::Zero());
+  for (auto f : mesh.faces()) {
+    auto it = mesh.cfv_iter(f);
+    const auto a = *it, b = *++it, c = *++it;
+    const Vec3 nf = (mesh.point(b) - mesh.point(a)).cross(mesh.point(c) - mesh.point(a));
+    n[a.idx()] += nf;
+    n[b.idx()] += nf;
+    n[c.idx()] += nf;
+  }
+  for (auto& x : n) {
+    const double l = x.norm();
+    x = l > 0 ? Vec3(x / l) : Vec3(0, 0, 1);
+  }
+  return n;
+}
+
+void tangent_frame(const Vec3& w, Vec3& t1, Vec3& t2) {
+  const Vec3 e = (std::abs(w.x()) > std::abs(w.y()) && std::abs(w.x()) > std::abs(w.z()))
+                     ? Vec3(0, 1, 0)
+                     : Vec3(1, 0, 0);
+  t1 = (e - e.dot(w) * w).normalized();
+  t2 = w.cross(t1);
 }
 
 }  // namespace remesh::optimize

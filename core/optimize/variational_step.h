@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/fitting/reconstruction.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/optimize/step_scaling.h"
-#include "core/optimize/step_surface.h"
 
 namespace remesh::optimize {
 
@@ -38,11 +38,20 @@ struct StepResult {
 
 /// Moves every free vertex (not on the boundary, not locked) by one Jacobi step and writes
 /// the new positions into `mesh`. Topology is unchanged.
-/// @pre triangle mesh without deleted elements; `surface` describes this mesh's current state.
-StepResult variational_step(TriMesh& mesh, const StepSurface& surface,
+/// `surface`: the reconstruction of this mesh's current state (its domain: this mesh) for the
+/// tangent planes (normal) and the projection of moved points (project); null: area-weighted
+/// normals and no projection (pure tangential moves, e.g. on planar test meshes).
+/// @pre triangle mesh without deleted elements.
+StepResult variational_step(TriMesh& mesh, const fitting::Reconstruction* surface,
                             const StepOptions& options = {});
 
 /// Free vertices: not on a boundary, not isolated, not locked.
 std::vector<char> free_vertices(const TriMesh& mesh, const std::vector<char>* locked);
+
+/// Area-weighted unit vertex normals (sum of unnormalized face normals), §1.1 step 1.
+std::vector<Vec3> area_weighted_normals(const TriMesh& mesh);
+
+/// Orthonormal tangents (t1, t2) of a unit normal w, by the rule of §1.2.
+void tangent_frame(const Vec3& w, Vec3& t1, Vec3& t2);
 
 }  // namespace remesh::optimize

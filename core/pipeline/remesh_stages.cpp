@@ -21,14 +21,11 @@
 namespace remesh::pipeline {
 namespace {
 
-adapt::Placement placement_of(Projection p) {
-  switch (p) {
-    case Projection::walf: return adapt::Placement::walf;
-    case Projection::linear: return adapt::Placement::linear;
-    case Projection::walton: return adapt::Placement::walton;
-    case Projection::none: break;
-  }
-  throw InvalidInput("projection none: adaptation needs a point placement (walf, linear, walton)");
+/// Fit options of the reconstruction that adaptation and refinement place points on: the
+/// job's degree, unlike the steps' job_fit_options without one-sided fits; a degree-2 fit
+/// for linear (it only locates).
+fitting::FitOptions placement_fit(fitting::ReconstructionKind kind, int degree) {
+  return {.degree = kind == fitting::ReconstructionKind::linear ? 2 : degree};
 }
 
 // Outer iterations of the adapt stage when the job gives no --optimize count.
@@ -95,18 +92,19 @@ int refine_order(const JobOptions& options) {
 /// points do, else the mesh's own: on a coarse sized mesh its own fits are far less accurate
 /// (ellipsoid, --tolerance 1e-3 --refine quadratic: 4.0e-3 off with its own, against the
 /// input's).
-std::unique_ptr<adapt::PointPlacer> refine_placer(const TriMesh& mesh, const StageContext& ctx) {
-  const auto placement = ctx.options.projection == Projection::none
-                             ? adapt::Placement::linear
-                             : placement_of(ctx.options.projection);
+std::unique_ptr<fitting::Reconstruction> refine_reconstruction(const TriMesh& mesh,
+                                                               const StageContext& ctx) {
+  const auto kind = ctx.options.projection == Projection::none
+                        ? fitting::ReconstructionKind::linear
+                        : reconstruction_kind(ctx.options.projection);
   const auto* in = ctx.measure.input_fitter;
   const bool on_input = in && ctx.options.surface == ReferenceSurface::input &&
-                        placement != adapt::Placement::walton && quality::count_folded(mesh) == 0 &&
-                        quality::count_folded(in->mesh()) == 0;
-  return on_input ? adapt::reference_placer_factory(
-                        std::shared_ptr<const fitting::SurfaceFitter>(in, [](const auto*) {}),
-                        placement)(mesh)
-                  : adapt::make_placer(mesh, placement, ctx.options.degree);
+                        kind != fitting::ReconstructionKind::walton &&
+                        quality::count_folded(mesh) == 0 && quality::count_folded(in->mesh()) == 0;
+  return on_input ? fitting::reference_reconstruction(
+                        std::shared_ptr<const fitting::SurfaceFitter>(in, [](const auto*) {}), kind,
+                        /*hints=*/false)(mesh)
+                  : fitting::make_reconstruction(mesh, kind, placement_fit(kind, ctx.options.degree));
 }
 
 /// The curved elements that the refine stage would make of `mesh` and are farther than
@@ -116,8 +114,8 @@ std::vector<adapt::SizingField::Shrink> curved_excess(const TriMesh& mesh, const
                                                       const fitting::SurfaceFitter& surface,
                                                       double eps) {
   const int order = refine_order(ctx.options);
-  const auto placer = refine_placer(mesh, ctx);
-  const auto ho = refine::refine_uniform(mesh, *placer, order);
+  const auto surface_of_nodes = refine_reconstruction(mesh, ctx);
+  const auto ho = refine::refine_uniform(mesh, *surface_of_nodes, order);
   const auto samples = face_samples(Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1));
   std::vector<adapt::SizingField::Shrink> out;
   for (int e = 0; e < static_cast<int>(ho.elements.size()); ++e) {
@@ -138,45 +136,45 @@ std::vector<adapt::SizingField::Shrink> curved_excess(const TriMesh& mesh, const
 
 }  // namespace
 
-void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
-                        const fitting::SurfaceFitter* reference, int64_t max_vertices,
-                        const features::FeatureCurves* curves, const adapt::SizingField* sizing,
-                        double tolerance) {
-  const auto placement = placement_of(options.projection);
-  adapt::AdaptOptions ao{.h = h, .degree = options.degree, .placement = placement};
-  ao.max_vertices = max_vertices;
+void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, const AdaptPass& pass) {
+  const auto kind = reconstruction_kind(options.projection);
+  if (kind == fitting::ReconstructionKind::none)
+    throw InvalidInput("projection none: adaptation needs a point placement (walf, linear, walton)");
+  const double h = pass.h;
+  adapt::AdaptOptions ao{.h = h, .degree = options.degree};
+  ao.max_vertices = pass.max_vertices;
   ao.contract_boundary = true;  // open boundaries are adapted too (their polyline is kept)
   // Reach the requested h when coarsening, too: edges under 0.7 h are contracted (the halves
   // of a split edge, over 0.75 h, are not). Measured with 0.5 h before: the 100k sphere asked
   // for 2h ended at 44.6k vertices (CGAL 23.8k), now 20.2k; edges in [0.7 h, 1.4 h] on the
   // torus / ellipsoid / spot 98.5 / 97.6 / 96.3 % -> 99.3 / 99.4 / 99.2 %.
   ao.short_abs = 0.7 * h;
-  auto oo = stage_optimize_options(options);
-  oo.curves = curves;
-  adapt::PointPlacerFactory placers = adapt::placer_factory(placement, options.degree);
-  if (reference && placement != adapt::Placement::walton) {
-    // Not owned: the reference outlives the stage.
-    placers = adapt::reference_placer_factory(
-        std::shared_ptr<const fitting::SurfaceFitter>(reference, [](const auto*) {}), placement);
-    oo.fixed_reference = reference;
-    oo.fixed_reference_hints = false;  // splits and contractions renumber the vertices
-  }
+  const fitting::SurfaceFitter* reference =
+      kind == fitting::ReconstructionKind::walton ? nullptr : pass.reference;
+  // Splits and contractions renumber the vertices: no hints.
+  auto oo = stage_optimize_options(options, reference, /*hints=*/false);
+  oo.curves = pass.curves;
+  const fitting::ReconstructionFactory surfaces =
+      reference ? fitting::reference_reconstruction(
+                      std::shared_ptr<const fitting::SurfaceFitter>(reference, [](const auto*) {}),
+                      kind, /*hints=*/false)
+                : fitting::reconstruction_factory(kind, placement_fit(kind, options.degree));
+  const auto* sizing = pass.sizing;
   if (sizing) ao.sizing = [sizing](const Vec3& p) { return (*sizing)(p); };
-  adapt::adapt(mesh, ao, placers);
-  if (sizing && reference && tolerance > 0 && options.refine == RefineOrder::none) {
+  adapt::adapt(mesh, ao, surfaces);
+  if (sizing && pass.reference && pass.tolerance > 0 && options.refine == RefineOrder::none) {
     // A posteriori (flat output): split where a triangle is still farther than eps from the
     // surface, with a 10 % margin (the optimization that follows moves the vertices a little).
     // [Curved output has none: splitting every triangle whose 6-node element was over eps
     // made adaptation passes fold and be undone (ellipsoid, eps 1e-3: 8.6 eps).]
     for (int round = 0; round < 3; ++round) {
-      const auto over = edges_over_tolerance(mesh, *reference, 0.9 * tolerance);
+      const auto over = edges_over_tolerance(mesh, *pass.reference, 0.9 * pass.tolerance);
       if (over.empty()) break;
-      const auto placer = placers(mesh);
-      adapt::split_edges(mesh, over, *placer);
+      adapt::split_edges(mesh, over, *surfaces(mesh));
       mesh.garbage_collection();
     }
   }
-  for (int i = 0; i < optimize_steps; ++i)
+  for (int i = 0; i < pass.optimize_steps; ++i)
     if (!optimize::optimize_iteration(mesh, oo).accepted) break;
 }
 
@@ -222,8 +220,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   // 4.2e-6 before; to 2h: 7.5e-9 against 3.6e-7 with surface iteration.
   std::unique_ptr<fitting::SurfaceFitter> own;
   const fitting::SurfaceFitter* reference = stage_reference(mesh, ctx, /*same_vertices=*/false, own);
-  auto oo = stage_optimize_options(ctx.options);
-  if (reference) oo.fixed_reference = reference, oo.fixed_reference_hints = false;
+  auto oo = stage_optimize_options(ctx.options, reference, /*hints=*/false);
   // Feature vertices slide along the stage input's feature curves.
   const features::FeatureCurves curves(mesh, ctx.options.degree);
   oo.curves = &curves;
@@ -248,6 +245,14 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
            m.dist_to_input_max <= dist_cap;
   };
   TriMesh entry_mesh = mesh;
+  // One adaptation and one optimization iteration per outer iteration.
+  const AdaptPass pass{.h = h,
+                       .optimize_steps = 1,
+                       .reference = reference,
+                       .max_vertices = static_cast<int64_t>(max_vertices),
+                       .curves = &curves,
+                       .sizing = sizing ? &*sizing : nullptr,
+                       .tolerance = tolerance};
   // The best adapted state without new folds, whatever its angle and distance: when no state
   // passes the floor, it is kept if it beats the optimized input on both (below).
   BestState unfloored;
@@ -256,8 +261,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
     if (adapting && it <= n - polish) {
       const int64_t folds_before = ctx.result.history.back().folded;
       TriMesh before = mesh;
-      adapt_and_optimize(mesh, ctx.options, h, 1, reference, static_cast<int64_t>(max_vertices),
-                         &curves, sizing ? &*sizing : nullptr, tolerance);
+      adapt_and_optimize(mesh, ctx.options, pass);
       const int64_t folds = quality::count_folded(mesh);
       if (folds > folds_before || static_cast<double>(mesh.n_vertices()) > max_vertices) {
         ctx.result.warnings.push_back(
@@ -298,8 +302,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
         ctx.begin_iteration("adapt");
         const IterationMetrics prev = ctx.result.history.back();
         TriMesh before = mesh;
-        adapt_and_optimize(mesh, ctx.options, h, 1, reference, static_cast<int64_t>(max_vertices),
-                           &curves, &*sizing, tolerance);
+        adapt_and_optimize(mesh, ctx.options, pass);  // with the shrunk sizing
         optimize::optimize_iteration(mesh, oo);
         ++extra;
         const IterationMetrics& m = ctx.report(mesh, "adapt", n + extra);
@@ -348,7 +351,7 @@ evolve::RemeshHook evolve_remesh_hook(const JobOptions& options, int optimize_st
   return [options, optimize_steps](TriMesh& m, const evolve::RemeshRequest& req) {
     JobOptions jo = options;
     jo.degree = req.degree;
-    adapt_and_optimize(m, jo, req.h, optimize_steps, nullptr);  // the surface moves
+    adapt_and_optimize(m, jo, {.h = req.h, .optimize_steps = optimize_steps});  // the surface moves
   };
 }
 
@@ -359,7 +362,7 @@ void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
   evolve::EvolveOptions eo;
   eo.t_end = o.evolve_time;
   eo.dt = o.evolve_dt;
-  eo.degree = std::max(o.degree, 2);
+  eo.fit.degree = std::max(o.degree, 2);
   eo.adapt_every = o.adapt_every;
   // A sphere reference centred at the origin gives the exact solution r(t) = sqrt(r0^2 - 4t).
   if (ctx.measure.reference && o.reference.rfind("sphere", 0) == 0)
@@ -417,8 +420,8 @@ void run_evolve_stage(TriMesh& mesh, StageContext& ctx) {
 void run_refine_stage(TriMesh& mesh, StageContext& ctx) {
   if (ctx.options.refine == RefineOrder::none) return;
   const double t0 = ctx.elapsed();
-  const auto placer = refine_placer(mesh, ctx);
-  ctx.result.refined = refine::refine_uniform(mesh, *placer, refine_order(ctx.options));
+  const auto surface = refine_reconstruction(mesh, ctx);
+  ctx.result.refined = refine::refine_uniform(mesh, *surface, refine_order(ctx.options));
   if (!(ctx.result.refined->min_jacobian > 0))
     ctx.result.warnings.push_back("refine: non-positive element Jacobian (min scaled " +
                                   std::to_string(ctx.result.refined->min_jacobian) + ")");

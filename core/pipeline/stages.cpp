@@ -7,7 +7,6 @@
 #include <string>
 #include <utility>
 
-#include "core/adapt/point_placer.h"
 #include "core/fitting/surface_fitter.h"
 #include "core/features/feature_curves.h"
 #include "core/features/features.h"
@@ -19,29 +18,24 @@
 
 namespace remesh::pipeline {
 
-optimize::ProjectionKind projection_kind(Projection p) {
+fitting::ReconstructionKind reconstruction_kind(Projection p) {
   switch (p) {
-    case Projection::walf: return optimize::ProjectionKind::walf;
-    case Projection::linear: return optimize::ProjectionKind::linear;
-    case Projection::none: return optimize::ProjectionKind::none;
-    case Projection::walton: return optimize::ProjectionKind::walf;  // via step_surface_factory
+    case Projection::walf: return fitting::ReconstructionKind::walf;
+    case Projection::linear: return fitting::ReconstructionKind::linear;
+    case Projection::walton: return fitting::ReconstructionKind::walton;
+    case Projection::none: return fitting::ReconstructionKind::none;
   }
   throw InvalidInput("projection: unknown method");
 }
 
-optimize::StepSurfaceFactory step_surface_factory(const JobOptions& options) {
-  if (options.projection != Projection::walton) return {};
-  return [](const TriMesh& mesh) {
-    std::shared_ptr<const adapt::PointPlacer> placer =
-        adapt::make_placer(mesh, adapt::Placement::walton, 2);
-    optimize::OwnedStepSurface s;
-    s.surface.normal = [p = placer.get()](VertexHandle v) { return p->fitter().normal(v); };
-    s.surface.project = [p = placer.get()](VertexHandle v, const Vec3& x) {
-      return p->project(v, x);
-    };
-    s.owner = placer;
-    return s;
-  };
+fitting::ReconstructionFactory step_reconstruction(const JobOptions& options,
+                                                   const fitting::SurfaceFitter* reference,
+                                                   bool hints) {
+  const auto kind = reconstruction_kind(options.projection);
+  if (reference && kind != fitting::ReconstructionKind::walton)  // not owned: outlives the stage
+    return fitting::reference_reconstruction(
+        std::shared_ptr<const fitting::SurfaceFitter>(reference, [](const auto*) {}), kind, hints);
+  return fitting::reconstruction_factory(kind, job_fit_options(options));
 }
 
 double StageContext::elapsed() const {
@@ -113,11 +107,12 @@ fitting::FitOptions job_fit_options(const JobOptions& options) {
   return f;
 }
 
-optimize::OptimizeOptions stage_optimize_options(const JobOptions& options) {
+optimize::OptimizeOptions stage_optimize_options(const JobOptions& options,
+                                                 const fitting::SurfaceFitter* reference,
+                                                 bool hints) {
   optimize::OptimizeOptions oo;
   oo.fit = job_fit_options(options);
-  oo.projection = projection_kind(options.projection);
-  oo.surface_factory = step_surface_factory(options);
+  oo.reconstruction = step_reconstruction(options, reference, hints);
   return oo;
 }
 
@@ -144,12 +139,11 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   const double t0 = ctx.elapsed();
   untangle::UntangleOptions uo;
   uo.fit = job_fit_options(ctx.options);
-  uo.projection = projection_kind(ctx.options.projection);
-  uo.surface_factory = step_surface_factory(ctx.options);
   // A fold-free input that only has small angles: smooth on the input's reconstruction (a
   // folded one gets none: its fits are not trusted).
   std::unique_ptr<fitting::SurfaceFitter> own;
-  uo.fixed_reference = stage_reference(mesh, ctx, /*same_vertices=*/true, own);
+  uo.reconstruction =
+      step_reconstruction(ctx.options, stage_reference(mesh, ctx, /*same_vertices=*/true, own));
   // Feature vertices (creases, corners) do not move while untangling.
   std::vector<char> locked;
   if (features::has_interior_features(mesh)) {
@@ -223,7 +217,6 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   const int n = ctx.options.optimize_iterations;
   if (n <= 0) return;
   const double t0 = ctx.elapsed();
-  auto oo = stage_optimize_options(ctx.options);
   // §2.4 fixed reference: the reconstruction of the mesh entering the stage, when it has no
   // folds (a folded mesh's fits are not trusted beyond one iteration). Measured on the 100k
   // lat-long sphere, 5 iterations at d = 3: max |x| - 1 = 3.4e-9 against 7.0e-7 with the
@@ -231,7 +224,8 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   // The pipeline's input when the mesh still has its vertices, else the mesh entering the
   // stage (an untangled input).
   std::unique_ptr<fitting::SurfaceFitter> own;
-  oo.fixed_reference = stage_reference(mesh, ctx, /*same_vertices=*/true, own);
+  auto oo = stage_optimize_options(ctx.options,
+                                   stage_reference(mesh, ctx, /*same_vertices=*/true, own));
   std::deque<double> energies;
   int done = 0;
   int64_t fallbacks = 0;

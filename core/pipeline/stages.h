@@ -13,6 +13,7 @@
 
 #include "core/adapt/sizing.h"
 #include "core/evolve/mcf.h"
+#include "core/fitting/reconstruction.h"
 #include "core/optimize/optimize.h"
 #include "core/pipeline/measure.h"
 #include "core/pipeline/pipeline.h"
@@ -65,13 +66,17 @@ struct BestState {
 void keep_best(TriMesh& mesh, BestState& best, StageContext& context, const std::string& stage,
                int last_iteration);
 
-/// The optimizer's projection for the job's projection method.
-/// @throws InvalidInput for methods the optimizer cannot use.
-optimize::ProjectionKind projection_kind(Projection p);
+/// The reconstruction of the job's projection method (the one mapping of Projection).
+fitting::ReconstructionKind reconstruction_kind(Projection p);
 
-/// For projection methods that the optimizer does not know (Walton–Meek): a factory building
-/// the method's surface on the mesh at the start of each step; empty otherwise.
-optimize::StepSurfaceFactory step_surface_factory(const JobOptions& options);
+/// The reconstruction each optimize or untangle step builds on the mesh at its start: the
+/// job's reconstruction with the job's fits (job_fit_options; Walton–Meek: its own), or, with
+/// `reference` (not walton), the mesh mapped onto that fixed reconstruction (§2.4), each
+/// vertex's search starting from its last location when `hints` (the mesh keeps the
+/// reference's vertices), else spatial. `reference` must outlive the factory.
+fitting::ReconstructionFactory step_reconstruction(const JobOptions& options,
+                                                   const fitting::SurfaceFitter* reference = nullptr,
+                                                   bool hints = true);
 
 /// Fitting options of the job (degree) for the per-iteration reconstructions.
 fitting::FitOptions job_fit_options(const JobOptions& options);
@@ -87,23 +92,32 @@ double target_edge_length(const JobOptions& options, double input_mean_edge);
 /// The job's absolute sizing tolerance (tolerance, or tolerance_rel x the bounding-box
 /// diagonal of `mesh`); 0 without one.
 double sizing_tolerance(const JobOptions& options, const TriMesh& mesh);
-/// Optimizer options of the job (fit degree, projection).
-optimize::OptimizeOptions stage_optimize_options(const JobOptions& options);
-/// One adaptation (split/contract with the job's point placement) followed by up to
-/// `optimize_steps` outer optimization iterations (flips + variational step).
-/// `reference` (optional): the fixed reconstruction that new and moved points go onto
-/// (ReferenceSurface::input); nullptr: reconstructions of the mesh as it is.
-/// `max_vertices` (0 = none): adaptation stops after the round that exceeds it.
-/// `curves` (optional): the feature curves feature vertices slide along (nullptr: those of
-/// the mesh as it is).
-/// `sizing` (optional): error-driven sizing (the local target edge; h is then only the base the
-/// thresholds scale from), with `tolerance` its eps: after adaptation of a flat output, the
-/// longest edge of every triangle farther than 0.9 eps from `reference` (at face_samples) is
-/// split, for up to 3 rounds.
-void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, double h, int optimize_steps,
-                        const fitting::SurfaceFitter* reference, int64_t max_vertices = 0,
-                        const features::FeatureCurves* curves = nullptr,
-                        const adapt::SizingField* sizing = nullptr, double tolerance = 0);
+/// Optimizer options of the job (fit degree; reconstruction: step_reconstruction(options,
+/// reference, hints)).
+optimize::OptimizeOptions stage_optimize_options(const JobOptions& options,
+                                                 const fitting::SurfaceFitter* reference = nullptr,
+                                                 bool hints = true);
+/// What one adapt_and_optimize call works with besides the job's options.
+struct AdaptPass {
+  double h = 0;            ///< target edge length (with `sizing`: the base its thresholds scale from)
+  int optimize_steps = 0;  ///< outer optimization iterations after the adaptation
+  /// The fixed reconstruction that new and moved points go onto (ReferenceSurface::input; it
+  /// must outlive the call); nullptr, and for walton (its patches are rebuilt on the mesh):
+  /// reconstructions of the mesh as it is.
+  const fitting::SurfaceFitter* reference = nullptr;
+  int64_t max_vertices = 0;  ///< adaptation stops after the round that exceeds it (0 = none)
+  /// The feature curves feature vertices slide along (nullptr: those of the mesh as it is).
+  const features::FeatureCurves* curves = nullptr;
+  /// Error-driven sizing (the local target edge), with `tolerance` its eps: after adaptation
+  /// of a flat output, the longest edge of every triangle farther than 0.9 eps from
+  /// `reference` (at face_samples) is split, for up to 3 rounds. nullptr: h everywhere.
+  const adapt::SizingField* sizing = nullptr;
+  double tolerance = 0;
+};
+/// One adaptation (split/contract, new points on the job's reconstruction) followed by up to
+/// `pass.optimize_steps` outer optimization iterations (flips + variational step).
+/// @throws InvalidInput for the projection none (adaptation needs a reconstruction).
+void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, const AdaptPass& pass);
 
 /// The fixed reconstruction a stage projects onto (ReferenceSurface::input): the pipeline
 /// input's when it is fold-free (and, with same_vertices, has the mesh's vertex and face

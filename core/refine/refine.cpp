@@ -145,11 +145,11 @@ HighOrderMesh linear_elements(const TriMesh& mesh) {
   return out;
 }
 
-HighOrderMesh refine_uniform(const adapt::PointPlacer& placer, int order) {
-  return refine_uniform(placer.fitter().mesh(), placer, order);
+HighOrderMesh refine_uniform(const fitting::Reconstruction& surface, int order) {
+  return refine_uniform(surface.mesh(), surface, order);
 }
 
-HighOrderMesh refine_uniform(const TriMesh& mesh, const adapt::PointPlacer& placer, int order) {
+HighOrderMesh refine_uniform(const TriMesh& mesh, const fitting::Reconstruction& surface, int order) {
   if (order != 2 && order != 3)
     throw InvalidInput("refine: order must be 2 or 3, got " + std::to_string(order));
   HighOrderMesh out;
@@ -164,7 +164,7 @@ HighOrderMesh refine_uniform(const TriMesh& mesh, const adapt::PointPlacer& plac
     if (b.idx() < a.idx()) std::swap(a, b);
     edge_first[e.idx()] = static_cast<int>(out.nodes.size());
     for (int k = 1; k <= per_edge; ++k)
-      out.nodes.push_back(placer.edge_point(a, b, static_cast<double>(k) / order));
+      out.nodes.push_back(surface.edge_point(a, b, static_cast<double>(k) / order));
   }
   for (FaceHandle f : mesh.faces()) {
     const auto v = face_vertices(mesh, f);
@@ -178,7 +178,7 @@ HighOrderMesh refine_uniform(const TriMesh& mesh, const adapt::PointPlacer& plac
     }
     if (order == 3) {
       el.push_back(static_cast<int>(out.nodes.size()));
-      out.nodes.push_back(placer.face_point(f, Eigen::Vector3d::Constant(1.0 / 3.0)));
+      out.nodes.push_back(surface.face_point(f, Eigen::Vector3d::Constant(1.0 / 3.0)));
     }
     out.elements.push_back(std::move(el));
   }
@@ -187,8 +187,9 @@ HighOrderMesh refine_uniform(const TriMesh& mesh, const adapt::PointPlacer& plac
 }
 
 HighOrderMesh refine_uniform(const TriMesh& mesh, int order, int degree) {
-  const auto placer = adapt::make_placer(mesh, adapt::Placement::walf, degree);
-  return refine_uniform(*placer, order);
+  const auto surface = fitting::make_reconstruction(mesh, fitting::ReconstructionKind::walf,
+                                                    fitting::FitOptions{.degree = degree});
+  return refine_uniform(*surface, order);
 }
 
 }  // namespace remesh::refine

@@ -6,24 +6,24 @@
 
 #include <array>
 
-#include "core/adapt/point_placer.h"
+#include "core/fitting/reconstruction.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/refine/high_order_mesh.h"
 
 namespace remesh::refine {
 
-/// Refines the placer's reference mesh (placer.fitter().mesh()) to `order` 2 or 3.
+/// Refines the reconstruction's domain mesh (surface.mesh()) to `order` 2 or 3.
 /// Nodes: mesh vertices first (node i = vertex i), then per mesh edge its order-1 interior
 /// nodes, computed once in the canonical direction (lower vertex id first) at t = k/order
-/// with placer.edge_point, then (cubic) one interior node per face at (1/3,1/3,1/3) with
-/// placer.face_point. Elements list nodes in Gmsh/VTK order: vertices, edge nodes along
+/// with surface.edge_point, then (cubic) one interior node per face at (1/3,1/3,1/3) with
+/// surface.face_point. Elements list nodes in Gmsh/VTK order: vertices, edge nodes along
 /// 0->1, 1->2, 2->0 (reversed where the element runs against the canonical direction),
 /// interior node. min_jacobian is set by min_scaled_jacobian.
 /// @throws InvalidInput if order is not 2 or 3.
-HighOrderMesh refine_uniform(const adapt::PointPlacer& placer, int order);
-/// The same for `mesh` with a placer whose handles are mesh's (e.g. reference_placer_factory's:
-/// the extra nodes on a fixed reconstruction such as the job input's).
-HighOrderMesh refine_uniform(const TriMesh& mesh, const adapt::PointPlacer& placer, int order);
+HighOrderMesh refine_uniform(const fitting::Reconstruction& surface, int order);
+/// The same for `mesh`, whose handles are the reconstruction's (its domain mesh, or the first
+/// vertices of a one-sided fit's cut mesh).
+HighOrderMesh refine_uniform(const TriMesh& mesh, const fitting::Reconstruction& surface, int order);
 
 /// Convenience: WALF of degree `degree` built on `mesh` (no deleted elements).
 HighOrderMesh refine_uniform(const TriMesh& mesh, int order, int degree);

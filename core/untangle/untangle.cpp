@@ -3,32 +3,25 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/optimize/optimize.h"
 #include "core/optimize/variational_step.h"
 #include "core/quality/quality.h"
 
 namespace remesh::untangle {
-
 
 UntangleIterationResult untangle_iteration(TriMesh& mesh, const UntangleOptions& options) {
   UntangleIterationResult r;
   r.valence_flips =
       ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::valence, .policy = options.flip_policy})
           .flips;
-  if (options.surface_factory) {
-    const auto owned = options.surface_factory(mesh);
-    r.smoothing = smoothing_step(mesh, owned.surface, options.threads, options.locked);
-  } else if (options.fixed_reference) {
-    optimize::FixedReference fixed(*options.fixed_reference, mesh);
-    r.smoothing = smoothing_step(mesh, fixed.surface(options.projection), options.threads,
-                                 options.locked);
+  std::unique_ptr<fitting::Reconstruction> surface;
+  if (options.reconstruction) {
+    surface = options.reconstruction(mesh);
   } else {
     auto fit = options.fit;
     fit.threads = options.threads;
-    const fitting::SurfaceFitter fitter(mesh, fit);
-    r.smoothing = smoothing_step(mesh, optimize::make_step_surface(fitter, options.projection),
-                                 options.threads, options.locked);
+    surface = fitting::make_reconstruction(mesh, fitting::ReconstructionKind::walf, fit);
   }
+  r.smoothing = smoothing_step(mesh, surface.get(), options.threads, options.locked);
   r.angle_flips =
       ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::angle, .policy = options.flip_policy})
           .flips;

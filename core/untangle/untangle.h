@@ -1,18 +1,19 @@
 #pragma once
 /// @file untangle.h
 /// Untangling of mildly folded meshes (docs/ALGORITHMS.md §7, paper §4.2): weighted Laplacian
-/// smoothing with projection onto WALF of the old mesh, interleaved with valence flips
+/// smoothing with projection onto the reconstruction of the old mesh (WALF by default, or
+/// any fitting::Reconstruction, e.g. a fixed reference, §2.4), interleaved with valence flips
 /// (before) and angle flips (after), until no fold is left and the minimum angle is > 5 deg.
 
 #include <cstdint>
 #include <functional>
 #include <vector>
 
+#include "core/fitting/reconstruction.h"
 #include "core/fitting/surface_fitter.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/ops/edge_flip.h"
 #include "core/optimize/smoothing.h"
-#include "core/optimize/step_surface.h"
 
 namespace remesh::untangle {
 
@@ -22,18 +23,15 @@ using optimize::SmoothingResult;
 using optimize::smoothing_step;
 
 struct UntangleOptions {
-  fitting::FitOptions fit;  ///< WALF built on the mesh at the start of each iteration
-  optimize::ProjectionKind projection = optimize::ProjectionKind::walf;
+  fitting::FitOptions fit;  ///< the default WALF (built on the mesh at each iteration's start)
   int max_iterations = 50;       ///< §7.3 cap [ours]
   double min_angle_deg = 5;      ///< done when no fold and min angle above this
   int threads = 0;               ///< 0 = hardware threads
   ops::FlipPolicy flip_policy;   ///< which edges may flip (boundary never)
   const std::vector<char>* locked = nullptr;  ///< extra fixed vertices, optional
-  /// Optional per-iteration reference other than WALF/linear (takes precedence).
-  optimize::StepSurfaceFactory surface_factory;
-  /// Optional fixed reference (§2.4, as optimize::OptimizeOptions::fixed_reference): for a
-  /// fold-free mesh whose small angles alone call for smoothing; `projection` still applies.
-  const fitting::SurfaceFitter* fixed_reference = nullptr;
+  /// Builds the reconstruction of each iteration on the mesh after the valence flips (as
+  /// optimize::OptimizeOptions::reconstruction). Empty: the WALF of the mesh with `fit`.
+  fitting::ReconstructionFactory reconstruction;
 };
 
 struct UntangleIterationResult {
@@ -44,7 +42,8 @@ struct UntangleIterationResult {
   bool done = false;         ///< folded == 0 and min angle > options.min_angle_deg
 };
 
-/// One iteration of §7.3: valence flips, WALF of the mesh, smoothing + projection, angle flips.
+/// One iteration of §7.3: valence flips, reconstruction of the mesh, smoothing + projection,
+/// angle flips.
 UntangleIterationResult untangle_iteration(TriMesh& mesh, const UntangleOptions& options);
 
 struct UntangleResult {

@@ -1,6 +1,7 @@
 // Mesh adaptation (docs/ALGORITHMS.md §6, §12.7): topology invariants, link test, quality after
 // adapting to h, and geometric accuracy of coarsening/refining.
 #include "core/adapt/adapt.h"
+#include "core/adapt/detail/passes.h"
 
 #include <gtest/gtest.h>
 
@@ -53,7 +54,7 @@ TEST(LinkCondition, RejectsTopologyChangingCollapse) {
     const bool tube_edge = a.idx() / 3 == b.idx() / 3;  // both on one 3-vertex tube circle
     if (tube_edge) {
       EXPECT_FALSE(link_condition(mesh, h));
-      EXPECT_FALSE(collapse_valid(mesh, h, mesh.point(b), t));
+      EXPECT_FALSE(detail::collapse_valid(mesh, h, mesh.point(b), t));
       ++rejected;
     } else if (link_condition(mesh, h)) {
       ++accepted;
@@ -86,15 +87,15 @@ TEST(Adapt, SinglePassesCountAndKeepManifold) {
   const int chi = euler_characteristic(mesh);
   const double h0 = quality::mean_edge_length(mesh);
   {
-    const auto placer = make_placer(mesh, Placement::walf, 2);
-    const int64_t n = split_pass(mesh, resolve_thresholds({.h = 0.5 * h0}), *placer);
+    const auto surface = fitting::make_reconstruction(mesh, fitting::ReconstructionKind::walf);
+    const int64_t n = detail::split_pass(mesh, resolve_thresholds({.h = 0.5 * h0}), *surface);
     mesh.garbage_collection();
     EXPECT_GT(n, 0);
     EXPECT_EQ(euler_characteristic(mesh), chi);
   }
   {
-    const auto placer = make_placer(mesh, Placement::walf, 2);
-    const auto [n, rej] = contract_pass(mesh, resolve_thresholds({.h = 3.0 * h0}), *placer);
+    const auto surface = fitting::make_reconstruction(mesh, fitting::ReconstructionKind::walf);
+    const auto [n, rej] = detail::contract_pass(mesh, resolve_thresholds({.h = 3.0 * h0}), *surface);
     mesh.garbage_collection();
     EXPECT_GT(n, 0) << "rejected " << rej;
     EXPECT_EQ(euler_characteristic(mesh), chi);

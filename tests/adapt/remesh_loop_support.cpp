@@ -89,8 +89,7 @@ int valence_flips(TriMesh& mesh) {
   });
 }
 
-int smooth_step(TriMesh& mesh, const adapt::PointPlacer& placer) {
-  const auto& fitter = placer.fitter();
+int smooth_step(TriMesh& mesh, const fitting::Reconstruction& surface) {
   const size_t nv = mesh.n_vertices();
   std::vector<Vec3> target(nv);
   std::vector<char> moving(nv, 0);
@@ -110,7 +109,7 @@ int smooth_step(TriMesh& mesh, const adapt::PointPlacer& placer) {
     }
     if (!(wsum > 0)) continue;
     Vec3 d = c / wsum - mesh.point(v);
-    const Vec3 n = fitter.normal(v);
+    const Vec3 n = surface.normal(v);
     d -= d.dot(n) * n;
     target[v.idx()] = mesh.point(v) + d;
     moving[v.idx()] = 1;
@@ -124,7 +123,7 @@ int smooth_step(TriMesh& mesh, const adapt::PointPlacer& placer) {
     for (VertexHandle v : mesh.vertices()) {
       if (!moving[v.idx()]) continue;
       const Vec3 p = old[v.idx()] + alpha[v.idx()] * (target[v.idx()] - old[v.idx()]);
-      mesh.set_point(v, alpha[v.idx()] > 0 ? placer.project(v, p) : old[v.idx()]);
+      mesh.set_point(v, alpha[v.idx()] > 0 ? surface.project(v, p) : old[v.idx()]);
     }
     bool bad = false;
     for (FaceHandle f : mesh.faces()) {
@@ -146,17 +145,17 @@ int smooth_step(TriMesh& mesh, const adapt::PointPlacer& placer) {
 }
 
 void remesh_loop(TriMesh& mesh, const LoopOptions& o) {
-  const adapt::PointPlacerFactory factory =
-      o.factory ? o.factory : adapt::placer_factory(o.placement, o.degree);
+  const int degree = o.reconstruction == fitting::ReconstructionKind::linear ? 2 : o.degree;
+  const fitting::ReconstructionFactory factory =
+      o.factory ? o.factory
+                : fitting::reconstruction_factory(o.reconstruction, {.degree = degree});
   for (int it = 0; it < o.iterations; ++it) {
-    adapt::adapt(mesh,
-                 {.h = o.h, .degree = o.degree, .placement = o.placement,
-                  .short_abs = o.short_abs_rel * o.h},
+    adapt::adapt(mesh, {.h = o.h, .degree = o.degree, .short_abs = o.short_abs_rel * o.h},
                  factory);
     valence_flips(mesh);
     for (int s = 0; s < o.smooth_steps; ++s) {
-      const auto placer = factory(mesh);
-      smooth_step(mesh, *placer);
+      const auto surface = factory(mesh);
+      smooth_step(mesh, *surface);
       delaunay_flips(mesh);
     }
   }

@@ -19,9 +19,9 @@ namespace {
 
 struct Row {
   std::string name;
-  Placement placement;
+  fitting::ReconstructionKind kind;
   int degree;
-  PointPlacerFactory factory;  // empty: placer_factory(placement, degree)
+  fitting::ReconstructionFactory factory;  // empty: the loop's for kind and degree
   std::vector<double> err_h, err_k;
   std::vector<size_t> verts;
   // The paper's Table 1 (H errors, K errors) for comparison.
@@ -37,16 +37,17 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
   // (WaltonNormals::mesh). The last row, not in the paper, gives the patches degree-2 fitted
   // normals instead (a hybrid with WALF's fits); it is reported, and only checked against
   // the fact that it converges.
-  const PointPlacerFactory walton_fitted = [](const TriMesh& m) {
-    return make_walton_placer(m, WaltonNormals::fitted);
+  const fitting::ReconstructionFactory walton_fitted = [](const TriMesh& m) {
+    return fitting::make_walton_reconstruction(m, fitting::WaltonNormals::fitted);
   };
+  using enum fitting::ReconstructionKind;
   std::vector<Row> rows = {
-      {"Linear", Placement::linear, 2, {}, {}, {}, {}, {0.6, 0.35, 0.83}, {2.29, 1.64, 3.09}},
-      {"Walton's", Placement::walton, 2, {}, {}, {}, {}, {0.6, 0.29, 0.21}, {2.27, 1.40, 0.96}},
-      {"WALF deg 2", Placement::walf, 2, {}, {}, {}, {}, {0.6, 0.27, 0.11}, {2.29, 1.36, 0.52}},
-      {"WALF deg 3", Placement::walf, 3, {}, {}, {}, {}, {0.54, 0.20, 0.066}, {1.73, 0.86, 0.30}},
-      {"WALF deg 4", Placement::walf, 4, {}, {}, {}, {}, {0.45, 0.085, 0.0074}, {1.24, 0.28, 0.03}},
-      {"Walton+fit", Placement::walton, 2, walton_fitted, {}, {}, {}, {NAN, NAN, NAN}, {NAN, NAN, NAN}},
+      {"Linear", linear, 2, {}, {}, {}, {}, {0.6, 0.35, 0.83}, {2.29, 1.64, 3.09}},
+      {"Walton's", walton, 2, {}, {}, {}, {}, {0.6, 0.29, 0.21}, {2.27, 1.40, 0.96}},
+      {"WALF deg 2", walf, 2, {}, {}, {}, {}, {0.6, 0.27, 0.11}, {2.29, 1.36, 0.52}},
+      {"WALF deg 3", walf, 3, {}, {}, {}, {}, {0.54, 0.20, 0.066}, {1.73, 0.86, 0.30}},
+      {"WALF deg 4", walf, 4, {}, {}, {}, {}, {0.45, 0.085, 0.0074}, {1.24, 0.28, 0.03}},
+      {"Walton+fit", walton, 2, walton_fitted, {}, {}, {}, {NAN, NAN, NAN}, {NAN, NAN, NAN}},
   };
   const auto t0 = std::chrono::steady_clock::now();
   for (double h : hs) {
@@ -56,7 +57,7 @@ TEST(Table1, TorusCurvatureConvergenceByPlacementMethod) {
       test_support::remesh_loop(
           mesh, {.h = h,
                  .degree = row.degree,
-                 .placement = row.placement,
+                 .reconstruction = row.kind,
                  .iterations = 3,
                  .short_abs_rel = 0.7,
                  .factory = row.factory});  // absolute shortness as in the pipeline's adapt

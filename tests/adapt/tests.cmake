@@ -1,4 +1,3 @@
-remesh_add_test(walton_test ${CMAKE_CURRENT_LIST_DIR}/walton_test.cpp)
 remesh_add_test(adapt_test ${CMAKE_CURRENT_LIST_DIR}/adapt_test.cpp)
 remesh_add_test(adapt_table1_test ${CMAKE_CURRENT_LIST_DIR}/table1_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/remesh_loop_support.cpp)

@@ -55,7 +55,7 @@ Trace run(bool with_adaptation) {
               q0.min_angle_deg, q0.edge_min, q0.edge_max);
   EvolveOptions o;
   o.t_end = 0.14;
-  o.degree = 2;
+  o.fit.degree = 2;
   o.h = kH;
   o.dt = 0.1 * (0.6 * kH) * (0.6 * kH);  // 0.1 h_min^2 with h_min ~ 0.6 h, fixed for both runs
   Trace tr;

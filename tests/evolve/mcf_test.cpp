@@ -31,7 +31,7 @@ SphereRun run_sphere(int level, int d, double c) {
   TriMesh mesh = shapes::icosphere(level, 1.0);
   EvolveOptions o;
   o.t_end = 0.1;
-  o.degree = d;
+  o.fit.degree = d;
   o.dt_factor = c;
   o.sphere_radius = 1.0;
   SphereRun r;
@@ -138,7 +138,7 @@ TEST(MeanCurvatureFlow, ValidatesOptions) {
   o.t_end = 0.01;
   auto expect_bad = [&](EvolveOptions x) { EXPECT_THROW(evolve(mesh, x), InvalidInput); };
   EvolveOptions x = o;
-  x.degree = 1;
+  x.fit.degree = 1;
   expect_bad(x);
   x = o;
   x.dt = -1;

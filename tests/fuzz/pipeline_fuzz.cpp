@@ -84,7 +84,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     opt.fit.threads = 1;
     opt.step.threads = 1;
     opt.threads = 1;
-    opt.projection = walf ? optimize::ProjectionKind::walf : optimize::ProjectionKind::linear;
+    opt.reconstruction = fitting::reconstruction_factory(
+        walf ? fitting::ReconstructionKind::walf : fitting::ReconstructionKind::linear, opt.fit);
     out = mesh;
     optimize::optimize_iteration(out, opt);
   } catch (const std::exception& e) {

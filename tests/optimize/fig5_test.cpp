@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,8 @@ struct Row {
   double h, min_angle, dist, normal, mean;
 };
 
-std::vector<Row> study(const std::string& spec, double g1, int degree, ProjectionKind proj) {
+std::vector<Row> study(const std::string& spec, double g1, int degree,
+                       fitting::ReconstructionKind proj) {
   const auto surf = shapes::parse_reference(spec);
   std::vector<Row> rows;
   for (int k = 0; k < 4; ++k) {
@@ -36,11 +38,13 @@ std::vector<Row> study(const std::string& spec, double g1, int degree, Projectio
     // WALF: fixed reference (§2.4) = degree-d WALF of the input marching mesh, so projection
     // errors do not accumulate over the iterations (measured: slightly better orders than the
     // per-iteration WALF, see below). Linear: per-iteration faceted projection.
-    const fitting::SurfaceFitter reference(mesh, {.degree = degree});
+    const auto reference =
+        std::make_shared<const fitting::SurfaceFitter>(mesh, fitting::FitOptions{.degree = degree});
     OptimizeOptions o;
     o.fit.degree = degree;
-    o.projection = proj;
-    if (proj == ProjectionKind::walf) o.fixed_reference = &reference;
+    o.reconstruction = proj == fitting::ReconstructionKind::walf
+                           ? fitting::reference_reconstruction(reference, proj, /*hints=*/true)
+                           : fitting::reconstruction_factory(proj, o.fit);
     for (int it = 0; it < kIterations; ++it)
       if (!optimize_iteration(mesh, o).accepted) break;
     const fitting::SurfaceFitter fitter(mesh, {.degree = degree});
@@ -75,7 +79,7 @@ const Case kCases[] = {{"ellipsoid:a=1,b=2,c=3", 0.2}, {"torus:R=1,r=0.3", 0.1}}
 
 void check_orders(const Case& c, int d, bool check_mean_curvature = true) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto rows = study(c.spec, c.g1, d, ProjectionKind::walf);
+  const auto rows = study(c.spec, c.g1, d, fitting::ReconstructionKind::walf);
   print(c.spec, d, rows);
   std::printf("   (%.1f s)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -121,7 +125,7 @@ TEST(Fig5, EllipsoidWalfNormalOrderDegree2) { check_orders(kCases[0], 2, false);
 
 TEST(Fig5, LinearProjectionLosesCurvatureConvergence) {
   // The collapse shows on the coarser grids already (g_1 = 0.2: 4x fewer vertices).
-  const auto rows = study(kCases[1].spec, 2 * kCases[1].g1, 2, ProjectionKind::linear);
+  const auto rows = study(kCases[1].spec, 2 * kCases[1].g1, 2, fitting::ReconstructionKind::linear);
   print(std::string(kCases[1].spec) + " linear", 2, rows);
   EXPECT_LT(order(rows, &Row::mean), 1.0);
 }

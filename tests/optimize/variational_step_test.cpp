@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <utility>
+
+#include "core/fitting/reconstruction.h"
 #include "core/optimize/isometry_energy.h"
 #include "core/quality/quality.h"
 #include "tests/optimize/planar_meshes.h"
@@ -10,11 +14,27 @@
 namespace remesh::optimize {
 namespace {
 
-StepSurface planar_surface() {
-  StepSurface s;
-  s.normal = [](VertexHandle) { return Vec3(0, 0, 1); };
-  return s;
-}
+/// The plane z = 0 of a planar test mesh: normal +z, points stay where they are put, except
+/// with a `shift` (a hostile projection that moves the points of some vertices).
+class Plane final : public fitting::Reconstruction {
+ public:
+  explicit Plane(const TriMesh& mesh, std::function<Vec3(VertexHandle)> shift = {})
+      : mesh_(mesh), shift_(std::move(shift)) {}
+  fitting::ReconstructionKind kind() const override { return fitting::ReconstructionKind::none; }
+  const TriMesh& mesh() const override { return mesh_; }
+  Vec3 edge_point(VertexHandle a, VertexHandle b, double t) const override {
+    return (1.0 - t) * mesh_.point(a) + t * mesh_.point(b);
+  }
+  Vec3 face_point(FaceHandle, const Eigen::Vector3d&) const override { return Vec3::Zero(); }
+  Vec3 project(VertexHandle v, const Vec3& p) const override {
+    return shift_ ? Vec3(p + shift_(v)) : p;
+  }
+  Vec3 normal(VertexHandle) const override { return Vec3(0, 0, 1); }
+
+ private:
+  const TriMesh& mesh_;
+  std::function<Vec3(VertexHandle)> shift_;
+};
 
 TEST(PrismFoldTest, RootOfTheNormalFlip) {
   const Vec3 x1(0, 0, 0), x2(1, 0, 0), x3(0, 1, 0), z(0, 0, 0);
@@ -30,6 +50,7 @@ TEST(PrismFoldTest, RootOfTheNormalFlip) {
 TEST(VariationalStep, TangentialStepNeverIncreasesEnergyOnJitteredPlane) {
   for (double jitter : {0.1, 0.25, 0.4}) {
     auto mesh = testing_meshes::jittered_grid(12, jitter);
+    const Plane planar(mesh);
     const auto free = free_vertices(mesh, nullptr);
     std::vector<Vec3> boundary;
     for (auto v : mesh.vertices())
@@ -39,7 +60,7 @@ TEST(VariationalStep, TangentialStepNeverIncreasesEnergyOnJitteredPlane) {
     std::printf("jitter %.2f: E0 = %.4f min angle %.2f", jitter, e0,
                 quality::min_angle(mesh) * 180 / M_PI);
     for (int it = 0; it < 15; ++it) {
-      const auto r = variational_step(mesh, planar_surface());
+      const auto r = variational_step(mesh, &planar);
       EXPECT_LE(r.energy_after, r.energy_before + 1e-12) << "iteration " << it;
       EXPECT_NEAR(r.energy_before, e, 1e-9);
       e = r.energy_after;
@@ -61,9 +82,10 @@ TEST(VariationalStep, TangentialStepNeverIncreasesEnergyOnJitteredPlane) {
 TEST(VariationalStep, StepsConverge) {
   // Repeated Jacobi steps settle: the displacements shrink by orders of magnitude.
   auto mesh = testing_meshes::jittered_grid(8, 0.2);
-  const double first = variational_step(mesh, planar_surface()).max_displacement;
-  for (int it = 0; it < 40; ++it) variational_step(mesh, planar_surface());
-  const auto r = variational_step(mesh, planar_surface());
+  const Plane planar(mesh);
+  const double first = variational_step(mesh, &planar).max_displacement;
+  for (int it = 0; it < 40; ++it) variational_step(mesh, &planar);
+  const auto r = variational_step(mesh, &planar);
   std::printf("max displacement: first step %.3e, step 42 %.3e\n", first, r.max_displacement);
   EXPECT_LT(r.max_displacement, 0.02 * first);
 }
@@ -91,12 +113,9 @@ TEST(VariationalStep, LengthCapAndFoldTestLimitAlpha) {
 
 TEST(VariationalStep, PostCheckBacktracksAProjectionThatFolds) {
   auto mesh = testing_meshes::jittered_grid(6, 0.3);
-  StepSurface s = planar_surface();
   // A hostile "projection" that throws vertex 8 far away: the post-check must undo it.
-  s.project = [](VertexHandle v, const Vec3& p) {
-    return v.idx() == 8 ? Vec3(p + Vec3(5, 5, 0)) : p;
-  };
-  const auto r = variational_step(mesh, s);
+  const Plane hostile(mesh, [](VertexHandle v) { return v.idx() == 8 ? Vec3(5, 5, 0) : Vec3::Zero(); });
+  const auto r = variational_step(mesh, &hostile);
   EXPECT_GT(r.backtrack_rounds, 0);
   EXPECT_GT(r.reset, 0);
   EXPECT_EQ(quality::count_folded(mesh), 0);

@@ -1,10 +1,10 @@
-#include "core/adapt/walton.h"
+#include "core/fitting/walton.h"
 
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
-namespace remesh::adapt {
+namespace remesh::fitting {
 namespace {
 
 using Bary = Eigen::Vector3d;
@@ -197,4 +197,4 @@ Vec3 WaltonSurface::project(VertexHandle near, const Vec3& p) const {
   return evaluate(loc.face, loc.bary);
 }
 
-}  // namespace remesh::adapt
+}  // namespace remesh::fitting

@@ -1,5 +1,5 @@
 // Walton–Meek G1 quartic patches (docs/ALGORITHMS.md §9.2, §12.9).
-#include "core/adapt/walton.h"
+#include "core/fitting/walton.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
 
-namespace remesh::adapt {
+namespace remesh::fitting {
 namespace {
 
 TEST(WaltonCubic, BoundaryTangentsAreOrthogonalToNormals) {
@@ -117,9 +117,9 @@ TEST_F(WaltonSphere, ProjectionIsCloseToTheSphere) {
 }
 
 }  // namespace
-}  // namespace remesh::adapt
+}  // namespace remesh::fitting
 
-namespace remesh::adapt {
+namespace remesh::fitting {
 namespace {
 
 // Accuracy of the patches themselves on torus marching meshes (g = 0.1, 0.05, 0.025): the
@@ -160,4 +160,4 @@ TEST(WaltonNormals, MaxWeightsAreExactOnASphere) {
 }
 
 }  // namespace
-}  // namespace remesh::adapt
+}  // namespace remesh::fitting

@@ -14,7 +14,7 @@
 #include "core/fitting/surface_fitter.h"
 #include "core/mesh/tri_mesh.h"
 
-namespace remesh::adapt {
+namespace remesh::fitting {
 
 /// Where the patches' vertex normals come from.
 /// - mesh: Max's weights (N. Max, 1999), sum over the incident triangles of
@@ -95,4 +95,4 @@ class WaltonSurface {
   std::shared_ptr<const fitting::SurfaceFitter> fitter_;
 };
 
-}  // namespace remesh::adapt
+}  // namespace remesh::fitting
