@@ -12,6 +12,7 @@
 
 #include "core/features/feature_curves.h"
 #include "core/features/features.h"
+#include "core/geometry/angles.h"
 #include "core/mesh/curve.h"
 #include "core/quality/intersection_guard.h"
 #include "core/quality/self_intersection.h"
@@ -31,11 +32,6 @@ struct EdgeStats {
   double face_lmax[2] = {0, 0};       // longest edge of each triangle
 };
 
-double angle_at(const Vec3& apex, const Vec3& p, const Vec3& q) {
-  const Vec3 u = p - apex, v = q - apex;
-  return std::atan2(u.cross(v).norm(), u.dot(v));
-}
-
 EdgeStats edge_stats(const TriMesh& mesh, EdgeHandle e) {
   EdgeStats s;
   s.len = mesh.calc_edge_length(e);
@@ -49,9 +45,9 @@ EdgeStats edge_stats(const TriMesh& mesh, EdgeHandle e) {
     s.face_lmax[side] = std::max({s.len, l1, l2});
     s.lmax = std::max({s.lmax, l1, l2});
     s.lmin = std::min({s.lmin, l1, l2});
-    s.opp_angle[side] = angle_at(mesh.point(mesh.to_vertex_handle(hn)),
-                                 mesh.point(mesh.from_vertex_handle(h)),
-                                 mesh.point(mesh.to_vertex_handle(h)));
+    s.opp_angle[side] = geometry::corner_angle(mesh.point(mesh.to_vertex_handle(hn)),
+                                               mesh.point(mesh.from_vertex_handle(h)),
+                                               mesh.point(mesh.to_vertex_handle(h)));
   }
   return s;
 }

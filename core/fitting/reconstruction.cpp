@@ -74,8 +74,9 @@ class Walton final : public Reconstruction {
 class OnReference final : public Reconstruction {
  public:
   OnReference(const TriMesh& mesh, std::shared_ptr<const SurfaceFitter> reference,
-              ReconstructionKind kind, bool hints)
-      : mesh_(mesh), ref_(std::move(reference)), kind_(kind),
+              ReconstructionKind kind, bool hints, bool copy_domain)
+      : own_(copy_domain ? std::optional<TriMesh>(mesh) : std::nullopt),
+        mesh_(own_ ? *own_ : mesh), ref_(std::move(reference)), kind_(kind),
         hint_(hints ? ref_->mesh().n_vertices() : 0) {
     for (size_t i = 0; i < hint_.size(); ++i) hint_[i] = VertexHandle(static_cast<int>(i));
   }
@@ -127,7 +128,8 @@ class OnReference final : public Reconstruction {
     return loc;
   }
 
-  TriMesh mesh_;
+  std::optional<TriMesh> own_;  ///< the copy of the domain mesh (copy_domain)
+  const TriMesh& mesh_;          ///< own_, or the caller's mesh
   std::shared_ptr<const SurfaceFitter> ref_;
   ReconstructionKind kind_;
   /// Per domain vertex: where its next search starts (written by queries on that vertex).
@@ -152,12 +154,13 @@ ReconstructionFactory reconstruction_factory(ReconstructionKind kind, const FitO
 }
 
 ReconstructionFactory reference_reconstruction(std::shared_ptr<const SurfaceFitter> reference,
-                                               ReconstructionKind kind, bool hints) {
+                                               ReconstructionKind kind, bool hints,
+                                               bool copy_domain) {
   if (kind == ReconstructionKind::walton)
     throw InvalidInput("reconstruction walton: no fixed reference (Walton patches are rebuilt)");
-  return [reference = std::move(reference), kind, hints](const TriMesh& mesh)
+  return [reference = std::move(reference), kind, hints, copy_domain](const TriMesh& mesh)
              -> std::unique_ptr<Reconstruction> {
-    return std::make_unique<OnReference>(mesh, reference, kind, hints);
+    return std::make_unique<OnReference>(mesh, reference, kind, hints, copy_domain);
   };
 }
 

@@ -83,7 +83,12 @@ ReconstructionFactory reconstruction_factory(ReconstructionKind kind, const FitO
 /// when that fails, and for vertices beyond the reference's count); without, every search is
 /// spatial. Normals: the reference's fitted normals at the location of the vertex, blended
 /// with the barycentrics. walton: @throws InvalidInput (its patches are rebuilt per mesh).
+/// copy_domain false: the domain is the caller's mesh itself, not a copy (no copy per
+/// iteration: for the optimize and untangle steps, which ask about a vertex before they move
+/// it and do not change the connectivity while the reconstruction lives); the mesh must
+/// outlive the reconstruction.
 ReconstructionFactory reference_reconstruction(std::shared_ptr<const SurfaceFitter> reference,
-                                               ReconstructionKind kind, bool hints);
+                                               ReconstructionKind kind, bool hints,
+                                               bool copy_domain = true);
 
 }  // namespace remesh::fitting

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/geometry/frame.h"
 #include "core/optimize/isometry_energy.h"
 #include "core/util/parallel.h"
 
@@ -154,11 +155,9 @@ std::vector<Vec3> area_weighted_normals(const TriMesh& mesh) {
 }
 
 void tangent_frame(const Vec3& w, Vec3& t1, Vec3& t2) {
-  const Vec3 e = (std::abs(w.x()) > std::abs(w.y()) && std::abs(w.x()) > std::abs(w.z()))
-                     ? Vec3(0, 1, 0)
-                     : Vec3(1, 0, 0);
-  t1 = (e - e.dot(w) * w).normalized();
-  t2 = w.cross(t1);
+  const geometry::Frame fr = geometry::tangent_frame(w);
+  t1 = fr.t1;
+  t2 = fr.t2;
 }
 
 }  // namespace remesh::optimize

@@ -40,7 +40,8 @@ fitting::ReconstructionFactory step_reconstruction(const JobOptions& options,
   const auto kind = reconstruction_kind(options.projection);
   if (reference && kind != fitting::ReconstructionKind::walton)  // not owned: outlives the stage
     return fitting::reference_reconstruction(
-        std::shared_ptr<const fitting::SurfaceFitter>(reference, [](const auto*) {}), kind, hints);
+        std::shared_ptr<const fitting::SurfaceFitter>(reference, [](const auto*) {}), kind, hints,
+        /*copy_domain=*/false);
   return fitting::reconstruction_factory(kind, job_fit_options(options));
 }
 
