@@ -153,6 +153,13 @@ ReconstructionFactory reconstruction_factory(ReconstructionKind kind, const FitO
   return [kind, fit](const TriMesh& mesh) { return make_reconstruction(mesh, kind, fit); };
 }
 
+std::unique_ptr<Reconstruction> reconstruct(const ReconstructionFactory& factory,
+                                            const TriMesh& mesh, FitOptions fit, int threads) {
+  if (factory) return factory(mesh);
+  fit.threads = threads;
+  return make_reconstruction(mesh, ReconstructionKind::walf, fit);
+}
+
 ReconstructionFactory reference_reconstruction(std::shared_ptr<const SurfaceFitter> reference,
                                                ReconstructionKind kind, bool hints,
                                                bool copy_domain) {

@@ -75,6 +75,11 @@ std::unique_ptr<Reconstruction> make_walton_reconstruction(const TriMesh& mesh,
 /// A factory for make_reconstruction(·, kind, fit).
 ReconstructionFactory reconstruction_factory(ReconstructionKind kind, const FitOptions& fit = {});
 
+/// `factory`'s reconstruction of `mesh`, or the WALF of `mesh` with `fit` and `threads` when
+/// the factory is empty (the optimize and untangle steps' default).
+std::unique_ptr<Reconstruction> reconstruct(const ReconstructionFactory& factory,
+                                            const TriMesh& mesh, FitOptions fit, int threads);
+
 /// A factory of reconstructions that map the domain mesh onto a fixed reference (§2.4):
 /// points are located on `reference` and evaluated on its WALF (walf) or its flat triangles
 /// (linear; none: not projected). Edge and face points: the domain mesh's straight point,

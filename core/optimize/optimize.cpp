@@ -131,14 +131,8 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
   }
   if (features && !curves) curves = &own_curves.emplace(mesh, options.fit.degree);
   {
-    std::unique_ptr<fitting::Reconstruction> surface;
-    if (options.reconstruction) {
-      surface = options.reconstruction(mesh);
-    } else {
-      auto fit = options.fit;
-      fit.threads = options.threads;
-      surface = fitting::make_reconstruction(mesh, fitting::ReconstructionKind::walf, fit);
-    }
+    const auto surface =
+        fitting::reconstruct(options.reconstruction, mesh, options.fit, options.threads);
     if (amin < options.smoothing_below_deg) {
       r.smoothed = true;
       const auto s = smoothing_step(mesh, surface.get(), options.threads, step_options.locked,

@@ -13,14 +13,8 @@ UntangleIterationResult untangle_iteration(TriMesh& mesh, const UntangleOptions&
   r.valence_flips =
       ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::valence, .policy = options.flip_policy})
           .flips;
-  std::unique_ptr<fitting::Reconstruction> surface;
-  if (options.reconstruction) {
-    surface = options.reconstruction(mesh);
-  } else {
-    auto fit = options.fit;
-    fit.threads = options.threads;
-    surface = fitting::make_reconstruction(mesh, fitting::ReconstructionKind::walf, fit);
-  }
+  const auto surface =
+      fitting::reconstruct(options.reconstruction, mesh, options.fit, options.threads);
   r.smoothing = smoothing_step(mesh, surface.get(), options.threads, options.locked);
   r.angle_flips =
       ops::flip_pass(mesh, {.criterion = ops::FlipCriterion::angle, .policy = options.flip_policy})
