@@ -36,8 +36,12 @@ bool refan_polygon(TriMesh& mesh, const Polygons& polys, size_t p) {
   for (size_t r = 1; r < k; ++r) {
     size_t added = 0;
     for (size_t i = 1; i + 1 < k; ++i) {
-      const auto fh = mesh.add_face(VertexHandle(c[r]), VertexHandle(c[(r + i) % k]),
-                                    VertexHandle(c[(r + i + 1) % k]));
+      const int a = c[r], b = c[(r + i) % k], d = c[(r + i + 1) % k];
+      // A polygon may repeat a corner (not next to itself: the reader refuses that), so
+      // another fan can make a triangle with a repeated vertex, which OpenMesh's add_face
+      // does not refuse but stops on an assertion (found by openmesh_fuzz): not this fan.
+      if (a == b || b == d || a == d) break;
+      const auto fh = mesh.add_face(VertexHandle(a), VertexHandle(b), VertexHandle(d));
       if (!fh.is_valid()) break;
       ++added;
     }

@@ -4,6 +4,8 @@
 // line). Bombs (inputs that claim huge meshes): decode_bomb_test.cpp.
 #include <algorithm>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
@@ -41,6 +43,31 @@ std::vector<Encoded> encodings() {
           {MeshFormat::stl, "stl-ascii", io::encode_mesh(m, MeshFormat::stl, {.binary = false})},
           {MeshFormat::glb, "glb-draco", io::encode_mesh(m, MeshFormat::glb)},
           {MeshFormat::glb, "glb-plain", io::encode_mesh(m, MeshFormat::glb, {.glb_draco = false})}};
+}
+
+// A PLY polygon whose first fan cannot be added and that repeats a corner: the decoder's other
+// fans of it made a triangle with a repeated vertex, on which OpenMesh's add_face stops on an
+// assertion (openmesh_fuzz found it; the file is its input). Now: refused naming a face with
+// repair off, decoded with repair on.
+TEST(HostileDecode, PolygonWithARepeatedCornerIsRefannedWithoutADegenerateTriangle) {
+  std::ifstream in(std::string(REMESH_REAL_DATA) + "/fuzz/refan-repeated-corner.ply",
+                   std::ios::binary);
+  ASSERT_TRUE(in);
+  const std::string ply((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  try {
+    (void)io::decode_mesh(ply, MeshFormat::ply, {.repair = false});
+    ADD_FAILURE() << "repair off: accepted";
+  } catch (const TopologyError& e) {
+    EXPECT_NE(std::string(e.what()).find("face"), std::string::npos) << e.what();
+  }
+  const TriMesh m = io::decode_mesh(ply, MeshFormat::ply, {.repair = true});
+  EXPECT_GT(m.n_faces(), 0u);
+  for (const auto f : m.faces()) {
+    std::vector<int> v;
+    for (const auto u : m.fv_range(f)) v.push_back(u.idx());
+    ASSERT_EQ(v.size(), 3u);
+    EXPECT_TRUE(v[0] != v[1] && v[1] != v[2] && v[0] != v[2]) << "face " << f.idx();
+  }
 }
 
 TEST(HostileDecode, EmptyInputIsInvalidInputNamingTheFormat) {
