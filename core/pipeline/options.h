@@ -6,7 +6,7 @@
 /// conversion to and from the wire (server/proto_convert.cc, by field name through the proto's
 /// descriptor), the report's option rows, `remesh-client options` and docs/OPTIONS.md; the
 /// Python client takes its keywords from the proto's descriptor. Tests check that the table,
-/// the proto's JobOptions fields, the CLI and the Python client agree (docs/ARCHITECTURE.md §5).
+/// the proto's JobOptions fields, the CLI and the Python client agree (docs/ARCHITECTURE.md §5.1).
 ///
 /// Adding an option: a JobOptions member, its table row (options.cpp), the proto field of the
 /// same name, and its implementation.
