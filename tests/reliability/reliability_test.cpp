@@ -10,6 +10,8 @@
 // message. Jobs are sent with the raw gRPC API where the client library cannot express the
 // input (unknown enum values, protocol errors, lies about sizes) and with the client library
 // otherwise.
+#include <algorithm>
+
 #include "tests/reliability/reliability_support.h"
 #include "tests/support/draco_bomb.h"
 
@@ -351,7 +353,11 @@ TEST(HostileServer, AllHostileInputsOnOneServerThenValidJobsSucceed) {
   }
   expect_server_still_serving(server);
   ASSERT_TRUE(server.wait_job_lines(statuses.size() + 4));
-  const auto lines = server.job_lines();
+  // A job's line is written when it ends, which can be after its client has its answer and
+  // has sent the next job (a refusal at upload ends sooner than one by a worker): the lines
+  // are put in the order of the jobs' ids, which the server gives in order of arrival.
+  auto lines = server.job_lines();
+  std::ranges::sort(lines, {}, [](const std::string& l) { return json_field(l, "id"); });
   for (size_t i = 0; i < statuses.size(); ++i)
     EXPECT_EQ(json_field(lines[2 + i], "status"), statuses[i]) << lines[2 + i];
   for (size_t i = lines.size() - 2; i < lines.size(); ++i)
