@@ -20,6 +20,7 @@ struct MeshTraits : public OpenMesh::DefaultTraits {
   using Point = Eigen::Vector3d;
   using Normal = Eigen::Vector3d;
   using TexCoord2D = Eigen::Vector2d;
+  using Color = OpenMesh::Vec4f;  ///< RGBA in [0, 1] (core/mesh/attributes.h)
   VertexAttributes(OpenMesh::Attributes::Status);
   FaceAttributes(OpenMesh::Attributes::Status);
   EdgeAttributes(OpenMesh::Attributes::Status);

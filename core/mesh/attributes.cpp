@@ -1,0 +1,142 @@
+#include "core/mesh/attributes.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <unordered_map>
+
+#include "core/util/errors.h"
+
+namespace remesh {
+namespace {
+
+struct PointHash {
+  size_t operator()(const Vec3& p) const {
+    size_t h = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double c = p[i] == 0 ? 0.0 : p[i];  // -0 and +0 are one position
+      uint64_t b = 0;
+      std::memcpy(&b, &c, sizeof b);
+      h ^= std::hash<uint64_t>{}(b) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    }
+    return h;
+  }
+};
+
+}  // namespace
+
+VertexFields vertex_fields(const TriMesh& mesh) {
+  VertexFields f;
+  f.color = mesh.has_vertex_colors();
+  f.uv = mesh.has_vertex_texcoords2D();
+  f.normal = mesh.has_vertex_normals();
+  if (f.empty()) return f;
+  f.values.resize(mesh.n_vertices() * static_cast<size_t>(f.channels()));
+  for (auto v : mesh.vertices()) {
+    double* r = f.row(static_cast<size_t>(v.idx()));
+    if (f.color) {
+      const auto& c = mesh.color(v);
+      for (int i = 0; i < 4; ++i) *r++ = c[i];
+    }
+    if (f.uv) {
+      const auto& t = mesh.texcoord2D(v);
+      *r++ = t[0];
+      *r++ = t[1];
+    }
+    if (f.normal) {
+      const auto& n = mesh.normal(v);
+      for (int i = 0; i < 3; ++i) *r++ = n[i];
+    }
+  }
+  return f;
+}
+
+void drop_vertex_fields(TriMesh& mesh) {
+  while (mesh.has_vertex_colors()) mesh.release_vertex_colors();
+  while (mesh.has_vertex_texcoords2D()) mesh.release_vertex_texcoords2D();
+  while (mesh.has_vertex_normals()) mesh.release_vertex_normals();
+}
+
+bool has_vertex_fields(const TriMesh& mesh) {
+  return mesh.has_vertex_colors() || mesh.has_vertex_texcoords2D() || mesh.has_vertex_normals();
+}
+
+void set_vertex_fields(TriMesh& mesh, const VertexFields& f) {
+  if (!f.empty() && f.size() != mesh.n_vertices())
+    throw InvalidInput("vertex attributes: " + std::to_string(f.size()) + " rows for " +
+                       std::to_string(mesh.n_vertices()) + " vertices");
+  drop_vertex_fields(mesh);
+  if (f.empty()) return;
+  if (f.color) mesh.request_vertex_colors();
+  if (f.uv) mesh.request_vertex_texcoords2D();
+  if (f.normal) mesh.request_vertex_normals();
+  for (auto v : mesh.vertices()) {
+    const double* r = f.row(static_cast<size_t>(v.idx()));
+    if (f.color) {
+      mesh.set_color(v, OpenMesh::Vec4f(static_cast<float>(r[0]), static_cast<float>(r[1]),
+                                        static_cast<float>(r[2]), static_cast<float>(r[3])));
+      r += 4;
+    }
+    if (f.uv) {
+      mesh.set_texcoord2D(v, Eigen::Vector2d(r[0], r[1]));
+      r += 2;
+    }
+    if (f.normal) mesh.set_normal(v, Vec3(r[0], r[1], r[2]));
+  }
+}
+
+VertexFields fields_by_position(const VertexFields& fields, const std::vector<Vec3>& points,
+                                const TriMesh& to) {
+  VertexFields out;
+  out.color = fields.color;
+  out.uv = fields.uv;
+  out.normal = fields.normal;
+  if (fields.empty()) return out;
+  if (fields.size() != points.size())
+    throw InvalidInput("vertex attributes: " + std::to_string(fields.size()) + " rows for " +
+                       std::to_string(points.size()) + " points");
+  const size_t k = static_cast<size_t>(fields.channels());
+  std::unordered_map<Vec3, size_t, PointHash> first;
+  first.reserve(points.size());
+  for (size_t i = 0; i < points.size(); ++i) first.emplace(points[i], i);
+  out.values.assign(to.n_vertices() * k, 0.0);
+  std::vector<char> found(to.n_vertices(), 0);
+  for (auto v : to.vertices()) {
+    const auto it = first.find(to.point(v));
+    if (it == first.end()) continue;
+    std::memcpy(out.row(static_cast<size_t>(v.idx())), fields.row(it->second), k * sizeof(double));
+    found[static_cast<size_t>(v.idx())] = 1;
+  }
+  // A position no point has (not made by the steps this serves): the mean of the neighbours
+  // that were found, else the first row.
+  for (auto v : to.vertices()) {
+    if (found[static_cast<size_t>(v.idx())]) continue;
+    double* r = out.row(static_cast<size_t>(v.idx()));
+    int n = 0;
+    for (auto w : to.vv_range(v))
+      if (found[static_cast<size_t>(w.idx())]) {
+        const double* s = out.row(static_cast<size_t>(w.idx()));
+        for (size_t c = 0; c < k; ++c) r[c] += s[c];
+        ++n;
+      }
+    if (n > 0)
+      for (size_t c = 0; c < k; ++c) r[c] /= n;
+    else
+      std::memcpy(r, fields.row(0), k * sizeof(double));
+  }
+  return out;
+}
+
+bool colors_are_8bit(const VertexFields& f) {
+  if (!f.color) return false;
+  for (size_t v = 0; v < f.size(); ++v)
+    for (int c = 0; c < 4; ++c) {
+      const float x = static_cast<float>(f.row(v)[c]);
+      const float q = std::round(x * 255.0f);
+      if (!(q >= 0 && q <= 255) || q / 255.0f != x) return false;
+    }
+  return true;
+}
+
+}  // namespace remesh
