@@ -21,6 +21,7 @@ constexpr std::array<std::string_view, 4> kProjections{"walf", "linear", "walton
 constexpr std::array<std::string_view, 3> kRefineOrders{"none", "quadratic", "cubic"};
 constexpr std::array<std::string_view, 2> kSurfaces{"input", "iteration"};
 constexpr std::array<std::string_view, 2> kOnOff{"on", "off"};
+constexpr std::array<std::string_view, 2> kKeepDrop{"keep", "drop"};
 
 constexpr const auto& names_of(Projection) { return kProjections; }
 constexpr const auto& names_of(RefineOrder) { return kRefineOrders; }
@@ -161,6 +162,19 @@ const std::vector<OptionSpec> kTable = [] {
       "refuse every flip and vertex move that would make two triangles intersect (exact "
       "predicates); false skips the check (faster, for output that no volume mesher or "
       "simulation needs)"));
+  OptionSpec attributes{
+      .name = "attributes", .flag = "", .type = choice,
+      .help = "the input's per-vertex colours, texture coordinates and normals: carried to the "
+              "output at the order of the surface fit (each moved or new vertex gets the "
+              "values of a local fit of the field), or dropped",
+      .min = {}, .max = {}, .above_min = false, .zero_means = {}, .choices = list(kKeepDrop),
+      .get = [](const JobOptions& o) -> OptionValue {
+        return std::string(o.keep_attributes ? "keep" : "drop");
+      },
+      .put = [](JobOptions& o, const OptionValue& v) {
+        o.keep_attributes = std::get<std::string>(v) == "keep";
+      }};
+  t.push_back(std::move(attributes));
   return t;
 }();
 

@@ -59,6 +59,7 @@ struct JobOptions {
   double max_edge = 0;
   double gradation = 1.5;
   bool guard_intersections = true;
+  bool keep_attributes = true;  ///< the option `attributes`: keep | drop
 };
 
 /// The kinds of option values. `choice` is one of a list of names (an enum, or on/off);

@@ -4,7 +4,9 @@
 #include <optional>
 
 #include "core/features/features.h"
+#include "core/fitting/field_transfer.h"
 #include "core/fitting/surface_fitter.h"
+#include "core/mesh/attributes.h"
 #include "core/mesh/repair.h"
 #include "core/mesh/validate.h"
 #include "core/quality/quality.h"
@@ -46,6 +48,16 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   if (cancel && cancel->is_cancelled()) throw Cancelled("job cancelled before start");
   if (mesh.has_vertex_status() && mesh.has_face_status() && mesh.has_edge_status())
     mesh.garbage_collection();
+  // The per-vertex attributes (colours, UVs, normals) are set aside: the stages work on the
+  // positions, and the output's values are fitted from the input's at the end.
+  VertexFields fields;
+  if (options.keep_attributes) fields = vertex_fields(mesh);
+  drop_vertex_fields(mesh);
+  std::vector<Vec3> points_before_repair;
+  if (!fields.empty() && options.repair && !decoded) {
+    points_before_repair.reserve(mesh.n_vertices());
+    for (auto v : mesh.vertices()) points_before_repair.push_back(mesh.point(v));
+  }
   if (options.repair) {  // the repair stage: first, lossless, every action reported
     if (mesh.n_faces() == 0) throw InvalidInput("mesh: no faces");
     const RepairReport repairs = decoded ? *decoded : repair_mesh(mesh);
@@ -58,6 +70,9 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
                          "longer apply; give the features of a clean mesh or turn repair off");
     for (auto& w : repairs.describe()) result.warnings.push_back(std::move(w));
     ctx.repaired = repairs.actions();
+    // Repair keeps positions but may weld, split or drop vertices.
+    if (!points_before_repair.empty() && repairs.actions() > 0)
+      fields = fields_by_position(fields, points_before_repair, mesh);
   }
   check_input(mesh, result.warnings);
   // The feature model: creases by angle, explicit edges, boundaries; corners never move.
@@ -95,6 +110,12 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   run_evolve_stage(mesh, ctx);
   run_refine_stage(mesh, ctx);
 
+  if (!fields.empty()) {  // docs/ALGORITHMS.md §2.5
+    const double t_attr = ctx.elapsed();
+    const fitting::FieldTransfer transfer(input_fitter, fields, ctx.measure.fit.threads);
+    set_vertex_fields(mesh, transfer.at_vertices(mesh));
+    ctx.time_stage("attributes", ctx.elapsed() - t_attr, 0);
+  }
   result.summary = result.history.back();
   result.summary.stage = "summary";
   result.summary.self_intersections = quality::count_self_intersections(mesh, ctx.measure.fit.threads);

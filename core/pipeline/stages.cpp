@@ -20,7 +20,7 @@ namespace remesh::pipeline {
 
 const std::vector<std::string>& stage_names() {
   static const std::vector<std::string> names{"untangle", "optimize", "adapt", "refine",
-                                              "evolve"};
+                                              "evolve", "attributes"};
   return names;
 }
 

@@ -5,6 +5,7 @@
 #include <set>
 #include <string>
 
+#include "core/mesh/attributes.h"
 #include "core/pipeline/pipeline.h"
 #include "core/pipeline/stages.h"
 #include "core/quality/quality.h"
@@ -173,8 +174,15 @@ TEST(StageNames, AreTheStagesJobsRun) {
   // and only those: the union of the records' and timings' stages over jobs that turn each
   // stage on, less "input" and "summary".
   std::set<std::string> seen;
-  auto run = [&](const JobOptions& o) {
-    const auto r = run_pipeline(shapes::icosphere(2), o);
+  auto run = [&](const JobOptions& o, bool coloured = false) {
+    TriMesh mesh = shapes::icosphere(2);
+    if (coloured) {
+      VertexFields f;
+      f.color = true;
+      f.values.assign(mesh.n_vertices() * 4, 0.5);
+      set_vertex_fields(mesh, f);
+    }
+    const auto r = run_pipeline(std::move(mesh), o);
     for (const auto& m : r.history) seen.insert(m.stage);
     for (const auto& t : r.timings) seen.insert(t.stage);
   };
@@ -186,7 +194,7 @@ TEST(StageNames, AreTheStagesJobsRun) {
   adapt.adapt = true;
   adapt.target_edge_rel = 1;
   adapt.optimize_iterations = 1;
-  run(adapt);
+  run(adapt, true);  // and the attributes' transfer
   JobOptions evolve;
   evolve.evolve_time = 0.01;
   run(evolve);
