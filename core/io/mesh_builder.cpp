@@ -271,6 +271,14 @@ TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
   return build_repaired(points, triangles, report);
 }
 
+void attach_fields(TriMesh& mesh, const VertexFields& fields, const std::vector<Vec3>& points) {
+  if (fields.empty()) return;
+  bool same = mesh.n_vertices() == points.size();
+  for (size_t i = 0; same && i < points.size(); ++i)
+    same = mesh.point(VertexHandle(static_cast<int>(i))) == points[i];
+  set_vertex_fields(mesh, same ? fields : fields_by_position(fields, points, mesh));
+}
+
 void require_no_deleted(const TriMesh& mesh) {
   if (!mesh.has_vertex_status() || !mesh.has_face_status()) return;
   for (auto v : mesh.all_vertices())

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/io/mesh_io.h"
+#include "core/mesh/attributes.h"
 
 namespace remesh::io::detail {
 
@@ -55,6 +56,12 @@ struct Polygons {
 TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
                    const WhereFn& where, int index_base, DecodeReport* report,
                    const Polygons* polygons = nullptr, bool repair = false);
+
+/// Sets `fields` (empty, or one row per point of `points`) on `mesh`, which build_mesh made
+/// from `points`: by index when the mesh's vertices are those points in order (build_mesh
+/// without repair keeps them), else by position (fields_by_position: repair and welding
+/// renumber, merge or split vertices but keep positions; merged points keep the first one's).
+void attach_fields(TriMesh& mesh, const VertexFields& fields, const std::vector<Vec3>& points);
 
 /// @throws InvalidInput if the mesh has deleted elements (garbage_collection() first).
 void require_no_deleted(const TriMesh& mesh);

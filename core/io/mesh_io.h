@@ -6,9 +6,23 @@
 /// half-edge mesh cannot represent with InvalidInput/TopologyError naming the element (OBJ: the
 /// line number).
 ///
+/// Per-vertex attributes (core/mesh/attributes.h: colours, one UV and one normal per vertex)
+/// are read into the mesh's vertex properties where the file has them for every vertex, and
+/// written where the mesh has them (OBJ, PLY); what a reader cannot keep per vertex is dropped
+/// with a line in DecodeReport::warnings. With DecodeOptions::repair (or STL welding) they
+/// follow the positions (fields_by_position: welded points keep the first point's values).
+///
 /// OBJ: `v` and `f` (forms `v`, `v/vt`, `v//vn`, `v/vt/vn`, negative = relative indices) are
-/// read; polygons are fan-triangulated (counted in DecodeReport); `vt vn vp o g s l p usemtl
-/// mtllib` and unknown statements are ignored; CRLF and a missing final newline are accepted.
+/// read; polygons are fan-triangulated (counted in DecodeReport); `vp o g s p usemtl mtllib`
+/// and unknown statements are ignored; CRLF and a missing final newline are accepted.
+/// Attributes: `v x y z r g b [a]` colours (3 or 4 numbers after the position, read as float;
+/// kept only when every `v` has one), `vt u [v [w]]` and `vn x y z`, given to the vertices their
+/// face corners reference: kept when every corner of every face has one and no vertex is
+/// referenced with two different values (a UV seam, a normal crease: then all UVs, or all
+/// normals, are dropped with a warning); a vertex no face references gets UV (0, 0), normal
+/// (0, 0, 0). vt/vn indices 0 or out of range are refused naming the line. Written: `v x y z r g
+/// b` (the float channels' shortest form; alpha is not written), one `vt` / `vn` per vertex
+/// (shortest doubles) and faces `f a/a/a`, `f a/a` or `f a//a`: all read back bit-exact.
 /// A line ending with a backslash continues its statement on the next line (a long `f` or
 /// `v` wrapped); messages name the line the statement starts on.
 /// Vertices are kept in file order, also unreferenced ones (counted as isolated_vertices).
@@ -16,18 +30,30 @@
 ///
 /// Draco note: edgebreaker encoding may drop degenerate faces and reorders vertices and
 /// faces; compute metrics on the decoded mesh and never compare by index across a round trip.
+/// Draco and glTF are read and written with positions only (a mesh's attributes are ignored).
 /// Draco stores positions as float32 (positions only are written): "lossless"
 /// (draco_quantization_bits = 0) means exact at float32, and decoding yields the doubles of
 /// those float values. With q bits the error per axis is at most half a step,
 /// 0.5 * extent / (2^q - 1). Draco point clouds are rejected (not a triangle mesh).
 ///
 /// PLY/OFF/STL are parsed by our own readers (PLY ascii and binary, any elements/properties,
-/// vertex x y z and face vertex_indices used; OFF ascii, 3D, one vertex/face per line, the
+/// vertex x y z and face vertex_indices used, and the vertex attributes below; OFF ascii, 3D, one vertex/face per line, the
 /// counts after the keyword on its line (`OFF 8 6 12`, also `OFF8 6 12`) or on the next; STL
 /// binary (84 + 50 n bytes exactly) and ascii; float32 positions for STL) into a polygon soup,
 /// header counts checked against the limits and the input size before anything is allocated,
 /// and then built with the same checks as OBJ. OpenMesh writes them. STL has no shared vertices:
 /// exact duplicate positions are welded (counted in DecodeReport::vertices_welded).
+/// PLY attributes (scalar vertex properties of any type): colour `red green blue [alpha]` (or
+/// `diffuse_red` ...; integer channels are c / 255 for 8-bit types, c / 65535 for 16-bit,
+/// c / (2^32 - 1) for 32-bit; float channels as they are, also outside [0, 1]), UV `u v`,
+/// `s t`, `texture_u texture_v` or `texture_s texture_t`, normal `nx ny nz`; a group with some
+/// channels missing is dropped with a warning, a list-typed one is refused (InvalidInput), as
+/// is a non-finite value (naming the vertex); face `texcoord` lists are ignored with a warning.
+/// OFF and STL attributes are not read; OFF/STL are written with positions only. A PLY of a
+/// mesh with attributes is written by our own writer (OpenMesh's stores UVs as float32): float32
+/// x y z as OpenMesh writes positions, uchar colours when every channel is k / 255
+/// (colors_are_8bit), else float ones, alpha only when some alpha is not 1, double `u v` and
+/// `nx ny nz`, so that the attributes read back bit-exact.
 ///
 /// glTF (MeshFormat::glb): binary .glb, or JSON .gltf whose buffers are embedded data: URIs
 /// (a buffer in an external file is refused: a job is the bytes of one file). Every triangle
@@ -37,7 +63,7 @@
 /// node's world transform; mirrored instances have their triangles reversed; vertices are the
 /// unique world positions (points split by UV or normal seams become one vertex). POINTS and
 /// LINES primitives are skipped with a warning (DecodeReport::warnings); materials, textures
-/// and images are ignored. Writing: one mesh, float32 positions (with min/max) and u16/u32
+/// and images are ignored (so are UVs, normals and colours). Writing: one mesh, float32 positions (with min/max) and u16/u32
 /// indices, or (EncodeOptions::glb_draco) its Draco bitstream under KHR_draco_mesh_compression.
 ///
 /// OpenMesh's log/error streams (omlog, omout, omerr) are disabled on first use of this module.

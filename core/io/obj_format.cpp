@@ -94,8 +94,8 @@ class LineCursor {
   std::string joined_;
 };
 
-/// 'v', 'f' or 'l' when the line is a vertex, face or polyline statement, else 0. b is moved
-/// past the keyword.
+/// 'v', 'f' or 'l' when the line is a vertex, face or polyline statement, 't' for `vt`, 'n'
+/// for `vn`, else 0. b is moved past the keyword.
 inline char statement(const char*& b, const char* e) {
   b = skip_space(b, e);
   if (b == e) return 0;
@@ -103,6 +103,10 @@ inline char statement(const char*& b, const char* e) {
   if ((c == 'v' || c == 'f' || c == 'l') && (b + 1 == e || is_space(b[1]))) {
     ++b;
     return c;
+  }
+  if (c == 'v' && b + 1 < e && (b[1] == 't' || b[1] == 'n') && (b + 2 == e || is_space(b[2]))) {
+    b += 2;
+    return b[-1];
   }
   return 0;
 }
@@ -146,8 +150,91 @@ class ObjParser {
         parse_face(b, e, lines.line());
       else if (s == 'l')
         parse_polyline(b, e, lines.line());
+      else if (s == 't')
+        parse_texcoord(b, e, lines.line());
+      else if (s == 'n')
+        parse_normal(b, e, lines.line());
     }
   }
+
+  /// The per-vertex attributes of the file (one row per `v`), after the index checks (which
+  /// fail naming the line): colours when every vertex has one, UVs / normals when every face
+  /// corner has one and no vertex has two different ones; what is dropped adds a warning.
+  VertexFields fields(std::vector<std::string>& warnings) {
+    const int64_t nv = static_cast<int64_t>(points_.size());
+    if (max_vt_ >= static_cast<int64_t>(texcoords_.size()))
+      fail(max_vt_line_, "texture coordinate index " + std::to_string(max_vt_ + 1) +
+                             " out of range (" + std::to_string(texcoords_.size()) +
+                             " texture coordinates)");
+    if (max_vn_ >= static_cast<int64_t>(normals_.size()))
+      fail(max_vn_line_, "normal index " + std::to_string(max_vn_ + 1) + " out of range (" +
+                             std::to_string(normals_.size()) + " normals)");
+    VertexFields f;
+    f.color = n_colored_ == nv && nv > 0;
+    if (n_colored_ > 0 && !f.color)
+      warnings.push_back("OBJ: " + std::to_string(nv - n_colored_) + " of " + std::to_string(nv) +
+                         " vertices have no colour; vertex colours are not kept");
+    // Per vertex: the first corner's vt / vn index, then whether another corner differs.
+    const auto per_vertex = [&](bool texcoord, std::vector<int>& of) {
+      const char* name = texcoord ? "texture coordinates" : "normals";
+      int64_t with = 0;
+      for (const Corner& c : corners_) with += (texcoord ? c.vt : c.vn) >= 0;
+      if (with == 0) return false;
+      if (with < static_cast<int64_t>(corners_.size())) {
+        warnings.push_back("OBJ: " + std::to_string(corners_.size() - static_cast<size_t>(with)) +
+                           " of " + std::to_string(corners_.size()) + " face corners have no " +
+                           (texcoord ? "texture coordinate" : "normal") + "; " + name +
+                           " are not kept");
+        return false;
+      }
+      of.assign(static_cast<size_t>(nv), -1);
+      std::vector<char> seam(static_cast<size_t>(nv), 0);
+      int64_t seams = 0;
+      for (const Corner& c : corners_) {
+        const int a = texcoord ? c.vt : c.vn;
+        int& first = of[static_cast<size_t>(c.v)];
+        if (first < 0) first = a;
+        if (first == a || seam[static_cast<size_t>(c.v)]) continue;
+        const bool same = texcoord ? texcoords_[static_cast<size_t>(a)] == texcoords_[static_cast<size_t>(first)]
+                                   : normals_[static_cast<size_t>(a)] == normals_[static_cast<size_t>(first)];
+        if (same) continue;
+        seam[static_cast<size_t>(c.v)] = 1;
+        ++seams;
+      }
+      if (seams > 0) {
+        warnings.push_back("OBJ: " + std::to_string(seams) + " vertices have several " + name +
+                           (texcoord ? " (UV seams)" : " (normal creases)") + "; " + name +
+                           " are not kept");
+        return false;
+      }
+      return true;
+    };
+    std::vector<int> vt_of, vn_of;
+    f.uv = per_vertex(true, vt_of);
+    f.normal = per_vertex(false, vn_of);
+    if (f.empty()) return f;
+    f.values.resize(static_cast<size_t>(nv) * static_cast<size_t>(f.channels()));
+    for (size_t i = 0; i < static_cast<size_t>(nv); ++i) {
+      double* r = f.row(i);
+      if (f.color)
+        for (int c = 0; c < 4; ++c) *r++ = colors_[4 * i + static_cast<size_t>(c)];
+      if (f.uv) {  // a vertex no face uses: (0, 0)
+        const Eigen::Vector2d t = vt_of[i] >= 0 ? texcoords_[static_cast<size_t>(vt_of[i])] : Eigen::Vector2d(0, 0);
+        *r++ = t[0];
+        *r++ = t[1];
+      }
+      if (f.normal) {  // a vertex no face uses: (0, 0, 0)
+        const Vec3 n = vn_of[i] >= 0 ? normals_[static_cast<size_t>(vn_of[i])] : Vec3(0, 0, 0);
+        for (int c = 0; c < 3; ++c) *r++ = n[c];
+      }
+    }
+    return f;
+  }
+
+  /// One corner of a face: its vertex, texture coordinate and normal (0-based; -1: none).
+  struct Corner {
+    int v, vt, vn;
+  };
 
   std::vector<Vec3> points_;
   Triangles triangles_;
@@ -158,6 +245,17 @@ class ObjParser {
   /// Polyline segments (0-based vertex indices) and the line of each.
   std::vector<std::pair<int, int>> segments_;
   std::vector<int64_t> segment_lines_;
+  /// `v x y z r g b [a]` colours (RGBA, 4 a vertex, allocated at the first one; colored_[i]:
+  /// whether vertex i has one).
+  std::vector<float> colors_;
+  std::vector<char> colored_;
+  int64_t n_colored_ = 0;
+  std::vector<Eigen::Vector2d> texcoords_;  // vt
+  std::vector<Vec3> normals_;               // vn
+  /// Face corners with their vt / vn indices, kept when the file has vt or vn statements.
+  std::vector<Corner> corners_;
+  int64_t max_vt_ = -1, max_vt_line_ = 0;  // largest 0-based vt / vn index used, and its line
+  int64_t max_vn_ = -1, max_vn_line_ = 0;
 
  private:
   // Counts v/f statements first so the limits hold before anything large is allocated.
@@ -168,8 +266,48 @@ class ObjParser {
       const char s = statement(b, e);
       n_v_ += (s == 'v');
       n_f_ += (s == 'f');
+      n_vt_ += (s == 't');
+      n_vn_ += (s == 'n');
     }
     check_limits(n_v_, n_f_, options_, "OBJ");
+    texcoords_.reserve(static_cast<size_t>(n_vt_));
+    normals_.reserve(static_cast<size_t>(n_vn_));
+  }
+
+  /// Reads up to `max` numbers of type T from [p, e) into out; @return how many (stops at the
+  /// first token that is not one, or a comment). A non-finite value fails naming `what`.
+  template <class T>
+  int read_numbers(const char*& p, const char* e, int max, T* out, int64_t line, const char* what) {
+    int n = 0;
+    for (; n < max; ++n) {
+      p = skip_space(p, e);
+      if (p == e || *p == '#') break;
+      const char* q = (*p == '+') ? p + 1 : p;
+      T x = 0;
+      const auto r = std::from_chars(q, e, x);
+      if (r.ec == std::errc::result_out_of_range) fail(line, std::string(what) + " out of range " + snippet(p, e));
+      if (r.ec != std::errc() || (r.ptr < e && !is_space(*r.ptr))) break;
+      if (!std::isfinite(x)) fail(line, std::string("non-finite ") + what + " " + snippet(p, e));
+      out[n] = x;
+      p = r.ptr;
+    }
+    return n;
+  }
+
+  // `vt u [v [w]]`: u and v kept (v = 0 when absent).
+  void parse_texcoord(const char* p, const char* e, int64_t line) {
+    double t[3] = {0, 0, 0};
+    if (read_numbers(p, e, 3, t, line, "texture coordinate") < 1)
+      fail(line, "texture coordinate needs a number, got " + snippet(skip_space(p, e), e));
+    texcoords_.emplace_back(t[0], t[1]);
+  }
+
+  // `vn x y z`.
+  void parse_normal(const char* p, const char* e, int64_t line) {
+    double n[3] = {0, 0, 0};
+    const int k = read_numbers(p, e, 3, n, line, "normal");
+    if (k < 3) fail(line, "normal needs 3 coordinates, got " + std::to_string(k));
+    normals_.emplace_back(n[0], n[1], n[2]);
   }
 
   void parse_vertex(const char* p, const char* e, int64_t line) {
@@ -188,21 +326,71 @@ class ObjParser {
       p = r.ptr;
     }
     points_.push_back(v);
+    // `v x y z r g b [a]`: a colour when 3 or 4 numbers follow (a single one is the weight w).
+    float c[5] = {0, 0, 0, 1, 0};
+    const int k = read_numbers(p, e, 5, c, line, "colour");
+    p = skip_space(p, e);
+    const bool colored = (k == 3 || k == 4) && (p == e || *p == '#');
+    if (k == 3) c[3] = 1;
+    if (colored && colors_.empty()) {
+      colors_.resize(4 * static_cast<size_t>(n_v_));
+      colored_.resize(static_cast<size_t>(n_v_));
+    }
+    if (colored) {
+      const size_t i = points_.size() - 1;
+      std::copy(c, c + 4, colors_.begin() + static_cast<std::ptrdiff_t>(4 * i));
+      colored_[i] = 1;
+      ++n_colored_;
+    }
+  }
+
+  /// The vt (texcoord) or vn index at q (moved past it), 0-based. Zero and relative indices
+  /// before the first element fail naming the line; the upper bound is checked at the end.
+  int attribute_index(const char*& q, const char* e, const char* token, int64_t line, bool texcoord) {
+    const char* what = texcoord ? "texture coordinate index " : "normal index ";
+    long long idx = 0;
+    const auto r = std::from_chars(q, e, idx);
+    if (r.ec != std::errc()) fail(line, std::string("bad ") + what + snippet(token, e));
+    q = r.ptr;
+    if (idx == 0) fail(line, std::string(what) + "0 (OBJ indices start at 1)");
+    const int64_t n_now = static_cast<int64_t>(texcoord ? texcoords_.size() : normals_.size());
+    const int64_t i = idx > 0 ? idx - 1 : n_now + idx;
+    if (i < 0)
+      fail(line, std::string("relative ") + what + std::to_string(idx) + " out of range (" +
+                     std::to_string(n_now) + (texcoord ? " texture coordinates" : " normals") +
+                     " so far)");
+    if (i > std::numeric_limits<int>::max() - 1)
+      fail(line, std::string(what) + std::to_string(idx) + " out of range");
+    int64_t& max = texcoord ? max_vt_ : max_vn_;
+    if (i > max) {
+      max = i;
+      (texcoord ? max_vt_line_ : max_vn_line_) = line;
+    }
+    return static_cast<int>(i);
   }
 
   void parse_face(const char* p, const char* e, int64_t line) {
     poly_.clear();
+    poly_vt_.clear();
+    poly_vn_.clear();
     const int64_t n_now = static_cast<int64_t>(points_.size());
     for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
       long long idx = 0;
       const auto r = std::from_chars(p, e, idx);
       if (r.ec != std::errc()) fail(line, "bad vertex index " + snippet(p, e));
       const char* q = r.ptr;
-      if (q < e && *q == '/') {  // v/vt, v//vn, v/vt/vn: only the position index is used
-        while (q < e && !is_space(*q) && ((*q >= '0' && *q <= '9') || *q == '/' || *q == '-'))
+      int vt = -1, vn = -1;
+      if (q < e && *q == '/') {  // v/vt, v//vn, v/vt/vn
+        ++q;
+        if (q < e && *q != '/' && !is_space(*q)) vt = attribute_index(q, e, p, line, true);
+        if (q < e && *q == '/') {
           ++q;
+          if (q < e && !is_space(*q)) vn = attribute_index(q, e, p, line, false);
+        }
       }
       if (q < e && !is_space(*q)) fail(line, "bad vertex index " + snippet(p, e));
+      poly_vt_.push_back(vt);
+      poly_vn_.push_back(vn);
       int64_t i = 0;
       if (idx == 0) fail(line, "vertex index 0 (OBJ indices start at 1)");
       if (idx > 0) {
@@ -251,6 +439,8 @@ class ObjParser {
       polygon_table_.add(poly_.data(), k, triangles_.size());
     }
     for (size_t j = 1; j + 1 < k; ++j) triangles_.push_back({poly_[0], poly_[j], poly_[j + 1]});
+    if (n_vt_ > 0 || n_vn_ > 0)
+      for (size_t j = 0; j < k; ++j) corners_.push_back({poly_[j], poly_vt_[j], poly_vn_[j]});
   }
 
   // `l v1 v2 ...` (v or v/vt tokens): consecutive pairs become explicit feature edges.
@@ -280,7 +470,11 @@ class ObjParser {
   const DecodeOptions& options_;
   int64_t n_v_ = 0;
   int64_t n_f_ = 0;
+  int64_t n_vt_ = 0;
+  int64_t n_vn_ = 0;
   std::vector<int> poly_;
+  std::vector<int> poly_vt_;
+  std::vector<int> poly_vn_;
   std::vector<int> sorted_;
 };
 
@@ -306,9 +500,13 @@ TriMesh decode_obj(std::string_view bytes, const DecodeOptions& options, DecodeR
       fail(parser.segment_lines_[k], "polyline vertex index " + std::to_string(std::max(a, b) + 1) +
                                          " out of range (" + std::to_string(nv) + " vertices)");
   }
+  std::vector<std::string> warnings;
+  const VertexFields fields = parser.fields(warnings);
   TriMesh mesh = build_mesh(parser.points_, parser.triangles_, where, 1, report,
                             &parser.polygon_table_, options.repair);
+  attach_fields(mesh, fields, parser.points_);
   if (report) {
+    report->warnings.insert(report->warnings.end(), warnings.begin(), warnings.end());
     report->polygons_triangulated = parser.polygons_;
     report->feature_edges = std::move(parser.segments_);
   }
@@ -318,8 +516,14 @@ TriMesh decode_obj(std::string_view bytes, const DecodeOptions& options, DecodeR
 std::string encode_obj(const TriMesh& mesh) {
   require_no_deleted(mesh);
   constexpr size_t kNumber = 25;  // longest shortest-form double is 24 characters
+  constexpr size_t kFloat = 16;   // and float, 15
+  const bool color = mesh.has_vertex_colors(), uv = mesh.has_vertex_texcoords2D(),
+             normal = mesh.has_vertex_normals();
+  const size_t per_vertex = 3 * kNumber + 3 + (color ? 3 * kFloat : 0) +
+                            (uv ? 2 * kNumber + 5 : 0) + (normal ? 3 * kNumber + 5 : 0);
+  const size_t per_corner = 12 + (uv ? 13 : 0) + (normal ? 13 : 1);
   std::string out;
-  out.resize(mesh.n_vertices() * (3 * kNumber + 3) + mesh.n_faces() * (3 * 12 + 3) + 16);
+  out.resize(mesh.n_vertices() * per_vertex + mesh.n_faces() * (3 * per_corner + 3) + 16);
   char* p = out.data();
   char* const end = out.data() + out.size();
   for (auto v : mesh.vertices()) {
@@ -329,13 +533,55 @@ std::string encode_obj(const TriMesh& mesh) {
       *p++ = ' ';
       p = std::to_chars(p, end, x[k]).ptr;
     }
+    if (color) {  // `v x y z r g b`: the float channels in their shortest form; alpha is dropped
+      const auto& c = mesh.color(v);
+      for (int k = 0; k < 3; ++k) {
+        *p++ = ' ';
+        p = std::to_chars(p, end, c[k]).ptr;
+      }
+    }
     *p++ = '\n';
   }
+  if (uv)
+    for (auto v : mesh.vertices()) {
+      const auto& t = mesh.texcoord2D(v);
+      *p++ = 'v';
+      *p++ = 't';
+      for (int k = 0; k < 2; ++k) {
+        *p++ = ' ';
+        p = std::to_chars(p, end, t[k]).ptr;
+      }
+      *p++ = '\n';
+    }
+  if (normal)
+    for (auto v : mesh.vertices()) {
+      const Vec3& n = mesh.normal(v);
+      *p++ = 'v';
+      *p++ = 'n';
+      for (int k = 0; k < 3; ++k) {
+        *p++ = ' ';
+        p = std::to_chars(p, end, n[k]).ptr;
+      }
+      *p++ = '\n';
+    }
   for (auto f : mesh.faces()) {
     *p++ = 'f';
     for (auto v : mesh.fv_range(f)) {
       *p++ = ' ';
+      // One vt / vn per vertex, of the vertex's index: `a`, `a/a`, `a//a` or `a/a/a`.
+      char* const a = p;
       p = std::to_chars(p, end, v.idx() + 1).ptr;
+      const size_t len = static_cast<size_t>(p - a);
+      if (uv || normal) *p++ = '/';
+      if (uv) {
+        std::memmove(p, a, len);
+        p += len;
+      }
+      if (normal) {
+        *p++ = '/';
+        std::memmove(p, a, len);
+        p += len;
+      }
     }
     *p++ = '\n';
   }

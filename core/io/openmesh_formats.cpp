@@ -269,6 +269,87 @@ Soup read_soup(std::string_view bytes, MeshFormat format, const DecodeOptions& o
   return soup;
 }
 
+// ---- PLY with attributes ------------------------------------------------------------------
+
+/// Appends value x as PLY type T: binary little endian, or ascii in the shortest form that
+/// reads back as the same value.
+template <class T>
+void put(std::string& out, T x, bool binary) {
+  if (binary) {
+    char b[sizeof(T)];
+    std::memcpy(b, &x, sizeof(T));
+    if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(T));
+    out.append(b, sizeof(T));
+    return;
+  }
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, r.ptr);
+  out += ' ';
+}
+
+/// An unsigned char value (a colour channel, a face's corner count).
+void put(std::string& out, unsigned x, bool binary, bool /*uchar*/) {
+  if (binary) {
+    out += static_cast<char>(static_cast<unsigned char>(x));
+    return;
+  }
+  out += std::to_string(x);
+  out += ' ';
+}
+
+/// PLY of a mesh with attributes, written here: OpenMesh's writer stores texture coordinates
+/// as float32 and normals as float32 unless told otherwise, which does not read back exactly.
+/// Positions float32 (as OpenMesh writes them), colours uchar when they came from 8-bit
+/// channels (colors_are_8bit) else float, alpha when some alpha is not 1, `u v` and
+/// `nx ny nz` as double.
+std::string write_ply_with_fields(const TriMesh& mesh, bool binary) {
+  const VertexFields f = vertex_fields(mesh);
+  const bool bytes8 = colors_are_8bit(f);
+  bool alpha = false;
+  for (size_t v = 0; f.color && v < f.size() && !alpha; ++v) alpha = f.row(v)[3] != 1.0;
+  std::string out = "ply\nformat ";
+  out += binary ? "binary_little_endian" : "ascii";
+  out += " 1.0\nelement vertex " + std::to_string(mesh.n_vertices()) +
+         "\nproperty float x\nproperty float y\nproperty float z\n";
+  const char* ctype = bytes8 ? "uchar" : "float";
+  if (f.color) {
+    for (const char* c : {"red", "green", "blue"}) out += std::string("property ") + ctype + ' ' + c + '\n';
+    if (alpha) out += std::string("property ") + ctype + " alpha\n";
+  }
+  if (f.uv) out += "property double u\nproperty double v\n";
+  if (f.normal) out += "property double nx\nproperty double ny\nproperty double nz\n";
+  out += "element face " + std::to_string(mesh.n_faces()) +
+         "\nproperty list uchar int vertex_indices\nend_header\n";
+  const auto eol = [&] {
+    if (!binary) out.back() = '\n';
+  };
+  for (auto v : mesh.vertices()) {
+    const Vec3& p = mesh.point(v);
+    for (int k = 0; k < 3; ++k) put(out, static_cast<float>(p[k]), binary);
+    const double* r = f.empty() ? nullptr : f.row(static_cast<size_t>(v.idx()));
+    if (f.color)
+      for (int k = 0; k < (alpha ? 4 : 3); ++k) {
+        const float c = static_cast<float>(r[k]);
+        if (bytes8)
+          put(out, static_cast<unsigned>(std::lround(c * 255.0f)), binary, true);
+        else
+          put(out, c, binary);
+      }
+    if (f.uv)
+      for (int k = 0; k < 2; ++k) put(out, r[f.uv_column() + k], binary);
+    if (f.normal)
+      for (int k = 0; k < 3; ++k) put(out, r[f.normal_column() + k], binary);
+    eol();
+  }
+  for (auto fh : mesh.faces()) {
+    put(out, static_cast<unsigned>(3), binary, true);
+    for (auto v : mesh.fv_range(fh)) put(out, static_cast<int32_t>(v.idx()), binary);
+    eol();
+  }
+  return out;
+}
+
 }  // namespace
 
 TriMesh decode_openmesh(std::string_view bytes, MeshFormat format, const DecodeOptions& options,
@@ -304,7 +385,11 @@ TriMesh decode_openmesh(std::string_view bytes, MeshFormat format, const DecodeO
                        " vertices read; malformed input?)");
   const auto where = [&](size_t t) { return name + " face " + std::to_string(source_face[t]); };
   TriMesh mesh = build_mesh(points, triangles, where, 0, report, &polygon_table, options.repair);
-  if (report) report->polygons_triangulated = polygons;
+  attach_fields(mesh, soup.fields, points);
+  if (report) {
+    report->polygons_triangulated = polygons;
+    report->warnings.insert(report->warnings.end(), soup.warnings.begin(), soup.warnings.end());
+  }
   return mesh;
 }
 
@@ -312,6 +397,8 @@ std::string encode_openmesh(const TriMesh& mesh, MeshFormat format,
                             const EncodeOptions& options) {
   silence_openmesh();
   require_no_deleted(mesh);
+  if (format == MeshFormat::ply && has_vertex_fields(mesh))
+    return write_ply_with_fields(mesh, options.binary);
   OpenMesh::IO::Options opt;
   if (options.binary && (format == MeshFormat::ply || format == MeshFormat::stl))
     opt += OpenMesh::IO::Options::Binary;

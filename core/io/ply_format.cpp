@@ -112,6 +112,26 @@ class PlyData {
   PlyFormat format_;
 };
 
+/// Vertex properties read as attributes, by slot: colour, texture coordinate, normal.
+enum Slot { kRed, kGreen, kBlue, kAlpha, kU, kV, kNx, kNy, kNz, kSlots };
+
+/// The attribute slot of a vertex property name, -1 for none. Colours: red green blue alpha
+/// (also diffuse_red ... diffuse_alpha); UVs: u v, s t, texture_u texture_v, texture_s
+/// texture_t; normals: nx ny nz.
+int attribute_slot(std::string_view name) {
+  static const std::pair<std::string_view, Slot> names[] = {
+      {"red", kRed},         {"green", kGreen},         {"blue", kBlue},
+      {"alpha", kAlpha},     {"diffuse_red", kRed},     {"diffuse_green", kGreen},
+      {"diffuse_blue", kBlue}, {"diffuse_alpha", kAlpha}, {"u", kU},
+      {"v", kV},             {"s", kU},                 {"t", kV},
+      {"texture_u", kU},     {"texture_v", kV},         {"texture_s", kU},
+      {"texture_t", kV},     {"nx", kNx},               {"ny", kNy},
+      {"nz", kNz}};
+  for (const auto& [n, slot] : names)
+    if (name == n) return slot;
+  return -1;
+}
+
 }  // namespace
 
 Soup read_ply(std::string_view bytes, const DecodeOptions& options) {
@@ -200,6 +220,9 @@ Soup read_ply(std::string_view bytes, const DecodeOptions& options) {
   // ---- the elements we use, the limits and the size bound.
   int vertex_el = -1, face_el = -1;
   int px = -1, py = -1, pz = -1, pidx = -1;
+  int attr[kSlots];  // vertex property of each attribute slot, -1: none
+  std::fill(attr, attr + kSlots, -1);
+  bool face_texcoords = false;
   uint64_t min_total = 0;
   for (size_t e = 0; e < elements.size(); ++e) {
     const PlyElement& el = elements[e];
@@ -212,10 +235,14 @@ Soup read_ply(std::string_view bytes, const DecodeOptions& options) {
       vertex_el = static_cast<int>(e);
       for (size_t i = 0; i < el.properties.size(); ++i) {
         const auto& p = el.properties[i];
+        const int slot = attribute_slot(p.name);
+        if (p.list && slot >= 0)
+          throw InvalidInput("PLY header: vertex property '" + p.name + "' is a list");
         if (p.list) continue;
         if (p.name == "x") px = static_cast<int>(i);
         if (p.name == "y") py = static_cast<int>(i);
         if (p.name == "z") pz = static_cast<int>(i);
+        if (slot >= 0 && attr[slot] < 0) attr[slot] = static_cast<int>(i);
       }
       if (px < 0 || py < 0 || pz < 0)
         throw InvalidInput("PLY header: vertex element has no x, y and z properties");
@@ -224,6 +251,7 @@ Soup read_ply(std::string_view bytes, const DecodeOptions& options) {
       for (size_t i = 0; i < el.properties.size(); ++i) {
         const auto& p = el.properties[i];
         if (p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) pidx = static_cast<int>(i);
+        if (p.list && (p.name == "texcoord" || p.name == "texcoords")) face_texcoords = true;
       }
       if (pidx < 0)
         throw InvalidInput("PLY header: face element has no vertex_indices list property");
@@ -241,8 +269,64 @@ Soup read_ply(std::string_view bytes, const DecodeOptions& options) {
     throw InvalidInput("PLY header: the element counts need at least " + std::to_string(min_total) +
                        " bytes of data, the input has " + std::to_string(data.remaining()));
 
-  // ---- data.
+  // ---- the attributes: colour (red green blue, alpha optional), uv, normal, each kept when
+  // all its channels are there.
   Soup soup;
+  const auto all = [&](int b, int n) {
+    for (int k = b; k < b + n; ++k)
+      if (attr[k] < 0) return false;
+    return true;
+  };
+  const auto any = [&](int b, int n) {
+    for (int k = b; k < b + n; ++k)
+      if (attr[k] >= 0) return true;
+    return false;
+  };
+  VertexFields& fields = soup.fields;
+  fields.color = all(kRed, 3);
+  fields.uv = all(kU, 2);
+  fields.normal = all(kNx, 3);
+  const auto partial = [&](bool kept, int b, int n, const char* what) {
+    if (!kept && any(b, n))
+      soup.warnings.push_back(std::string("PLY: the vertex element has only some of the ") + what +
+                              " properties; they are not kept");
+  };
+  partial(fields.color, kRed, 3, "colour (red green blue)");
+  partial(fields.uv, kU, 2, "texture coordinate (u v)");
+  partial(fields.normal, kNx, 3, "normal (nx ny nz)");
+  if (face_texcoords)
+    soup.warnings.push_back("PLY: per-corner texture coordinates (face texcoord lists) are not kept");
+  // Column of each vertex property in a fields row (-1: not used), and the scale of integer
+  // colour channels (c / 255 for 8 bits, c / 65535 for 16, c / (2^32 - 1) for 32).
+  std::vector<int> column;
+  std::vector<float> color_scale;
+  if (vertex_el >= 0) {
+    const auto& props = elements[static_cast<size_t>(vertex_el)].properties;
+    column.assign(props.size(), -1);
+    color_scale.assign(props.size(), 0.0f);
+    const auto set = [&](int slot, int col) {
+      if (attr[slot] >= 0) column[static_cast<size_t>(attr[slot])] = col;
+    };
+    if (fields.color) {
+      for (int k = 0; k < 4; ++k) set(kRed + k, fields.color_column() + k);
+      for (int k = 0; k < 4; ++k) {
+        if (attr[kRed + k] < 0) continue;
+        const PlyType t = props[static_cast<size_t>(attr[kRed + k])].type;
+        const size_t bytes = ply_size(t);
+        color_scale[static_cast<size_t>(attr[kRed + k])] =
+            !ply_integral(t) ? 0.0f : bytes == 1 ? 255.0f : bytes == 2 ? 65535.0f : 4294967295.0f;
+      }
+    }
+    if (fields.uv)
+      for (int k = 0; k < 2; ++k) set(kU + k, fields.uv_column() + k);
+    if (fields.normal)
+      for (int k = 0; k < 3; ++k) set(kNx + k, fields.normal_column() + k);
+  }
+  const size_t channels = static_cast<size_t>(fields.channels());
+  fields.values.reserve(static_cast<size_t>(nv) * channels);
+  std::vector<double> row(channels, 0.0);
+
+  // ---- data.
   soup.points.reserve(static_cast<size_t>(nv));
   soup.offsets.reserve(static_cast<size_t>(nf) + 1);
   for (size_t e = 0; e < elements.size(); ++e) {
@@ -261,6 +345,17 @@ Soup read_ply(std::string_view bytes, const DecodeOptions& options) {
             if (static_cast<int>(j) == px) p[0] = v;
             if (static_cast<int>(j) == py) p[1] = v;
             if (static_cast<int>(j) == pz) p[2] = v;
+            const int col = column[j];
+            if (col >= 0) {
+              // Colours are floats (Vec4f); an integer channel is c / (its type's maximum).
+              const float scale = color_scale[j];
+              if (fields.color && col < 4 && std::isfinite(v))
+                v = std::abs(v) > std::numeric_limits<float>::max() ? HUGE_VAL
+                    : scale > 0 ? static_cast<float>(v) / scale : static_cast<float>(v);
+              if (!std::isfinite(v))
+                throw InvalidInput(where + ": non-finite value of '" + prop.name + "'");
+              row[static_cast<size_t>(col)] = v;
+            }
           }
           continue;
         }
@@ -290,6 +385,8 @@ Soup read_ply(std::string_view bytes, const DecodeOptions& options) {
       if (is_v) {
         if (!p.allFinite()) throw InvalidInput("PLY vertex " + std::to_string(i) + ": non-finite coordinate");
         soup.points.push_back(p);
+        if (fields.color && attr[kAlpha] < 0) row[static_cast<size_t>(fields.color_column()) + 3] = 1.0;
+        fields.values.insert(fields.values.end(), row.begin(), row.end());
       }
     }
   }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/io/mesh_io.h"
+#include "core/mesh/attributes.h"
 #include "core/util/errors.h"
 
 namespace remesh::io::detail {
@@ -21,6 +22,10 @@ struct Soup {
   std::vector<int> corners;
   std::vector<size_t> offsets{0};
   int64_t triangles = 0;  // sum of (k - 2) over the polygons
+  /// Per-point attributes (PLY colours, UVs, normals): empty, or one row per point.
+  VertexFields fields;
+  /// What the reader read past (DecodeReport::warnings).
+  std::vector<std::string> warnings;
 };
 
 inline bool is_space(char c) {
