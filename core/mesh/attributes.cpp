@@ -56,6 +56,111 @@ void drop_vertex_fields(TriMesh& mesh) {
   while (mesh.has_vertex_colors()) mesh.release_vertex_colors();
   while (mesh.has_vertex_texcoords2D()) mesh.release_vertex_texcoords2D();
   while (mesh.has_vertex_normals()) mesh.release_vertex_normals();
+  while (mesh.has_halfedge_texcoords2D()) mesh.release_halfedge_texcoords2D();
+  set_face_groups(mesh, {});
+  set_material_library(mesh, nullptr);
+}
+
+bool has_corner_uvs(const TriMesh& mesh) { return mesh.has_halfedge_texcoords2D(); }
+
+std::vector<std::array<Eigen::Vector2d, 3>> corner_uvs(const TriMesh& mesh) {
+  std::vector<std::array<Eigen::Vector2d, 3>> uvs;
+  if (!mesh.has_halfedge_texcoords2D()) return uvs;
+  uvs.resize(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    // fv_range yields to_vertex of halfedge_handle(f), then of its next halfedges.
+    auto h = mesh.halfedge_handle(f);
+    for (int i = 0; i < 3; ++i, h = mesh.next_halfedge_handle(h))
+      uvs[static_cast<size_t>(f.idx())][static_cast<size_t>(i)] = mesh.texcoord2D(h);
+  }
+  return uvs;
+}
+
+void set_corner_uvs(TriMesh& mesh, const std::vector<std::array<Eigen::Vector2d, 3>>& uvs) {
+  while (mesh.has_halfedge_texcoords2D()) mesh.release_halfedge_texcoords2D();
+  if (uvs.empty()) return;
+  if (uvs.size() != mesh.n_faces())
+    throw InvalidInput("corner texture coordinates: " + std::to_string(uvs.size()) +
+                       " faces' worth for " + std::to_string(mesh.n_faces()) + " faces");
+  mesh.request_halfedge_texcoords2D();
+  for (auto h : mesh.halfedges()) mesh.set_texcoord2D(h, Eigen::Vector2d::Zero());
+  for (auto f : mesh.faces()) {
+    auto h = mesh.halfedge_handle(f);
+    for (int i = 0; i < 3; ++i, h = mesh.next_halfedge_handle(h))
+      mesh.set_texcoord2D(h, uvs[static_cast<size_t>(f.idx())][static_cast<size_t>(i)]);
+  }
+}
+
+namespace {
+constexpr const char* kGroupProperty = "remesh:group";
+constexpr const char* kLibraryProperty = "remesh:materials";
+using Library = std::shared_ptr<const MaterialLibrary>;
+}  // namespace
+
+bool has_face_groups(const TriMesh& mesh) {
+  OpenMesh::FPropHandleT<int> p;
+  return mesh.get_property_handle(p, kGroupProperty);
+}
+
+std::vector<int> face_groups(const TriMesh& mesh) {
+  OpenMesh::FPropHandleT<int> p;
+  std::vector<int> g;
+  if (!mesh.get_property_handle(p, kGroupProperty)) return g;
+  g.resize(mesh.n_faces());
+  for (auto f : mesh.faces()) g[static_cast<size_t>(f.idx())] = mesh.property(p, f);
+  return g;
+}
+
+void set_face_groups(TriMesh& mesh, const std::vector<int>& groups) {
+  OpenMesh::FPropHandleT<int> p;
+  const bool had = mesh.get_property_handle(p, kGroupProperty);
+  if (groups.empty()) {
+    if (had) mesh.remove_property(p);
+    return;
+  }
+  if (groups.size() != mesh.n_faces())
+    throw InvalidInput("face groups: " + std::to_string(groups.size()) + " for " +
+                       std::to_string(mesh.n_faces()) + " faces");
+  if (!had) mesh.add_property(p, kGroupProperty);
+  for (auto f : mesh.faces()) mesh.property(p, f) = groups[static_cast<size_t>(f.idx())];
+}
+
+std::shared_ptr<const MaterialLibrary> material_library(const TriMesh& mesh) {
+  OpenMesh::MPropHandleT<Library> p;
+  return mesh.get_property_handle(p, kLibraryProperty) ? mesh.property(p) : nullptr;
+}
+
+void set_material_library(TriMesh& mesh, std::shared_ptr<const MaterialLibrary> library) {
+  OpenMesh::MPropHandleT<Library> p;
+  const bool had = mesh.get_property_handle(p, kLibraryProperty);
+  if (!library) {
+    if (had) mesh.remove_property(p);
+    return;
+  }
+  if (!had) mesh.add_property(p, kLibraryProperty);
+  mesh.property(p) = std::move(library);
+}
+
+std::vector<std::pair<int, int>> attribute_border_edges(const TriMesh& mesh) {
+  std::vector<std::pair<int, int>> edges;
+  OpenMesh::FPropHandleT<int> gp;
+  const bool groups = mesh.get_property_handle(gp, kGroupProperty);
+  const bool uvs = mesh.has_halfedge_texcoords2D();
+  if (!groups && !uvs) return edges;
+  for (auto e : mesh.edges()) {
+    if (mesh.is_boundary(e)) continue;
+    const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
+    bool border = groups && mesh.property(gp, mesh.face_handle(h0)) != mesh.property(gp, mesh.face_handle(h1));
+    if (!border && uvs) {
+      // h0 runs a -> b, h1 runs b -> a: the corners at b are h0 and prev(h1), at a prev(h0)
+      // and h1 (a halfedge's value is its to-vertex's corner).
+      border = mesh.texcoord2D(h0) != mesh.texcoord2D(mesh.prev_halfedge_handle(h1)) ||
+               mesh.texcoord2D(mesh.prev_halfedge_handle(h0)) != mesh.texcoord2D(h1);
+    }
+    if (border)
+      edges.emplace_back(mesh.from_vertex_handle(h0).idx(), mesh.to_vertex_handle(h0).idx());
+  }
+  return edges;
 }
 
 bool has_vertex_fields(const TriMesh& mesh) {

@@ -1,5 +1,6 @@
 #include "core/pipeline/pipeline.h"
 
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -113,7 +114,16 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   if (!fields.empty()) {  // docs/ALGORITHMS.md §2.5
     const double t_attr = ctx.elapsed();
     const fitting::FieldTransfer transfer(input_fitter, fields, ctx.measure.fit.threads);
-    set_vertex_fields(mesh, transfer.at_vertices(mesh));
+    VertexFields out = transfer.at_vertices(mesh);
+    // 8-bit colours in, 8-bit colours out: each channel to the nearest k / 255, so writers
+    // keep the input's colour depth (and 8-bit-only readers take the output).
+    if (colors_are_8bit(fields))
+      for (size_t v = 0; v < out.size(); ++v)
+        for (int c = 0; c < 4; ++c) {
+          double& x = out.row(v)[c];
+          x = static_cast<double>(static_cast<float>(std::round(x * 255.0)) / 255.0f);
+        }
+    set_vertex_fields(mesh, out);
     ctx.time_stage("attributes", ctx.elapsed() - t_attr, 0);
   }
   result.summary = result.history.back();

@@ -18,3 +18,9 @@ add_test(NAME cli_options_test
           $<TARGET_FILE_DIR:remesh-client> ${CMAKE_CURRENT_BINARY_DIR}/options_test_work
           ${PROJECT_SOURCE_DIR}/docs/OPTIONS.md)
 set_tests_properties(cli_options_test PROPERTIES TIMEOUT 120 LABELS "cli")
+# Per-vertex colours of a file made by another tool through run (and submit), checked by Draco.
+add_test(NAME cli_attributes_test
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/attributes_test.sh
+          $<TARGET_FILE_DIR:remesh-client> ${CMAKE_CURRENT_BINARY_DIR}/attributes_test_work
+          ${PROJECT_SOURCE_DIR}/tests/data $<BOOL:${REMESH_BUILD_SERVICE}>)
+set_tests_properties(cli_attributes_test PROPERTIES TIMEOUT 120 LABELS "cli")
