@@ -40,6 +40,8 @@ struct FieldTransfer::Impl {
     }
   };
   std::unordered_map<Key, int, KeyHash> vertex_at;  // exact positions of the source vertices
+  void fit_all(int threads);
+  void blend(const Location& loc, const Vec3& x, double* r) const;
 
   void fit_vertex(int j, StencilBuilder& sb, std::vector<int>& st, LocalFit& solver);
   void finish(double* values) const;
@@ -102,22 +104,39 @@ FieldTransfer::FieldTransfer(const SurfaceFitter& reference, const VertexFields&
     for (size_t i = 0; i < pts.size(); ++i) pts[i] = m.point(VertexHandle(static_cast<int>(i)));
     s.fields = fields_by_position(fields, pts, m);
   }
-  s.channels = fields.channels();
-  s.degree = reference.options().degree;
-  s.ncoef = num_coeffs(s.degree);
   for (size_t i = 0; i < fields.size(); ++i) {
     const Vec3& p = m.point(VertexHandle(static_cast<int>(i)));
     s.vertex_at.emplace(Impl::Key{p.x(), p.y(), p.z()}, static_cast<int>(i));
   }
-  if (s.channels == 0) return;
-  const MeshAdjacency adj = MeshAdjacency::build(m);
+  s.fit_all(threads);
+}
+
+FieldTransfer::FieldTransfer(const SurfaceFitter& reference, const VertexFields& fields,
+                             int threads, PerCopy)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.fitter = &reference;
+  const TriMesh& m = reference.mesh();
+  if (fields.size() != m.n_vertices())
+    throw InvalidInput("attributes: " + std::to_string(fields.size()) + " rows for a mesh of " +
+                       std::to_string(m.n_vertices()) + " vertices");
+  s.fields = fields;
+  s.fit_all(threads);
+}
+
+void FieldTransfer::Impl::fit_all(int threads) {
+  channels = fields.channels();
+  degree = fitter->options().degree;
+  ncoef = num_coeffs(degree);
+  if (channels == 0) return;
+  const MeshAdjacency adj = MeshAdjacency::build(fitter->mesh());
   const int nv = adj.num_vertices();
-  s.coeffs.resize(static_cast<size_t>(nv) * static_cast<size_t>(s.channels * s.ncoef));
+  coeffs.resize(static_cast<size_t>(nv) * static_cast<size_t>(channels * ncoef));
   parallel_chunks(nv, threads, 256, [&](int64_t b, int64_t e, int) {
     StencilBuilder sb(adj);
     std::vector<int> st;
     auto solver = std::make_unique<LocalFit>();
-    for (int64_t j = b; j < e; ++j) s.fit_vertex(static_cast<int>(j), sb, st, *solver);
+    for (int64_t j = b; j < e; ++j) fit_vertex(static_cast<int>(j), sb, st, *solver);
   });
 }
 
@@ -131,7 +150,26 @@ void FieldTransfer::at(const Vec3& x, double* r) const {
     std::memcpy(r, s.fields.row(static_cast<size_t>(it->second)), static_cast<size_t>(k) * sizeof(double));
     return;
   }
-  const Location loc = s.fitter->locate_global(x);
+  s.blend(s.fitter->locate_global(x), x, r);
+}
+
+void FieldTransfer::at_from(const Vec3& x, FaceHandle start, double* r) const {
+  const Impl& s = *impl_;
+  const int k = s.channels;
+  if (k == 0) return;
+  const Location loc = s.fitter->locate_from(start, x);
+  if (loc.face.is_valid())
+    for (auto v : s.fitter->mesh().fv_range(loc.face))
+      if (s.fitter->mesh().point(v) == x) {
+        std::memcpy(r, s.fields.row(static_cast<size_t>(v.idx())), static_cast<size_t>(k) * sizeof(double));
+        return;
+      }
+  s.blend(loc, x, r);
+}
+
+void FieldTransfer::Impl::blend(const Location& loc, const Vec3& x, double* r) const {
+  const Impl& s = *this;
+  const int k = channels;
   std::fill(r, r + k, 0.0);
   if (!loc.face.is_valid()) return;
   const TriMesh& m = s.fitter->mesh();

@@ -31,6 +31,11 @@ class FieldTransfer {
   /// @param fields one row per vertex of the mesh `reference` was built from.
   /// @throws InvalidInput when the row count is not the reference's vertex count.
   FieldTransfer(const SurfaceFitter& reference, const VertexFields& fields, int threads = 0);
+  /// Fields given per vertex of reference.mesh() itself (with one-sided fits, the cut mesh:
+  /// each copy of a vertex on a seam its own side's values), for at_from: per-corner data
+  /// such as texture coordinates with seams.
+  struct PerCopy {};
+  FieldTransfer(const SurfaceFitter& reference, const VertexFields& fields, int threads, PerCopy);
   ~FieldTransfer();
   FieldTransfer(const FieldTransfer&) = delete;
   FieldTransfer& operator=(const FieldTransfer&) = delete;
@@ -39,6 +44,10 @@ class FieldTransfer {
   VertexFields at_vertices(const TriMesh& mesh) const;
   /// The fields at one point (values: fields().channels() doubles).
   void at(const Vec3& x, double* values) const;
+  /// The fields at one point located from triangle `start` of the reference's mesh
+  /// (SurfaceFitter::locate_from): a point on a seam gets the values of start's side. A point
+  /// at exactly a vertex of the triangle reached gets that vertex's values.
+  void at_from(const Vec3& x, FaceHandle start, double* values) const;
 
  private:
   struct Impl;

@@ -513,6 +513,42 @@ Location SurfaceFitter::locate_global(const Vec3& p) const {
   return loc;
 }
 
+Location SurfaceFitter::locate_from(FaceHandle start, const Vec3& p) const {
+  const Impl& m = *impl_;
+  // The face of vertex a other than f that has vertex b (-1 at a boundary of the mesh).
+  auto across = [&](int f, int a, int b) {
+    for (int k = m.adj.vf_offset[a]; k < m.adj.vf_offset[a + 1]; ++k) {
+      const int g = m.adj.vf[k];
+      if (g == f) continue;
+      const auto& t = m.adj.faces[g];
+      if (t[0] == b || t[1] == b || t[2] == b) return g;
+    }
+    return -1;
+  };
+  int f = start.idx(), prev = -1;
+  double xi[3] = {1, 0, 0};
+  for (int step = 0; step < 100000; ++step) {  // a walk visits each face at most a few times
+    const auto& t = m.adj.faces[f];
+    const Vec3 &a = m.pts[t[0]], &b = m.pts[t[1]], &c = m.pts[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double nn = n.squaredNorm();
+    if (!(nn > 0)) break;
+    xi[0] = n.dot((c - b).cross(p - b)) / nn;  // flat barycentrics of p's projection
+    xi[1] = n.dot((a - c).cross(p - c)) / nn;
+    xi[2] = 1 - xi[0] - xi[1];
+    const int k = static_cast<int>(std::min_element(xi, xi + 3) - xi);
+    if (xi[k] >= -1e-12) break;
+    const int g = across(f, t[(k + 1) % 3], t[(k + 2) % 3]);
+    if (g < 0 || g == prev) break;  // a boundary of the sheet, or back and forth on an edge
+    prev = f;
+    f = g;
+  }
+  const int k = static_cast<int>(std::max_element(xi, xi + 3) - xi);
+  Location loc = m.locate_impl(m.adj.faces[f][static_cast<size_t>(k)], p);
+  if (loc.fallback) m.fallbacks.fetch_add(1, std::memory_order_relaxed);
+  return loc;
+}
+
 Vec3 SurfaceFitter::project(VertexHandle near, const Vec3& p) const {
   const Location loc = locate(near, p);
   return loc.face.is_valid() ? impl_->blend(loc) : impl_->pts[near.idx()];

@@ -106,6 +106,13 @@ class SurfaceFitter {
   /// Finds the parent triangle of an arbitrary point near the surface (spatial search).
   Location locate_global(const Vec3& p) const;
 
+  /// Locates p starting from triangle `start` and walking across edges towards it, never
+  /// across a boundary of mesh() (with one-sided fits: never across a feature edge or seam,
+  /// whose sides are different vertices of the cut mesh), then from the nearest vertex of the
+  /// triangle reached as locate() does but without trying the vertex's other copies: p's
+  /// location on start's side of a seam.
+  Location locate_from(FaceHandle start, const Vec3& p) const;
+
   /// WALF projection of p, searching from vertex `near` of the reference mesh.
   Vec3 project(VertexHandle near, const Vec3& p) const;
   /// WALF projection of an arbitrary point near the surface.

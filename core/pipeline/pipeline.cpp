@@ -1,17 +1,15 @@
 #include "core/pipeline/pipeline.h"
 
-#include <cmath>
 #include <memory>
 #include <optional>
 
 #include "core/features/features.h"
-#include "core/fitting/field_transfer.h"
 #include "core/fitting/surface_fitter.h"
-#include "core/mesh/attributes.h"
 #include "core/mesh/repair.h"
 #include "core/mesh/validate.h"
 #include "core/quality/quality.h"
 #include "core/quality/self_intersection.h"
+#include "core/pipeline/attribute_stage.h"
 #include "core/pipeline/stages.h"
 #include "core/shapes/implicit_surface.h"
 #include "core/util/errors.h"
@@ -49,16 +47,11 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   if (cancel && cancel->is_cancelled()) throw Cancelled("job cancelled before start");
   if (mesh.has_vertex_status() && mesh.has_face_status() && mesh.has_edge_status())
     mesh.garbage_collection();
-  // The per-vertex attributes (colours, UVs, normals) are set aside: the stages work on the
+  // The attributes (colours, UVs, normals, groups) are set aside: the stages work on the
   // positions, and the output's values are fitted from the input's at the end.
-  VertexFields fields;
-  if (options.keep_attributes) fields = vertex_fields(mesh);
-  drop_vertex_fields(mesh);
-  std::vector<Vec3> points_before_repair;
-  if (!fields.empty() && options.repair && !decoded) {
-    points_before_repair.reserve(mesh.n_vertices());
-    for (auto v : mesh.vertices()) points_before_repair.push_back(mesh.point(v));
-  }
+  InputAttributes attributes = take_attributes(mesh, options.keep_attributes);
+  std::optional<TriMesh> before_repair;
+  if (!attributes.empty() && options.repair && !decoded) before_repair = mesh;
   if (options.repair) {  // the repair stage: first, lossless, every action reported
     if (mesh.n_faces() == 0) throw InvalidInput("mesh: no faces");
     const RepairReport repairs = decoded ? *decoded : repair_mesh(mesh);
@@ -71,15 +64,16 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
                          "longer apply; give the features of a clean mesh or turn repair off");
     for (auto& w : repairs.describe()) result.warnings.push_back(std::move(w));
     ctx.repaired = repairs.actions();
-    // Repair keeps positions but may weld, split or drop vertices.
-    if (!points_before_repair.empty() && repairs.actions() > 0)
-      fields = fields_by_position(fields, points_before_repair, mesh);
+    // Repair keeps positions but may weld, split or drop vertices and faces.
+    if (before_repair && repairs.actions() > 0) remap_after_repair(attributes, *before_repair, mesh);
+    before_repair.reset();
   }
   check_input(mesh, result.warnings);
   // The feature model: creases by angle, explicit edges, boundaries; corners never move.
   features::FeatureOptions fo;
   fo.feature_angle_deg = options.feature_angle_deg;
   fo.edges = options.feature_edges;
+  for (const auto& e : attribute_feature_edges(mesh, attributes)) fo.edges.push_back(e);
   const auto features = features::mark_features(mesh, fo);
   if (features.dropped_short > 0)
     result.warnings.push_back("features: " + std::to_string(features.dropped_short) +
@@ -111,19 +105,9 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   run_evolve_stage(mesh, ctx);
   run_refine_stage(mesh, ctx);
 
-  if (!fields.empty()) {  // docs/ALGORITHMS.md §2.5
+  if (!attributes.empty()) {  // docs/ALGORITHMS.md §2.5
     const double t_attr = ctx.elapsed();
-    const fitting::FieldTransfer transfer(input_fitter, fields, ctx.measure.fit.threads);
-    VertexFields out = transfer.at_vertices(mesh);
-    // 8-bit colours in, 8-bit colours out: each channel to the nearest k / 255, so writers
-    // keep the input's colour depth (and 8-bit-only readers take the output).
-    if (colors_are_8bit(fields))
-      for (size_t v = 0; v < out.size(); ++v)
-        for (int c = 0; c < 4; ++c) {
-          double& x = out.row(v)[c];
-          x = static_cast<double>(static_cast<float>(std::round(x * 255.0)) / 255.0f);
-        }
-    set_vertex_fields(mesh, out);
+    put_attributes(mesh, attributes, input_fitter, ctx.measure.fit.threads);
     ctx.time_stage("attributes", ctx.elapsed() - t_attr, 0);
   }
   result.summary = result.history.back();
