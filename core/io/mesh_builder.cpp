@@ -3,8 +3,10 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <mutex>
+#include <unordered_map>
 
 #include "core/util/errors.h"
 
@@ -277,6 +279,108 @@ void attach_fields(TriMesh& mesh, const VertexFields& fields, const std::vector<
   for (size_t i = 0; same && i < points.size(); ++i)
     same = mesh.point(VertexHandle(static_cast<int>(i))) == points[i];
   set_vertex_fields(mesh, same ? fields : fields_by_position(fields, points, mesh));
+}
+
+namespace {
+
+/// Hash of a position's bits (-0 as +0, so that equal positions hash alike).
+struct PositionHash {
+  size_t operator()(const Vec3& p) const {
+    uint64_t h = 1469598103934665603ull;
+    for (int k = 0; k < 3; ++k) {
+      const double x = p[k] == 0 ? 0.0 : p[k];
+      uint64_t b;
+      std::memcpy(&b, &x, sizeof b);
+      h = (h ^ b) * 1099511628211ull;
+      h ^= h >> 29;
+    }
+    return static_cast<size_t>(h);
+  }
+};
+
+}  // namespace
+
+std::vector<std::array<int, 3>> face_origins(const TriMesh& mesh, const std::vector<Vec3>& points,
+                                             const Triangles& triangles) {
+  std::vector<std::array<int, 3>> origins(mesh.n_faces(), {-1, -1, -1});
+  bool same = mesh.n_vertices() == points.size() && mesh.n_faces() == triangles.size();
+  for (size_t i = 0; same && i < points.size(); ++i)
+    same = mesh.point(VertexHandle(static_cast<int>(i))) == points[i];
+  for (auto f : mesh.faces()) {
+    if (!same) break;
+    const auto& t = triangles[static_cast<size_t>(f.idx())];
+    auto& o = origins[static_cast<size_t>(f.idx())];
+    int i = 0;
+    for (auto v : mesh.fv_range(f)) {
+      const int c = static_cast<int>(std::find(t.begin(), t.end(), v.idx()) - t.begin());
+      if (c == 3) {
+        same = false;
+        break;
+      }
+      o[static_cast<size_t>(i++)] = 3 * f.idx() + c;
+    }
+  }
+  if (same) return origins;
+  std::fill(origins.begin(), origins.end(), std::array<int, 3>{-1, -1, -1});
+  // Corners of the soup by position.
+  std::unordered_map<Vec3, std::vector<int>, PositionHash> at;
+  at.reserve(points.size());
+  for (size_t t = 0; t < triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c)
+      at[points[static_cast<size_t>(triangles[t][static_cast<size_t>(c)])]].push_back(
+          static_cast<int>(3 * t) + c);
+  for (auto f : mesh.faces()) {
+    std::array<Vec3, 3> p;
+    int i = 0;
+    for (auto v : mesh.fv_range(f)) p[static_cast<size_t>(i++)] = mesh.point(v);
+    for (size_t k = 0; k < 3; ++k) {
+      const auto it = at.find(p[k]);
+      if (it == at.end()) continue;
+      int best = -1, best_score = -1;
+      for (int corner : it->second) {
+        const auto& t = triangles[static_cast<size_t>(corner / 3)];
+        int score = 0;
+        for (size_t j = 0; j < 3; ++j)
+          for (int q : t) score += (points[static_cast<size_t>(q)] == p[j]);
+        if (score > best_score) {
+          best_score = score;
+          best = corner;
+        }
+      }
+      origins[static_cast<size_t>(f.idx())][k] = best;
+    }
+  }
+  return origins;
+}
+
+void attach_face_data(TriMesh& mesh, const std::vector<Vec3>& points, const Triangles& triangles,
+                      const std::vector<Eigen::Vector2d>& corner_uv, const std::vector<int>& group) {
+  if (corner_uv.empty() && group.empty()) return;
+  const auto origins = face_origins(mesh, points, triangles);
+  if (!corner_uv.empty()) {
+    std::vector<std::array<Eigen::Vector2d, 3>> uvs(mesh.n_faces());
+    for (size_t f = 0; f < uvs.size(); ++f)
+      for (size_t i = 0; i < 3; ++i) {
+        const int o = origins[f][i];
+        uvs[f][i] = o >= 0 ? corner_uv[static_cast<size_t>(o)] : Eigen::Vector2d(0, 0);
+      }
+    set_corner_uvs(mesh, uvs);
+  }
+  if (!group.empty()) {
+    std::vector<int> g(mesh.n_faces(), -1);
+    for (size_t f = 0; f < g.size(); ++f) {
+      // The triangle that gave the face the most corners (the first corner's on a tie).
+      const auto& o = origins[f];
+      int t = -1;
+      for (size_t i = 0; i < 3 && t < 0; ++i)
+        if (o[i] >= 0 && (o[i] / 3 == o[(i + 1) % 3] / 3 || o[i] / 3 == o[(i + 2) % 3] / 3))
+          t = o[i] / 3;
+      for (size_t i = 0; i < 3 && t < 0; ++i)
+        if (o[i] >= 0) t = o[i] / 3;
+      if (t >= 0) g[f] = group[static_cast<size_t>(t)];
+    }
+    set_face_groups(mesh, g);
+  }
 }
 
 void require_no_deleted(const TriMesh& mesh) {

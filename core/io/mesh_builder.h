@@ -63,6 +63,22 @@ TriMesh build_mesh(const std::vector<Vec3>& points, const Triangles& triangles,
 /// renumber, merge or split vertices but keep positions; merged points keep the first one's).
 void attach_fields(TriMesh& mesh, const VertexFields& fields, const std::vector<Vec3>& points);
 
+/// Where each face corner of `mesh` (which build_mesh made from points / triangles) came from:
+/// origins[f][i] = 3 * t + c when corner i (fv order) of face f is corner c of triangles[t],
+/// -1 when no triangle has a corner at its position. By index when build_mesh kept the points
+/// and triangles in order (the strict build, vertex rotation allowed); else (repair drops,
+/// reorders, flips, duplicates faces and welds vertices; a polygon re-fanned) by position: the
+/// source corner at the corner's position whose triangle shares the most positions with the
+/// face (the first such triangle on a tie), so that a face keeps its own triangle's corners.
+std::vector<std::array<int, 3>> face_origins(const TriMesh& mesh, const std::vector<Vec3>& points,
+                                             const Triangles& triangles);
+
+/// Sets corner UVs and face groups on `mesh` from per-triangle data of the soup it was built
+/// from (face_origins): corner_uv (3 per triangle, empty = none) and group (1 per triangle,
+/// empty = none). A corner with no origin gets UV (0, 0), a face with none group -1.
+void attach_face_data(TriMesh& mesh, const std::vector<Vec3>& points, const Triangles& triangles,
+                      const std::vector<Eigen::Vector2d>& corner_uv, const std::vector<int>& group);
+
 /// @throws InvalidInput if the mesh has deleted elements (garbage_collection() first).
 void require_no_deleted(const TriMesh& mesh);
 

@@ -13,16 +13,28 @@
 /// follow the positions (fields_by_position: welded points keep the first point's values).
 ///
 /// OBJ: `v` and `f` (forms `v`, `v/vt`, `v//vn`, `v/vt/vn`, negative = relative indices) are
-/// read; polygons are fan-triangulated (counted in DecodeReport); `vp o g s p usemtl mtllib`
-/// and unknown statements are ignored; CRLF and a missing final newline are accepted.
+/// read; polygons are fan-triangulated (counted in DecodeReport); `vp o g s p` and unknown
+/// statements are ignored; CRLF and a missing final newline are accepted.
 /// Attributes: `v x y z r g b [a]` colours (3 or 4 numbers after the position, read as float;
 /// kept only when every `v` has one), `vt u [v [w]]` and `vn x y z`, given to the vertices their
 /// face corners reference: kept when every corner of every face has one and no vertex is
-/// referenced with two different values (a UV seam, a normal crease: then all UVs, or all
-/// normals, are dropped with a warning); a vertex no face references gets UV (0, 0), normal
-/// (0, 0, 0). vt/vn indices 0 or out of range are refused naming the line. Written: `v x y z r g
-/// b` (the float channels' shortest form; alpha is not written), one `vt` / `vn` per vertex
-/// (shortest doubles) and faces `f a/a/a`, `f a/a` or `f a//a`: all read back bit-exact.
+/// referenced with two different values; a vertex no face references gets UV (0, 0), normal
+/// (0, 0, 0). UVs with seams (a vertex referenced with two different vt values) are read as
+/// corner UVs instead (attributes.h; each triangle's corners get their own vt, a polygon's fan
+/// triangles their corners'), and the mesh has no vertex UVs; normal creases drop all normals
+/// with a warning. `usemtl NAME` (the rest of the line) puts the faces after it in face group
+/// NAME (groups numbered in order of first use, MaterialLibrary::names; faces before any
+/// usemtl, or after a bare `usemtl`, are in none, -1); `mtllib FILE` is kept as
+/// MaterialLibrary::obj_mtllib; the library is set when the file has either statement. With
+/// repair, corner UVs and groups follow their faces (by index when the faces are kept in
+/// order, else by the corner positions: face_origins in mesh_builder.h). vt/vn indices 0 or
+/// out of range are refused naming the line. Written: `mtllib` (the library's), `v x y z r g b`
+/// (the float channels' shortest form; alpha is not written), one `vt` / `vn` per vertex
+/// (shortest doubles) or, for corner UVs, one `vt` per distinct corner value, and faces
+/// `f a/a/a`, `f a/a`, `f a//a`, `f a/t[/a]`, in mesh order, a `usemtl NAME` line before each
+/// run of faces of one group (a bare `usemtl` before faces of none after a group; a group
+/// without a name in the library is written `group<g>`): all read back bit-exact (group
+/// names in order of first use; corner UVs without any seam read back as the same vertex UVs).
 /// A line ending with a backslash continues its statement on the next line (a long `f` or
 /// `v` wrapped); messages name the line the statement starts on.
 /// Vertices are kept in file order, also unreferenced ones (counted as isolated_vertices).

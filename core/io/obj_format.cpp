@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <string>
+#include <unordered_map>
 
 #include "core/io/mesh_builder.h"
 #include "core/util/errors.h"
@@ -111,6 +113,17 @@ inline char statement(const char*& b, const char* e) {
   return 0;
 }
 
+/// When [b, e) (b past leading space) starts with keyword `kw` followed by space or the end:
+/// the keyword's argument, the rest of the statement without surrounding space; else nullopt.
+std::optional<std::string_view> keyword_argument(const char* b, const char* e, std::string_view kw) {
+  const size_t n = kw.size();
+  if (static_cast<size_t>(e - b) < n || std::memcmp(b, kw.data(), n) != 0) return std::nullopt;
+  if (b + n < e && !is_space(b[n])) return std::nullopt;
+  const char* p = skip_space(b + n, e);
+  while (e > p && is_space(e[-1])) --e;
+  return std::string_view(p, static_cast<size_t>(e - p));
+}
+
 /// Number of triangles a face line yields (its vertex tokens - 2), for locating a triangle.
 int64_t face_token_count(const char* b, const char* e) {
   int64_t n = 0;
@@ -154,7 +167,32 @@ class ObjParser {
         parse_texcoord(b, e, lines.line());
       else if (s == 'n')
         parse_normal(b, e, lines.line());
+      else if (const auto name = keyword_argument(b, e, "usemtl"))
+        use_material(*name);
+      else if (const auto file = keyword_argument(b, e, "mtllib"))
+        mtllib_ = std::string(*file), has_mtllib_ = true;
     }
+  }
+
+  /// The material library of the file (usemtl names in order of first use, mtllib), or
+  /// nullptr when it has neither statement.
+  std::shared_ptr<const MaterialLibrary> library() const {
+    if (names_.empty() && !has_mtllib_ && !has_usemtl_) return nullptr;
+    auto lib = std::make_shared<MaterialLibrary>();
+    lib->names = names_;
+    lib->obj_mtllib = mtllib_;
+    return lib;
+  }
+
+  /// The corner UVs of every triangle (3 a triangle) when the file's UVs have seams (then
+  /// fields() has no UVs), else empty.
+  std::vector<Eigen::Vector2d> triangle_corner_uvs() const {
+    std::vector<Eigen::Vector2d> uv;
+    if (!corner_uvs_) return uv;
+    uv.reserve(3 * tri_vt_.size());
+    for (const auto& t : tri_vt_)
+      for (int vt : t) uv.push_back(texcoords_[static_cast<size_t>(vt)]);
+    return uv;
   }
 
   /// The per-vertex attributes of the file (one row per `v`), after the index checks (which
@@ -201,6 +239,10 @@ class ObjParser {
         seam[static_cast<size_t>(c.v)] = 1;
         ++seams;
       }
+      if (seams > 0 && texcoord) {  // UV seams: the UVs are read per corner
+        corner_uvs_ = true;
+        return false;
+      }
       if (seams > 0) {
         warnings.push_back("OBJ: " + std::to_string(seams) + " vertices have several " + name +
                            (texcoord ? " (UV seams)" : " (normal creases)") + "; " + name +
@@ -245,6 +287,10 @@ class ObjParser {
   /// Polyline segments (0-based vertex indices) and the line of each.
   std::vector<std::pair<int, int>> segments_;
   std::vector<int64_t> segment_lines_;
+  /// The vt of each triangle's corners (when the file has vt statements), and the group of
+  /// each triangle (when it has usemtl statements: index into names_, -1 before the first).
+  std::vector<std::array<int, 3>> tri_vt_;
+  std::vector<int> tri_group_;
   /// `v x y z r g b [a]` colours (RGBA, 4 a vertex, allocated at the first one; colored_[i]:
   /// whether vertex i has one).
   std::vector<float> colors_;
@@ -268,6 +314,7 @@ class ObjParser {
       n_f_ += (s == 'f');
       n_vt_ += (s == 't');
       n_vn_ += (s == 'n');
+      if (s == 0 && keyword_argument(b, e, "usemtl")) has_usemtl_ = true;
     }
     check_limits(n_v_, n_f_, options_, "OBJ");
     texcoords_.reserve(static_cast<size_t>(n_vt_));
@@ -438,7 +485,11 @@ class ObjParser {
       ++polygons_;
       polygon_table_.add(poly_.data(), k, triangles_.size());
     }
-    for (size_t j = 1; j + 1 < k; ++j) triangles_.push_back({poly_[0], poly_[j], poly_[j + 1]});
+    for (size_t j = 1; j + 1 < k; ++j) {
+      triangles_.push_back({poly_[0], poly_[j], poly_[j + 1]});
+      if (n_vt_ > 0) tri_vt_.push_back({poly_vt_[0], poly_vt_[j], poly_vt_[j + 1]});
+      if (has_usemtl_) tri_group_.push_back(group_);
+    }
     if (n_vt_ > 0 || n_vn_ > 0)
       for (size_t j = 0; j < k; ++j) corners_.push_back({poly_[j], poly_vt_[j], poly_vn_[j]});
   }
@@ -466,8 +517,27 @@ class ObjParser {
     }
   }
 
+  // `usemtl NAME`: the faces that follow are in group NAME (numbered in order of first use).
+  // A bare `usemtl` (as encode_obj writes before faces of no group) ends the group.
+  void use_material(std::string_view name) {
+    if (name.empty()) {
+      group_ = -1;
+      return;
+    }
+    const auto [it, added] = group_of_.try_emplace(std::string(name), static_cast<int>(names_.size()));
+    if (added) names_.push_back(it->first);
+    group_ = it->second;
+  }
+
   std::string_view bytes_;
   const DecodeOptions& options_;
+  bool corner_uvs_ = false;
+  bool has_usemtl_ = false;  // counted before the faces are read
+  bool has_mtllib_ = false;
+  std::string mtllib_;
+  std::vector<std::string> names_;
+  std::unordered_map<std::string, int> group_of_;
+  int group_ = -1;
   int64_t n_v_ = 0;
   int64_t n_f_ = 0;
   int64_t n_vt_ = 0;
@@ -505,6 +575,9 @@ TriMesh decode_obj(std::string_view bytes, const DecodeOptions& options, DecodeR
   TriMesh mesh = build_mesh(parser.points_, parser.triangles_, where, 1, report,
                             &parser.polygon_table_, options.repair);
   attach_fields(mesh, fields, parser.points_);
+  attach_face_data(mesh, parser.points_, parser.triangles_, parser.triangle_corner_uvs(),
+                   parser.tri_group_);
+  set_material_library(mesh, parser.library());
   if (report) {
     report->warnings.insert(report->warnings.end(), warnings.begin(), warnings.end());
     report->polygons_triangulated = parser.polygons_;
@@ -517,15 +590,51 @@ std::string encode_obj(const TriMesh& mesh) {
   require_no_deleted(mesh);
   constexpr size_t kNumber = 25;  // longest shortest-form double is 24 characters
   constexpr size_t kFloat = 16;   // and float, 15
-  const bool color = mesh.has_vertex_colors(), uv = mesh.has_vertex_texcoords2D(),
+  const bool corner = has_corner_uvs(mesh);
+  const bool color = mesh.has_vertex_colors(), uv = !corner && mesh.has_vertex_texcoords2D(),
              normal = mesh.has_vertex_normals();
+  // Corner UVs: one `vt` per distinct value (by bits), vt_of[3 f + i] for corner i of face f.
+  std::vector<Eigen::Vector2d> vts;
+  std::vector<int> vt_of;
+  if (corner) {
+    const auto uvs = corner_uvs(mesh);
+    std::unordered_map<std::string, int> index;
+    vt_of.reserve(3 * uvs.size());
+    for (const auto& face : uvs)
+      for (const Eigen::Vector2d& t : face) {
+        std::string key(sizeof(double) * 2, '\0');
+        std::memcpy(key.data(), t.data(), key.size());
+        const auto [it, added] = index.try_emplace(std::move(key), static_cast<int>(vts.size()));
+        if (added) vts.push_back(t);
+        vt_of.push_back(it->second);
+      }
+  }
+  // Face groups: `usemtl NAME` before each run of faces of one group (a bare `usemtl` before
+  // faces of none after a group), the library's `mtllib` first.
+  const std::vector<int> groups = face_groups(mesh);
+  const auto library = material_library(mesh);
+  const auto group_name = [&](int g) {
+    if (library && g < static_cast<int>(library->names.size()) && !library->names[static_cast<size_t>(g)].empty())
+      return library->names[static_cast<size_t>(g)];
+    return "group" + std::to_string(g);
+  };
+  std::string head;
+  if (library && !library->obj_mtllib.empty()) head = "mtllib " + library->obj_mtllib + '\n';
+  size_t group_bytes = 0;
+  for (int g = -1; int f : groups)  // as the faces are written below
+    if (f != g) {
+      g = f;
+      group_bytes += 8 + (g < 0 ? 0 : group_name(g).size());
+    }
   const size_t per_vertex = 3 * kNumber + 3 + (color ? 3 * kFloat : 0) +
                             (uv ? 2 * kNumber + 5 : 0) + (normal ? 3 * kNumber + 5 : 0);
-  const size_t per_corner = 12 + (uv ? 13 : 0) + (normal ? 13 : 1);
+  const size_t per_corner = 12 + (uv || corner ? 13 : 0) + (normal ? 13 : 1);
   std::string out;
-  out.resize(mesh.n_vertices() * per_vertex + mesh.n_faces() * (3 * per_corner + 3) + 16);
+  out.resize(head.size() + mesh.n_vertices() * per_vertex + vts.size() * (2 * kNumber + 5) +
+             mesh.n_faces() * (3 * per_corner + 3) + group_bytes + 16);
   char* p = out.data();
   char* const end = out.data() + out.size();
+  p = std::copy(head.begin(), head.end(), p);
   for (auto v : mesh.vertices()) {
     const Vec3& x = mesh.point(v);
     *p++ = 'v';
@@ -542,17 +651,18 @@ std::string encode_obj(const TriMesh& mesh) {
     }
     *p++ = '\n';
   }
-  if (uv)
-    for (auto v : mesh.vertices()) {
-      const auto& t = mesh.texcoord2D(v);
-      *p++ = 'v';
-      *p++ = 't';
-      for (int k = 0; k < 2; ++k) {
-        *p++ = ' ';
-        p = std::to_chars(p, end, t[k]).ptr;
-      }
-      *p++ = '\n';
+  const auto write_vt = [&](const Eigen::Vector2d& t) {
+    *p++ = 'v';
+    *p++ = 't';
+    for (int k = 0; k < 2; ++k) {
+      *p++ = ' ';
+      p = std::to_chars(p, end, t[k]).ptr;
     }
+    *p++ = '\n';
+  };
+  if (uv)
+    for (auto v : mesh.vertices()) write_vt(mesh.texcoord2D(v));
+  for (const Eigen::Vector2d& t : vts) write_vt(t);
   if (normal)
     for (auto v : mesh.vertices()) {
       const Vec3& n = mesh.normal(v);
@@ -564,24 +674,35 @@ std::string encode_obj(const TriMesh& mesh) {
       }
       *p++ = '\n';
     }
+  int group = -1;
   for (auto f : mesh.faces()) {
+    if (!groups.empty() && groups[static_cast<size_t>(f.idx())] != group) {
+      group = groups[static_cast<size_t>(f.idx())];
+      const std::string line = group < 0 ? "usemtl\n" : "usemtl " + group_name(group) + '\n';
+      p = std::copy(line.begin(), line.end(), p);
+    }
     *p++ = 'f';
+    int i = 0;
     for (auto v : mesh.fv_range(f)) {
       *p++ = ' ';
-      // One vt / vn per vertex, of the vertex's index: `a`, `a/a`, `a//a` or `a/a/a`.
+      // One vt / vn per vertex, of the vertex's index: `a`, `a/a`, `a//a` or `a/a/a`; corner
+      // UVs: `a/t` or `a/t/a`.
       char* const a = p;
       p = std::to_chars(p, end, v.idx() + 1).ptr;
       const size_t len = static_cast<size_t>(p - a);
-      if (uv || normal) *p++ = '/';
+      if (uv || corner || normal) *p++ = '/';
       if (uv) {
         std::memmove(p, a, len);
         p += len;
+      } else if (corner) {
+        p = std::to_chars(p, end, vt_of[3 * static_cast<size_t>(f.idx()) + static_cast<size_t>(i)] + 1).ptr;
       }
       if (normal) {
         *p++ = '/';
         std::memmove(p, a, len);
         p += len;
       }
+      ++i;
     }
     *p++ = '\n';
   }

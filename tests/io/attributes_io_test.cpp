@@ -126,7 +126,7 @@ TEST(AttributesObj, PlainObjHasNoAttributesAndTheWeightIsNoColour) {
   EXPECT_FALSE(has_vertex_fields(m));
 }
 
-TEST(AttributesObj, UvSeamDropsUvsWithAWarning) {
+TEST(AttributesObj, UvSeamIsReadAsCornerUvs) {
   // Vertex 2 and 3 are used with vt 2 / vt 5 and vt 3 / vt 6 (different values): a seam. The
   // normals are shared per vertex (vn indices differ at vertex 1 but the values are equal).
   const std::string obj =
@@ -136,12 +136,17 @@ TEST(AttributesObj, UvSeamDropsUvsWithAWarning) {
       "f 1/1/1 2/2/1 3/3/1\nf 2/5/2 4/4/2 3/6/2\n";
   DecodeReport r;
   const TriMesh m = decode_mesh(obj, MeshFormat::obj, {}, &r);
+  EXPECT_TRUE(r.warnings.empty());
   EXPECT_FALSE(m.has_vertex_texcoords2D());
   EXPECT_TRUE(m.has_vertex_normals());
-  ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("2 vertices have several texture coordinates (UV seams)"),
-            std::string::npos)
-      << r.warnings[0];
+  ASSERT_TRUE(has_corner_uvs(m));
+  const auto uv = corner_uvs(m);
+  ASSERT_EQ(uv.size(), 2u);
+  using V = Eigen::Vector2d;
+  EXPECT_EQ(uv[0], (std::array<V, 3>{V(0, 0), V(1, 0), V(0, 1)}));
+  EXPECT_EQ(uv[1], (std::array<V, 3>{V(0.5, 0), V(1, 1), V(0, 0.5)}));
+  EXPECT_EQ(material_library(m), nullptr);
+  EXPECT_FALSE(has_face_groups(m));
 }
 
 TEST(AttributesObj, NormalCreaseAndMissingCornersDropWithWarnings) {

@@ -5,7 +5,8 @@ remesh_add_test(io_test
   ${CMAKE_CURRENT_LIST_DIR}/gltf_reader_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_corpus_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mesh_peek_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/attributes_io_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/attributes_io_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/materials_io_test.cpp)
 target_link_libraries(io_test PRIVATE nlohmann_json::nlohmann_json)
 
 # GLB written by remesh-client, read by independent readers (a glTF parser from the
