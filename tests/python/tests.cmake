@@ -6,7 +6,7 @@
 # or another version (python_client_stubs), pip missing (python_client_install), mypy missing
 # (python_client_types).
 if(REMESH_BUILD_SERVICE)
-  foreach(t roundtrip errors cli batch trimesh stubs install options types)
+  foreach(t roundtrip errors cli batch trimesh stubs install options types attributes)
     add_test(NAME python_client_${t}
       COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/run_tests.sh $<TARGET_FILE:remesh-server> test_${t})
     set_tests_properties(python_client_${t} PROPERTIES

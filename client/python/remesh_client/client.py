@@ -107,6 +107,16 @@ class Result:
         report: the job's self-contained HTML report (str) when asked for with
             ``report=True``, else None; :meth:`write_report` saves it.
         num_vertices, num_faces: the counts from the server's ResultHeader.
+        colors: float64 ``(n, 4)`` RGBA in [0, 1] of each result vertex (alpha 1 where the
+            output has none), or None when the output carries no colours (no colours in,
+            ``attributes="drop"``, a format without them). ``colors_8bit`` tells whether they
+            were written as 8-bit channels (the server does so for 8-bit input colours; then
+            ``colors * 255`` are integers).
+        uv: float64 ``(n, 2)`` per-vertex texture coordinates, or None (also when the output
+            has per-corner UVs: see ``corner_uv``).
+        normals: float64 ``(n, 3)`` per-vertex normals, or None.
+        corner_uv: float64 ``(m, 3, 2)`` texture coordinates of each face corner when the
+            output has UV seams (OBJ output of an input with corner UVs), else None.
         nodes, elements: refined output ('msh' / 'vtu') only: float64 ``(k, 3)`` nodes and
             int64 ``(m, 6)`` or ``(m, 10)`` elements (0-based, in the file's node order:
             Gmsh's or VTK's; corners first). For refined output ``vertices``/``faces`` are the
@@ -133,6 +143,7 @@ class Result:
         self.queue_position = queue_position
         self.attempts = attempts
         self._mesh: Optional[_Arrays] = None
+        self._data: Optional[meshfile.MeshData] = None
         self._refined: Optional[_Arrays] = None
 
     def _decode(self) -> _Arrays:
@@ -148,14 +159,22 @@ class Result:
                     used, faces = np.unique(corners, return_inverse=True)
                     self._mesh = (nodes[used], faces.reshape(-1, 3).astype(np.int64))
             elif self.format in ("ply", "obj", "off"):
-                try:
-                    self._mesh = meshfile.decode_mesh(self.data, self.format)
-                except ValueError as e:
-                    raise RemeshError(grpc.StatusCode.DATA_LOSS,
-                                      f"result {self.format}: {e}") from None
+                d = self._decode_data()
+                assert d is not None
+                self._mesh = (d.vertices, d.faces)
             else:
                 self._mesh = (None, None)
         return self._mesh
+
+    def _decode_data(self) -> Optional[meshfile.MeshData]:
+        """The decoded PLY / OBJ / OFF output with its attributes; None for other formats."""
+        if self._data is None and self.format in ("ply", "obj", "off"):
+            try:
+                self._data = meshfile.decode_mesh_data(self.data, self.format)
+            except ValueError as e:
+                raise RemeshError(grpc.StatusCode.DATA_LOSS,
+                                  f"result {self.format}: {e}") from None
+        return self._data
 
     def _decode_refined(self) -> _Arrays:
         if self._refined is None:
@@ -177,6 +196,31 @@ class Result:
     @property
     def faces(self) -> Optional[NDArray[np.int64]]:
         return self._decode()[1]
+
+    @property
+    def colors(self) -> Optional[NDArray[np.float64]]:
+        d = self._decode_data()
+        return None if d is None else d.colors
+
+    @property
+    def colors_8bit(self) -> bool:
+        d = self._decode_data()
+        return d is not None and d.colors is not None and d.colors_8bit
+
+    @property
+    def uv(self) -> Optional[NDArray[np.float64]]:
+        d = self._decode_data()
+        return None if d is None else d.uv
+
+    @property
+    def normals(self) -> Optional[NDArray[np.float64]]:
+        d = self._decode_data()
+        return None if d is None else d.normals
+
+    @property
+    def corner_uv(self) -> Optional[NDArray[np.float64]]:
+        d = self._decode_data()
+        return None if d is None else d.corner_uv
 
     @property
     def nodes(self) -> Optional[NDArray[np.float64]]:
@@ -432,7 +476,8 @@ class Client:
     # -- jobs --
 
     def remesh(self, vertices: Any, faces: Optional[ArrayLike] = None, *,
-               draco_bits: int = 0, glb_plain: bool = False, report: bool = False,
+               colors: Optional[ArrayLike] = None, uv: Optional[ArrayLike] = None,
+               normals: Optional[ArrayLike] = None, draco_bits: int = 0, glb_plain: bool = False, report: bool = False,
                time_limit: float = 0, on_metrics: Optional[Callable[[Metrics], None]] = None,
                progress: bool = False, output_format: Optional[str] = None,
                timeout: Optional[float] = None, tag: str = "remesh_client",
@@ -443,6 +488,14 @@ class Client:
             vertices: ``(n, 3)`` float array, or one object with ``.vertices`` and ``.faces``
                 (e.g. a ``trimesh.Trimesh``) when ``faces`` is not given.
             faces: ``(m, 3)`` int array of 0-based triangle corners.
+            colors: per-vertex colours, ``(n, 3)`` or ``(n, 4)``: uint8 (sent as 8-bit
+                channels; the result's colours are then 8-bit too) or floats in [0, 1].
+            uv: ``(n, 2)`` per-vertex texture coordinates.
+            normals: ``(n, 3)`` per-vertex normals.
+                The server carries the given attributes to the output vertices (job option
+                ``attributes``: "keep", the default, or "drop"); the result's ``colors``,
+                ``uv`` and ``normals`` hold them. With a ``trimesh.Trimesh`` and none of the
+                three given, its vertex colours (or texture UVs) are sent.
             **options: the job options: the fields of the proto's ``JobOptions``
                 (proto/remesh/v1/remesh.proto) by their names, e.g. ``optimize_iterations=10,
                 adapt=True, target_edge_rel=0.8, projection="walton", repair=False,
@@ -467,13 +520,14 @@ class Client:
             timeout: this call's deadline, seconds (default: the client's).
             tag: free text for the server's log line.
 
-        The mesh is uploaded as binary little-endian PLY (double coordinates) in 1 MiB
-        chunks. Raises RemeshError (an unknown option, a value of the wrong type, a bad mesh:
-        INVALID_ARGUMENT before anything is sent). KeyboardInterrupt during the call cancels
+        The mesh is uploaded as binary little-endian PLY (double coordinates and attributes)
+        in 1 MiB chunks. Raises RemeshError (an unknown option, a value of the wrong type, a
+        bad mesh or attribute array: INVALID_ARGUMENT before anything is sent). KeyboardInterrupt during the call cancels
         the job on the server and propagates.
         """
         try:
-            buffers = meshfile.encode_ply(vertices, faces)
+            buffers = meshfile.encode_ply(vertices, faces, colors=colors, uv=uv,
+                                          normals=normals)
         except ValueError as e:
             raise _invalid(str(e)) from None
         spec = self._spec(

@@ -1,6 +1,7 @@
 """Mesh encodings with numpy: what the client uploads and what it decodes from the server.
 
-* :func:`encode_ply` builds a compact binary little-endian PLY (``double x y z``,
+* :func:`encode_ply` builds a compact binary little-endian PLY (``double x y z``, optional
+  per-vertex ``red green blue [alpha]`` (uchar or float), ``double u v``, ``double nx ny nz``,
   ``list uchar int vertex_indices``) as a few large buffers, without a Python loop over
   vertices or faces.
 * :func:`decode_ply` reads binary (either byte order) and ASCII PLY with any scalar property
@@ -12,10 +13,16 @@
 
 All decoders return float64 ``(n, 3)`` points and int64, 0-based index arrays, and raise
 ``ValueError`` on anything they cannot read.
+
+The per-vertex attributes of PLY and OBJ (colours, texture coordinates, normals; OBJ's
+per-corner texture coordinates) come with :func:`decode_mesh_data` (also
+:func:`decode_ply_data`, :func:`decode_obj_data`) as a :class:`MeshData`; ``decode_ply``,
+``decode_obj`` and ``decode_mesh`` keep returning ``(vertices, faces)``.
 """
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 import numpy as np
@@ -26,8 +33,37 @@ Buffer = Union[bytes, bytearray, memoryview]
 #: (vertices float64 (n, 3), faces int64 (m, 3)), or (nodes, elements) of refined output.
 Mesh = Tuple[NDArray[np.float64], NDArray[np.int64]]
 
+#: Optional per-vertex float64 arrays.
+_Floats = Optional[NDArray[np.float64]]
+
 __all__ = ["encode_ply", "decode_ply", "decode_obj", "decode_off", "decode_msh", "decode_vtu",
-           "decode_mesh", "as_arrays"]
+           "decode_mesh", "as_arrays", "as_attributes", "MeshData", "decode_mesh_data",
+           "decode_ply_data", "decode_obj_data"]
+
+
+@dataclass
+class MeshData:
+    """A decoded triangle mesh with its attributes (None where the file has none).
+
+    Attributes:
+        vertices: float64 ``(n, 3)``.
+        faces: int64 ``(m, 3)``, 0-based.
+        colors: float64 ``(n, 4)`` RGBA in [0, 1] (alpha 1 where the file has none); 8-bit
+            channels are divided by 255 (``colors_8bit`` is then True).
+        uv: float64 ``(n, 2)`` per-vertex texture coordinates.
+        normals: float64 ``(n, 3)`` per-vertex normals.
+        corner_uv: float64 ``(m, 3, 2)`` per-corner texture coordinates (OBJ ``f a/t`` whose
+            ``t`` is not the vertex's own: UV seams); ``uv`` is then None.
+        colors_8bit: whether the colours were stored as 8-bit integers.
+    """
+    vertices: NDArray[np.float64]
+    faces: NDArray[np.int64]
+    colors: _Floats = None
+    uv: _Floats = None
+    normals: _Floats = None
+    corner_uv: _Floats = None
+    colors_8bit: bool = False
+
 
 _PLY_TYPES = {
     "char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1",
@@ -72,23 +108,121 @@ def as_arrays(vertices: Any, faces: Optional[ArrayLike] = None) -> Mesh:
     return v, f
 
 
-def encode_ply(vertices: Any,
-               faces: Optional[ArrayLike]) -> List[Union[bytes, NDArray[np.uint8]]]:
+def _attributes_of(mesh: Any) -> Dict[str, Any]:
+    """Per-vertex arrays of a trimesh-like object: ``visual.vertex_colors`` when its visual is
+    vertex colours, ``visual.uv`` when it is a texture (trimesh splits vertices at UV seams,
+    so its UVs are per vertex). Anything else gives nothing."""
+    out: Dict[str, Any] = {}
+    visual = getattr(mesh, "visual", None)
+    if visual is None:
+        return out
+    try:
+        kind = getattr(visual, "kind", None)
+        if kind == "vertex":
+            c = getattr(visual, "vertex_colors", None)
+            if c is not None:
+                out["colors"] = np.asarray(c)
+        elif kind == "texture":
+            uv = getattr(visual, "uv", None)
+            if uv is not None:
+                out["uv"] = np.asarray(uv)
+    except Exception:  # a visual that cannot give its arrays: send positions only
+        return {}
+    return out
+
+
+def as_attributes(n: int, colors: Optional[ArrayLike] = None, uv: Optional[ArrayLike] = None,
+                  normals: Optional[ArrayLike] = None) -> Dict[str, NDArray[Any]]:
+    """Checks the per-vertex arrays of a mesh of ``n`` vertices; returns those given.
+
+    ``colors``: ``(n, 3)`` or ``(n, 4)``, uint8 (0-255) or float in [0, 1]; ``uv``: ``(n, 2)``
+    float; ``normals``: ``(n, 3)`` float; all finite. Raises ValueError otherwise (other
+    integer colour types are refused: give uint8 or floats in [0, 1]).
+    """
+    out: Dict[str, NDArray[Any]] = {}
+    if colors is not None:
+        c = np.asarray(colors)
+        if c.ndim != 2 or c.shape[0] != n or c.shape[1] not in (3, 4):
+            raise ValueError(f"colors: expected an ({n}, 3) or ({n}, 4) array, got shape "
+                             f"{c.shape}")
+        if c.dtype == np.uint8:
+            out["colors"] = c
+        elif np.issubdtype(c.dtype, np.floating):
+            if not np.all(np.isfinite(c)):
+                raise ValueError("colors: non-finite values")
+            if c.size and (c.min() < 0 or c.max() > 1):
+                raise ValueError("colors: float colours must be in [0, 1] (or give uint8 "
+                                 "0-255)")
+            out["colors"] = c.astype(np.float32)
+        else:
+            raise ValueError(f"colors: dtype {c.dtype} (give uint8 0-255 or floats in [0, 1])")
+    for name, value, width in (("uv", uv, 2), ("normals", normals, 3)):
+        if value is None:
+            continue
+        try:
+            a = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}: not an array of numbers") from None
+        if a.ndim != 2 or a.shape != (n, width):
+            raise ValueError(f"{name}: expected an ({n}, {width}) array, got shape {a.shape}")
+        if not np.all(np.isfinite(a)):
+            bad = int(np.flatnonzero(~np.all(np.isfinite(a), axis=1))[0])
+            raise ValueError(f"{name}: vertex {bad} has a non-finite value")
+        out[name] = a
+    return out
+
+
+def encode_ply(vertices: Any, faces: Optional[ArrayLike], *,
+               colors: Optional[ArrayLike] = None, uv: Optional[ArrayLike] = None,
+               normals: Optional[ArrayLike] = None) -> List[Union[bytes, NDArray[np.uint8]]]:
     """Binary little-endian PLY of a triangle mesh as a list of buffers (header, vertices, faces).
 
     Vertices are written as ``double`` (no precision lost), faces as ``list uchar int``. The
-    buffers (bytes, then two flat uint8 numpy arrays that view the packed records: no copy of
-    the whole file is made) are meant to be sent one after the other; their concatenation,
-    e.g. ``b"".join(encode_ply(v, f))``, is the file.
+    optional per-vertex arrays (see :func:`as_attributes`) are vertex properties after
+    ``x y z``: ``red green blue [alpha]`` (``uchar`` for uint8 colours, else ``float``),
+    ``double u v``, ``double nx ny nz``. When ``vertices`` is a trimesh-like object (``faces``
+    None) and no array is given, its vertex colours (or texture UVs) are sent. The buffers
+    (bytes, then two flat uint8 numpy arrays that view the packed records: no copy of the whole
+    file is made) are meant to be sent one after the other; their concatenation, e.g.
+    ``b"".join(encode_ply(v, f))``, is the file.
     """
+    given = {k: a for k, a in (("colors", colors), ("uv", uv), ("normals", normals))
+             if a is not None}
+    if faces is None and not given:
+        given = _attributes_of(vertices)
     v, f = as_arrays(vertices, faces)
     if len(v) > np.iinfo(np.int32).max:
         raise ValueError("vertices: more than 2^31-1 vertices do not fit PLY int indices")
+    attrs = as_attributes(len(v), **given)
+    props: List[Tuple[str, str]] = [("x", "<f8"), ("y", "<f8"), ("z", "<f8")]
+    c = attrs.get("colors")
+    if c is not None:
+        ct = "u1" if c.dtype == np.uint8 else "<f4"
+        props += [(ch, ct) for ch in ("red", "green", "blue", "alpha")[:c.shape[1]]]
+    if "uv" in attrs:
+        props += [("u", "<f8"), ("v", "<f8")]
+    if "normals" in attrs:
+        props += [("nx", "<f8"), ("ny", "<f8"), ("nz", "<f8")]
     header = ("ply\nformat binary_little_endian 1.0\ncomment remesh_client\n"
-              f"element vertex {len(v)}\nproperty double x\nproperty double y\n"
-              f"property double z\nelement face {len(f)}\n"
+              f"element vertex {len(v)}\n"
+              + "".join(f"property {'double' if t == '<f8' else 'float' if t == '<f4' else 'uchar'}"
+                        f" {name}\n" for name, t in props)
+              + f"element face {len(f)}\n"
               "property list uchar int vertex_indices\nend_header\n").encode("ascii")
-    vbuf = np.ascontiguousarray(v, dtype="<f8").reshape(-1).view(np.uint8)
+    if len(props) == 3:
+        vbuf = np.ascontiguousarray(v, dtype="<f8").reshape(-1).view(np.uint8)
+    else:
+        vrec = np.empty(len(v), dtype=np.dtype(props))  # packed records, as in the file
+        for k, name in enumerate("xyz"):
+            vrec[name] = v[:, k]
+        if c is not None:
+            for k, name in enumerate(("red", "green", "blue", "alpha")[:c.shape[1]]):
+                vrec[name] = c[:, k]
+        for key, names in (("uv", ("u", "v")), ("normals", ("nx", "ny", "nz"))):
+            if key in attrs:
+                for k, name in enumerate(names):
+                    vrec[name] = attrs[key][:, k]
+        vbuf = vrec.view(np.uint8)
     rec = np.empty(len(f), dtype=np.dtype([("n", "u1"), ("i", "<i4", (3,))]))  # packed, 13 B
     rec["n"] = 3
     rec["i"] = f
@@ -190,8 +324,39 @@ def _ply_ascii(data: bytes, pos: int, elements: List[_Element]) -> Dict[str, Any
     return out
 
 
-def decode_ply(data: Buffer) -> Mesh:
-    """(vertices float64 (n,3), faces int64 (m,3)) of PLY bytes (binary or ASCII triangles)."""
+def _ply_colors(vx: Any, names: Tuple[str, ...]) -> Tuple[_Floats, bool]:
+    """RGBA float64 (n, 4) in [0, 1] of the vertex element's colour properties, and whether
+    they are 8-bit; (None, False) without red, green and blue."""
+    for prefix in ("", "diffuse_"):
+        keys = [prefix + ch for ch in ("red", "green", "blue", "alpha")]
+        if all(k in names for k in keys[:3]):
+            break
+    else:
+        return None, False
+    cols = [np.asarray(vx[k]) for k in keys if k in names]
+    dtypes = {c.dtype for c in cols}
+    eight = all(d == np.uint8 for d in dtypes)
+    n = len(cols[0])
+    out = np.ones((n, 4), dtype=np.float64)
+    for k, col in enumerate(cols):
+        if np.issubdtype(col.dtype, np.integer):
+            out[:, k] = col / float(np.iinfo(col.dtype).max)
+        else:
+            out[:, k] = col
+    return out, eight
+
+
+def _columns(vx: Any, names: Tuple[str, ...], *options: Tuple[str, ...]) -> _Floats:
+    for keys in options:
+        if all(k in names for k in keys):
+            return np.column_stack([np.asarray(vx[k], dtype=np.float64) for k in keys])
+    return None
+
+
+def decode_ply_data(data: Buffer) -> MeshData:
+    """:class:`MeshData` of PLY bytes (binary or ASCII triangles): positions, faces and the
+    vertex properties ``red green blue [alpha]`` (also ``diffuse_*``), ``u v`` (also ``s t``,
+    ``texture_u texture_v``), ``nx ny nz``."""
     data = bytes(data) if not isinstance(data, (bytes, bytearray, memoryview)) else data
     fmt, elements, pos = _ply_header(bytes(data[:1 << 16]))
     if fmt == "ascii":
@@ -201,6 +366,7 @@ def decode_ply(data: Buffer) -> Mesh:
     if "vertex" not in els:
         raise ValueError("PLY: no vertex element")
     vx = els["vertex"]
+    vnames: Tuple[str, ...] = tuple(vx.dtype.names) if hasattr(vx, "dtype") else tuple(vx)
     try:
         v = np.column_stack([np.asarray(vx[c], dtype=np.float64) for c in ("x", "y", "z")])
     except (KeyError, ValueError):
@@ -214,44 +380,139 @@ def decode_ply(data: Buffer) -> Mesh:
         f = np.asarray(fx[key], dtype=np.int64).reshape(-1, 3)
     else:
         f = np.zeros((0, 3), dtype=np.int64)
-    return v.reshape(-1, 3), f
+    colors, eight = _ply_colors(vx, vnames)
+    uv = _columns(vx, vnames, ("u", "v"), ("s", "t"), ("texture_u", "texture_v"),
+                  ("texture_s", "texture_t"))
+    normals = _columns(vx, vnames, ("nx", "ny", "nz"))
+    return MeshData(vertices=v.reshape(-1, 3), faces=f, colors=colors, uv=uv, normals=normals,
+                    colors_8bit=eight)
 
 
-_OBJ_V = re.compile(rb"^v[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)", re.M)
+def decode_ply(data: Buffer) -> Mesh:
+    """(vertices float64 (n,3), faces int64 (m,3)) of PLY bytes (binary or ASCII triangles);
+    :func:`decode_ply_data` also gives the vertex attributes."""
+    d = decode_ply_data(data)
+    return d.vertices, d.faces
+
+
+_OBJ_V = re.compile(rb"^v[ \t]+(.*?)[ \t]*\r?$", re.M)
+_OBJ_VT = re.compile(rb"^vt[ \t]+(\S+)[ \t]+(\S+)", re.M)
+_OBJ_VN = re.compile(rb"^vn[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)", re.M)
 _OBJ_F = re.compile(rb"^f[ \t]+(.*?)[ \t]*\r?$", re.M)
 
 
-def decode_obj(data: Buffer) -> Mesh:
-    """(vertices, faces) of OBJ bytes: ``v`` records and triangle ``f`` records (1-based,
-    ``i``, ``i/t``, ``i//n`` or ``i/t/n`` corners); polygons are fanned into triangles."""
+def _obj_vertices(data: bytes) -> Tuple[NDArray[np.float64], _Floats]:
+    """Positions of the ``v`` records and their colours (``v x y z r g b``, every record)."""
+    lines = _OBJ_V.findall(data)
+    n = len(lines)
+    tok = b" ".join(lines).split()
+    if len(tok) in (3 * n, 6 * n):
+        table = np.array(tok, dtype=np.float64).reshape(n, -1)
+    else:  # records of different widths (e.g. `v x y z w`): by line
+        rows = [ln.split() for ln in lines]
+        if any(len(r) < 3 for r in rows):
+            raise ValueError("OBJ: a v record has fewer than 3 coordinates")
+        wide = all(len(r) in (6, 7) for r in rows)
+        table = np.array([r[:6] if wide else r[:3] for r in rows],
+                         dtype=np.float64).reshape(n, -1)
+    v = np.ascontiguousarray(table[:, :3])
+    if table.shape[1] < 6:
+        return v, None
+    colors = np.ones((n, 4), dtype=np.float64)
+    colors[:, :3] = table[:, 3:6]
+    return v, colors
+
+
+def _obj_faces(face_lines: List[bytes]) -> NDArray[np.int64]:
+    """(m, 3, 3) 1-based (vertex, texcoord, normal) indices of each triangle corner (0 = not
+    given); polygons are fanned."""
+    m = len(face_lines)
+    text = b"\n".join(face_lines)
+    corners = text.split()
+    if len(corners) == 3 * m:  # fast path: all triangles, every corner of one form
+        if b"/" not in text:
+            idx = np.zeros((m, 3, 3), dtype=np.int64)
+            idx[:, :, 0] = np.array(corners, dtype=np.int64).reshape(m, 3)
+            return idx
+        slashes = np.char.count(np.array(corners, dtype=np.bytes_), b"/")
+        k = int(slashes[0])
+        if k in (1, 2) and np.all(slashes == k) and not text.endswith(b"/") \
+                and b"/ " not in text and b"/\n" not in text:
+            flat = np.array(text.replace(b"//", b"/0/").replace(b"/", b" ").split(),
+                            dtype=np.int64)
+            if flat.size == 3 * m * (k + 1):
+                idx = np.zeros((m, 3, 3), dtype=np.int64)
+                idx[:, :, :k + 1] = flat.reshape(m, 3, k + 1)
+                return idx
+    tris: List[List[Tuple[int, int, int]]] = []
+    for ln in face_lines:
+        cs: List[Tuple[int, int, int]] = []
+        for c in ln.split():
+            parts = c.split(b"/")
+            if not parts[0] or len(parts) > 3:
+                raise ValueError(f"OBJ: bad face corner {c.decode('ascii', 'replace')!r}")
+            vals = [int(x) if x else 0 for x in parts] + [0] * (3 - len(parts))
+            cs.append((vals[0], vals[1], vals[2]))
+        if len(cs) < 3:
+            raise ValueError("OBJ: a face with fewer than 3 corners")
+        tris += [[cs[0], cs[i], cs[i + 1]] for i in range(1, len(cs) - 1)]
+    return np.array(tris, dtype=np.int64).reshape(-1, 3, 3)
+
+
+def _per_vertex(values: NDArray[np.float64], corner_index: NDArray[np.int64],
+                fv: NDArray[np.int64], n: int) -> Tuple[_Floats, _Floats]:
+    """(per-vertex values, None) when every vertex is in a face and all its corners have the
+    same value, else (None, per-corner values (m, 3, w)). ``corner_index`` 0-based."""
+    if np.array_equal(corner_index, fv) and len(values) == n:
+        return values.copy(), None
+    corner = values[corner_index]
+    out = np.full((n, values.shape[1]), np.nan)
+    out[fv] = corner
+    if not np.isnan(out).any() and np.array_equal(out[fv], corner):
+        return out, None
+    return None, corner
+
+
+def decode_obj_data(data: Buffer) -> MeshData:
+    """:class:`MeshData` of OBJ bytes: ``v`` records (with ``r g b`` colours when every record
+    has them), triangle ``f`` records (1-based, ``i``, ``i/t``, ``i//n`` or ``i/t/n`` corners;
+    polygons are fanned into triangles), ``vt`` (per vertex when each vertex's corners agree,
+    else ``corner_uv``) and ``vn`` (per vertex when each vertex's corners agree, else none)."""
     data = bytes(data)
-    v = np.array(_OBJ_V.findall(data), dtype=np.float64).reshape(-1, 3)
+    v, colors = _obj_vertices(data)
     face_lines = _OBJ_F.findall(data)
     if not face_lines:
-        return v, np.zeros((0, 3), dtype=np.int64)
-    # Fast path: every face a triangle of plain indices (what the server writes).
-    text = b"\n".join(face_lines)
-    f: Optional[NDArray[np.int64]]
-    if b"/" not in text:
-        flat = np.array(text.split(), dtype=np.int64)
-        if flat.size == 3 * len(face_lines):
-            f = flat.reshape(-1, 3)
-        else:
-            f = None
-    else:
-        f = None
-    if f is None:
-        tris: List[Tuple[int, int, int]] = []
-        for ln in face_lines:
-            idx = [int(c.split(b"/")[0]) for c in ln.split()]
-            tris += [(idx[0], idx[i], idx[i + 1]) for i in range(1, len(idx) - 1)]
-        f = np.array(tris, dtype=np.int64).reshape(-1, 3)
+        return MeshData(vertices=v, faces=np.zeros((0, 3), dtype=np.int64), colors=colors)
+    idx = _obj_faces(face_lines)
+    f = np.ascontiguousarray(idx[:, :, 0])
     if f.size and f.min() < 1:
         raise ValueError("OBJ: only positive (absolute) face indices are supported")
     f -= 1
     if f.size and f.max() >= len(v):
         raise ValueError(f"OBJ: face index {int(f.max()) + 1} out of range ({len(v)} vertices)")
-    return v, f
+    out = MeshData(vertices=v, faces=f, colors=colors)
+    for k, regex, width in ((1, _OBJ_VT, 2), (2, _OBJ_VN, 3)):
+        ti = idx[:, :, k]
+        if not ti.size or not np.all(ti > 0):  # missing on some corner (or relative): none
+            continue
+        values = np.array(regex.findall(data), dtype=np.float64).reshape(-1, width)
+        if ti.max() > len(values):
+            raise ValueError(f"OBJ: {'texture' if k == 1 else 'normal'} index "
+                             f"{int(ti.max())} out of range ({len(values)})")
+        per_vertex, corner = _per_vertex(values, ti - 1, f, len(v))
+        if k == 1:
+            out.uv, out.corner_uv = per_vertex, corner
+        else:
+            out.normals = per_vertex
+    return out
+
+
+def decode_obj(data: Buffer) -> Mesh:
+    """(vertices, faces) of OBJ bytes: ``v`` records and triangle ``f`` records (1-based,
+    ``i``, ``i/t``, ``i//n`` or ``i/t/n`` corners); polygons are fanned into triangles.
+    :func:`decode_obj_data` also gives the colours, texture coordinates and normals."""
+    d = decode_obj_data(data)
+    return d.vertices, d.faces
 
 
 def decode_off(data: Buffer) -> Mesh:
@@ -346,6 +607,17 @@ def decode_vtu(data: Buffer) -> Mesh:
 
 
 _DECODERS: Dict[str, Callable[[Buffer], Mesh]] = {"ply": decode_ply, "obj": decode_obj, "off": decode_off}
+
+
+def decode_mesh_data(data: Buffer, fmt: str) -> MeshData:
+    """:class:`MeshData` of linear-mesh bytes in format ``fmt``: 'ply' and 'obj' with their
+    attributes, 'off' positions and faces only."""
+    if fmt == "ply":
+        return decode_ply_data(data)
+    if fmt == "obj":
+        return decode_obj_data(data)
+    v, f = decode_mesh(data, fmt)
+    return MeshData(vertices=v, faces=f)
 
 
 def decode_mesh(data: Buffer, fmt: str) -> Mesh:
