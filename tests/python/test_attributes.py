@@ -6,6 +6,7 @@ attributes="drop"; bad arrays are refused before anything is sent; the codecs (e
 decode_ply_data, decode_obj_data with per-corner UVs) by themselves."""
 import os
 import shutil
+import subprocess
 import tempfile
 import unittest
 
@@ -216,6 +217,38 @@ class Attributes(unittest.TestCase):
 
 
 class Codec(unittest.TestCase):
+    def test_corner_uvs_of_the_cli_obj_writer(self):
+        # The C++ writer's OBJ with UV seams (remesh-client run, the same pipeline and writer
+        # as the server): decode_obj_data gives each output corner its UV.
+        cli = os.path.join(os.path.dirname(support.server_binary()), "remesh-client")
+        if not os.access(cli, os.X_OK):
+            self.skipTest(f"no {cli}")
+        v, f = support.icosphere(2)
+        corner = uv_field(v)[f] + np.arange(len(f))[:, None, None] * 1e-3
+        tmp = tempfile.mkdtemp(prefix="remesh-pyattr-")
+        try:
+            src, out = os.path.join(tmp, "in.obj"), os.path.join(tmp, "out.obj")
+            with open(src, "w") as fh:
+                fh.writelines(f"v {a!r} {b!r} {c!r}\n" for a, b, c in v)
+                fh.writelines(f"vt {a!r} {b!r}\n" for a, b in corner.reshape(-1, 2))
+                fh.writelines(f"f {a + 1}/{3 * i + 1} {b + 1}/{3 * i + 2} {c + 1}/{3 * i + 3}\n"
+                              for i, (a, b, c) in enumerate(f))
+            p = subprocess.run([cli, "run", src, out], capture_output=True, text=True,
+                               timeout=60)
+            self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+            with open(out, "rb") as fh:
+                d = meshfile.decode_obj_data(fh.read())
+            if d.corner_uv is None and "not kept" in p.stdout + p.stderr:
+                self.skipTest("this remesh-client does not keep corner UVs (built before them)")
+            self.assertIsNone(d.uv)
+            self.assertEqual(d.corner_uv.shape, (len(f), 3, 2))
+            key = {tuple(np.round(v[t], 9).ravel()): i for i, t in enumerate(f)}
+            for j, t in enumerate(d.faces):
+                i = key[tuple(np.round(d.vertices[t], 9).ravel())]
+                np.testing.assert_allclose(d.corner_uv[j], corner[i], atol=1e-12)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
     def test_encode_decode_ply_attributes(self):
         v, f = support.icosphere(1)
         n = len(v)

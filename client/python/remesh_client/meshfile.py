@@ -395,10 +395,10 @@ def decode_ply(data: Buffer) -> Mesh:
     return d.vertices, d.faces
 
 
-_OBJ_V = re.compile(rb"^v[ \t]+(.*?)[ \t]*\r?$", re.M)
+_OBJ_V = re.compile(rb"^v[ \t]+([^\r\n]*)", re.M)
 _OBJ_VT = re.compile(rb"^vt[ \t]+(\S+)[ \t]+(\S+)", re.M)
 _OBJ_VN = re.compile(rb"^vn[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)", re.M)
-_OBJ_F = re.compile(rb"^f[ \t]+(.*?)[ \t]*\r?$", re.M)
+_OBJ_F = re.compile(rb"^f[ \t]+([^\r\n]*)", re.M)
 
 
 def _obj_vertices(data: bytes) -> Tuple[NDArray[np.float64], _Floats]:
