@@ -173,13 +173,22 @@ void FieldTransfer::Impl::blend(const Location& loc, const Vec3& x, double* r) c
   std::fill(r, r + k, 0.0);
   if (!loc.face.is_valid()) return;
   const TriMesh& m = s.fitter->mesh();
+  // A point outside the triangle it was located in (beyond the mesh's boundary or a seam: the
+  // barycentrics were clamped) is evaluated at the clamped point, so the fits are not
+  // extrapolated past the sheet's edge.
+  Vec3 at = x;
+  if (loc.outside > 1e-9) {
+    at = Vec3::Zero();
+    int k = 0;
+    for (auto vh : m.fv_range(loc.face)) at += loc.bary[k++] * m.point(vh);
+  }
   int i = 0;
   for (auto vh : m.fv_range(loc.face)) {
     const double b = loc.bary[i++];
     if (b == 0) continue;
     const int j = vh.idx();
     const VertexFit& fit = s.fitter->fit(vh);
-    const Vec3 d = x - fit.origin;
+    const Vec3 d = at - fit.origin;
     const double u = d.dot(fit.t1), v = d.dot(fit.t2);
     const double* fj = s.fields.row(static_cast<size_t>(j));
     const double* cj = s.coeffs.data() + static_cast<size_t>(j) * static_cast<size_t>(k * s.ncoef);

@@ -25,6 +25,10 @@
 //   bunny-decimated 16.10                  2 (6)      (self-intersections: input 0, CGAL 0)
 //   spot-decimated  32.92                  1 (3)      (0, 0)
 //   thin-box        34.44                  0 (0)      (0, 0)
+// spot's texture coordinates have seams (3225 `vt`): kept (the default), they are feature lines
+// of the job whose zigzag corners (turns along the input's edges) never move, and its minimum
+// angle is 14.0 deg after adapt (17.1 optimize only); with `--attributes drop`, as CGAL (which
+// keeps no texture coordinates), 33.6 deg, asserted against CGAL's.
 // Known gaps on the two decimated meshes (a few hundred vertices): ours 15.4 deg on
 // bunny-decimated, and the WALF of so coarse a mesh leaves the facets: output vertices 0.64
 // mean edges from the input's facets (CGAL 0, on them), input vertices 1.01 edges from
@@ -35,12 +39,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "core/io/mesh_io.h"
+#include "core/mesh/attributes.h"
 #include "core/mesh/validate.h"
 #include "core/pipeline/pipeline.h"
 #include "core/quality/quality.h"
@@ -58,6 +64,8 @@ struct Case {
   bool at_least_cgal;     ///< asserted; false: a known gap, recorded in the table above
   /// The distance checks are a known gap (recorded above): printed, not asserted.
   bool distance_gap = false;
+  /// `--attributes drop` (as CGAL, which keeps no texture coordinates).
+  bool drop_attributes = false;
 };
 
 struct Outcome {
@@ -116,7 +124,9 @@ TEST_P(RealMeshPipeline, CliDefaults) {
     return s;
   }();
   const auto t0 = std::chrono::steady_clock::now();
-  Outcome o = run_user_path(bytes, cli_defaults(c.adapt));
+  JobOptions options = cli_defaults(c.adapt);
+  options.keep_attributes = !c.drop_attributes;
+  Outcome o = run_user_path(bytes, options);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto q0 = quality::quality_report(o.input);
   const auto q = quality::quality_report(o.output);
@@ -162,7 +172,8 @@ TEST_P(RealMeshPipeline, CliDefaults) {
 
 INSTANTIATE_TEST_SUITE_P(
     Vendored, RealMeshPipeline,
-    ::testing::Values(Case{"spot", 31.97, false, false}, Case{"spot", 31.97, true, true},
+    ::testing::Values(Case{"spot", 31.97, false, false}, Case{"spot", 31.97, true, false},
+                      Case{"spot", 31.97, true, true, false, true},
                       Case{"fandisk", 18.45, false, true}, Case{"fandisk", 18.45, true, true},
                       Case{"suzanne", 19.76, false, false}, Case{"suzanne", 19.76, true, false},
                       Case{"teapot", 14.52, false, true}, Case{"teapot", 14.52, true, true},
@@ -174,8 +185,55 @@ INSTANTIATE_TEST_SUITE_P(
       std::string s = info.param.name;
       for (char& ch : s)
         if (ch == '-') ch = '_';
-      return s + (info.param.adapt ? "_adapt" : "_optimize");
+      return s + (info.param.adapt ? "_adapt" : "_optimize") +
+             (info.param.drop_attributes ? "_drop_attributes" : "");
     });
+
+// spot's texture through `--optimize 5 --adapt`: every output corner has a UV within the
+// input's UV range, the seams stay (their length within 5 % of the input's), and no more UV
+// triangles are reversed or degenerate than in the input (177 there).
+TEST(RealMeshAttributes, SpotKeepsItsTextureCoordinatesAndSeams) {
+  FILE* f = std::fopen((std::string(REMESH_REAL_DATA) + "/spot.obj").c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::string bytes;
+  char buf[65536];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.append(buf, n);
+  std::fclose(f);
+  Outcome o = run_user_path(bytes, cli_defaults(true));
+  ASSERT_TRUE(has_corner_uvs(o.input));
+  ASSERT_TRUE(has_corner_uvs(o.output));
+  auto reversed = [](const TriMesh& m) {
+    int64_t n = 0;
+    for (const auto& t : corner_uvs(m)) {
+      const Eigen::Vector2d a = t[1] - t[0], b = t[2] - t[0];
+      n += a.x() * b.y() - a.y() * b.x() <= 0;
+    }
+    return n;
+  };
+  auto seam_length = [](const TriMesh& m) {
+    double l = 0;
+    for (auto [a, b] : attribute_border_edges(m))
+      l += (m.point(VertexHandle(a)) - m.point(VertexHandle(b))).norm();
+    return l;
+  };
+  auto range = [](const TriMesh& m) {
+    std::pair<double, double> r{1e300, -1e300};
+    for (const auto& t : corner_uvs(m))
+      for (const auto& c : t)
+        r = {std::min({r.first, c.x(), c.y()}), std::max({r.second, c.x(), c.y()})};
+    return r;
+  };
+  const auto [lo0, hi0] = range(o.input);
+  const auto [lo, hi] = range(o.output);
+  const double s_in = seam_length(o.input), s_out = seam_length(o.output);
+  std::printf("spot UVs: range [%.4f, %.4f] -> [%.4f, %.4f], reversed %lld -> %lld, seam length "
+              "%.4f -> %.4f\n", lo0, hi0, lo, hi, static_cast<long long>(reversed(o.input)),
+              static_cast<long long>(reversed(o.output)), s_in, s_out);
+  EXPECT_GE(lo, lo0 - 1e-3);  // spot's own UVs reach -0.052 and 1.0007
+  EXPECT_LE(hi, hi0 + 1e-3);
+  EXPECT_LE(reversed(o.output), reversed(o.input));
+  EXPECT_NEAR(s_out, s_in, 0.05 * s_in);
+}
 
 // ---- synthetic defects, as real files have them ----------------------------------------------
 
