@@ -1,5 +1,6 @@
 // Mesh adaptation (docs/ALGORITHMS.md §6, §12.7): topology invariants, link test, quality after
 // adapting to h, and geometric accuracy of coarsening/refining.
+#include "core/mesh/attributes.h"
 #include "core/adapt/adapt.h"
 #include "core/adapt/detail/passes.h"
 
@@ -148,6 +149,9 @@ TEST(AdaptQuality, Ellipsoid) {
 
 TEST(AdaptQuality, Spot) {
   TriMesh mesh = test_support::read_real_mesh("spot.obj");
+  // The adaptation of the shape: spot's texture seams, kept by default and then feature lines
+  // that bound the quality (pipeline_real_test), are dropped here.
+  drop_vertex_fields(mesh);
   const double h = quality::mean_edge_length(mesh);
   expect_adapted_quality({"spot", std::move(mesh), h});
 }

@@ -165,6 +165,9 @@ TEST(RealFeatures, DetectionDoesNotHarmSmoothMeshes) {
   o.optimize_iterations = 5;
   o.adapt = true;
   o.target_edge_rel = 1;
+  // Detected creases only: spot's texture seams, kept by default, are feature lines either way
+  // (pipeline_real_test measures what they cost).
+  o.keep_attributes = false;
   const std::string spot = read_real("spot");
   const UserRun with = run_user_path(spot, o);
   o.feature_angle_deg = 0;
