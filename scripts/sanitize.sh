@@ -9,7 +9,8 @@
 #                                          and figure studies (Table 1, Fig. 1, Fig. 4's folded
 #                                          ellipsoid, Fig. 5, the input-surface accuracy
 #                                          studies: 290 s under ASan), service, cli, container,
-#                                          deploy, report-rendering and GLB interop tests)
+#                                          deploy, report-rendering and GLB interop tests, and
+#                                          the smooth-field convergence of attributes)
 #   ASAN_BUILD=DIR                         use this already configured ASan+UBSan build instead
 #                                          of the asan preset (CI: build-fuzz, which
 #                                          scripts/fuzz.sh configures with clang, ASan+UBSan
@@ -59,7 +60,7 @@ run_asan() {
   fi
   phase "asan build" "$t"
   local filter=${ASAN_TESTS:-}
-  [ "$filter" = fast ] && filter='' && set -- -E '(convergence|table1|fig1|fig5|Fig4\.UntangleFoldedEllipsoid|InputSurface|service_test|cli_test|container|deploy|report_render|glb_interop)'
+  [ "$filter" = fast ] && filter='' && set -- -E '(convergence|table1|fig1|fig5|Fig4\.UntangleFoldedEllipsoid|InputSurface|AttributeTransfer\.SmoothFields|service_test|cli_test|container|deploy|report_render|glb_interop)'
   if [ -z "$filter" ] && [ -n "${ASAN_TARGETS:-}" ]; then
     # shellcheck disable=SC2086
     filter=$(tests_of_targets ${ASAN_TARGETS})
