@@ -198,26 +198,37 @@ double dequantize(double c, int component_type, bool normalized) {
   return c;
 }
 
-std::vector<Vec3> read_positions(const Document& doc, int index, const std::string& where,
-                                 uint64_t& budget) {
+std::vector<double> read_attribute(const Document& doc, int index, const std::string& where,
+                                   int components, uint64_t& budget) {
+  static const char* const types[] = {"SCALAR", "VEC2", "VEC3", "VEC4"};
   std::string what;
-  const Accessor& a = typed_accessor(doc, index, where, "VEC3",
-                                     {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort}, what);
+  const Accessor& a =
+      typed_accessor(doc, index, where, types[std::clamp(components, 1, 4) - 1],
+                     {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort}, what);
   if (a.normalized && a.component_type == kFloat)
     throw InvalidInput(what + ": float components cannot be normalized");
-  // Sized at the first element, which for_each_element passes only after checking the range.
-  std::vector<Vec3> out;
+  std::vector<double> out;
   const int ct = a.component_type;
   const int csize = component_size(ct);
+  const auto n = static_cast<size_t>(components);
   for_each_element(doc, a, what, budget, [&](uint64_t i, const unsigned char* p) {
-    if (out.empty()) out.resize(static_cast<size_t>(a.count));
-    Vec3 v;
-    for (int k = 0; k < 3; ++k) v[k] = dequantize(component(p + k * csize, ct), ct, a.normalized);
-    out[static_cast<size_t>(i)] = v;
+    if (out.empty()) out.resize(static_cast<size_t>(a.count) * n);
+    for (size_t k = 0; k < n; ++k)
+      out[static_cast<size_t>(i) * n + k] =
+          dequantize(component(p + static_cast<int>(k) * csize, ct), ct, a.normalized);
   });
   for (size_t i = 0; i < out.size(); ++i)
-    if (!out[i].allFinite())
-      throw InvalidInput(what + ": element " + std::to_string(i) + " has a non-finite coordinate");
+    if (!std::isfinite(out[i]))
+      throw InvalidInput(what + ": element " + std::to_string(i / n) +
+                         " has a non-finite coordinate");
+  return out;
+}
+
+std::vector<Vec3> read_positions(const Document& doc, int index, const std::string& where,
+                                 uint64_t& budget) {
+  const std::vector<double> x = read_attribute(doc, index, where, 3, budget);
+  std::vector<Vec3> out(x.size() / 3);
+  for (size_t i = 0; i < out.size(); ++i) out[i] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
   return out;
 }
 

@@ -34,6 +34,13 @@ std::vector<Vec3> read_positions(const Document& doc, int accessor, const std::s
 std::vector<uint32_t> read_indices(const Document& doc, int accessor, const std::string& where,
                                    uint64_t& budget);
 
+/// Values of a vertex attribute accessor of `components` components (VEC2 .. VEC4), one row
+/// of `components` numbers an element: float, or (KHR_mesh_quantization, COLOR_0) byte or
+/// short, normalized or not, dequantized as positions are. Values must be finite.
+/// @throws InvalidInput / LimitExceeded as read_positions.
+std::vector<double> read_attribute(const Document& doc, int accessor, const std::string& where,
+                                   int components, uint64_t& budget);
+
 /// Applies glTF's normalization of component type `component_type` to the integer value c
 /// (identity for kFloat and for normalized = false).
 double dequantize(double c, int component_type, bool normalized);

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace remesh::io::detail::gltf {
@@ -78,6 +79,10 @@ struct Primitive {
   int mode = kTriangles;
   int position = -1;  ///< accessor of the POSITION attribute
   int indices = -1;   ///< accessor of the indices; -1 = not indexed
+  int texcoord0 = -1;  ///< accessors of TEXCOORD_0, NORMAL and COLOR_0 (-1 = absent)
+  int normal = -1;
+  int color0 = -1;
+  int material = -1;  ///< the primitive's material (-1 = none)
   std::optional<DracoExtension> draco;
   /// What parse() found wrong with the extension object (empty: nothing); the reader refuses
   /// the primitive with it, if it reads it.
@@ -118,6 +123,13 @@ struct Document {
   std::vector<std::string> extensions_required;
   std::vector<Image> images;
   std::vector<std::string> warnings;  ///< for DecodeReport::warnings
+  /// The file's "materials", "textures", "samplers" and "images" arrays (those it has) as one
+  /// JSON object, each image's bufferView or data: URI replaced by "bufferView": its own index
+  /// (into `images`, whose bytes it is; an external image keeps its uri and has no bytes);
+  /// "" when the file has none of them. As MaterialLibrary::gltf_json documents.
+  std::string material_json;
+  std::vector<std::string> material_names;  ///< each material's name ("" when unnamed)
+  std::vector<std::string> image_mime;      ///< each image's mimeType (or its data: URI's)
 };
 
 /// Parses a binary glTF (.glb, whose 12-byte header the caller has checked) or a JSON glTF
@@ -133,11 +145,28 @@ Document parse(std::string_view bytes, bool binary);
 /// and scene, one primitive (TRIANGLES) with POSITION = accessors[0] and indices =
 /// accessors[1]; with `draco`, the primitive carries KHR_draco_mesh_compression (declared
 /// used and required) and the accessors have no buffer view.
+///
+/// With `primitives` (plain meshes only): one primitive each (indices accessor, material or
+/// -1), all with the vertex attributes `attributes` (name, accessor) besides POSITION = 0;
+/// `material_json` (as Document::material_json: "materials", "textures", "samplers", "images"
+/// and "extensionsUsed") is merged into the document, each image's bufferView given by
+/// image_views.
+struct GlbPrimitive {
+  int indices = 1;
+  int material = -1;
+};
 struct GlbContent {
   std::vector<unsigned char> bin;
   std::vector<BufferView> buffer_views;
   std::vector<Accessor> accessors;
   std::optional<DracoExtension> draco;
+  std::vector<std::pair<std::string, int>> attributes;
+  std::vector<GlbPrimitive> primitives;
+  std::string material_json;
+  /// Image i's buffer view (its "bufferView" in material_json is i; -1 = no bytes, the image
+  /// is written as material_json has it) and mimeType ("" = as material_json has it).
+  std::vector<int> image_views;
+  std::vector<std::string> image_mime;
 };
 std::string write_glb(const GlbContent& content);
 

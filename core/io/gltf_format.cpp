@@ -1,9 +1,12 @@
 // glTF 2.0 in and out. Reading (.glb, or .gltf with embedded buffers): gltf::parse (tinygltf)
 // gives the document; the scene's node instances (gltf_scene) place each triangle primitive's
 // positions (gltf_accessors, or KHR_draco_mesh_compression through libdraco's core decoder)
-// in world space, where equal positions become one vertex, and build_mesh builds the mesh.
-// Writing: one mesh, plain float32 positions and unsigned indices, or its Draco bitstream
-// under KHR_draco_mesh_compression, serialized by tinygltf's writer.
+// in world space, where equal positions become one vertex, and build_mesh builds the mesh;
+// TEXCOORD_0 becomes corner UVs, NORMAL / COLOR_0 vertex fields (when per position), the
+// primitives' materials face groups, and the document's materials a MaterialLibrary.
+// Writing: one mesh, plain float32 positions and unsigned indices (with the attributes, and
+// one primitive per face group with the library's materials), or its Draco bitstream under
+// KHR_draco_mesh_compression (positions only), serialized by tinygltf's writer.
 #include <draco/compression/decode.h>
 #include <draco/core/decoder_buffer.h>
 
@@ -117,7 +120,44 @@ using Positions = std::shared_ptr<const std::vector<Vec3>>;
 struct LocalPrimitive {
   Positions positions;
   Triangles triangles;
+  /// TEXCOORD_0 (2 a position), NORMAL (3) and COLOR_0 (4, RGBA) of each position; empty when
+  /// the primitive has none.
+  std::vector<double> uv, normal, color;
+  int material = -1;
 };
+
+/// The primitive's TEXCOORD_0, NORMAL and COLOR_0 (VEC3 or VEC4), each with one element per
+/// position.
+void read_vertex_attributes(const Document& doc, const Primitive& p, const std::string& where,
+                            uint64_t& budget, LocalPrimitive& r) {
+  const size_t nv = r.positions->size();
+  const auto read = [&](int accessor, const char* name, int components, std::vector<double>& out) {
+    if (accessor < 0) return;
+    out = read_attribute(doc, accessor, where + " " + name, components, budget);
+    if (out.size() != nv * static_cast<size_t>(components))
+      throw InvalidInput(where + " " + name + " accessor " + std::to_string(accessor) + ": " +
+                         std::to_string(out.size() / static_cast<size_t>(components)) +
+                         " elements for " + std::to_string(nv) + " positions");
+  };
+  read(p.texcoord0, "TEXCOORD_0", 2, r.uv);
+  read(p.normal, "NORMAL", 3, r.normal);
+  if (p.color0 >= 0) {
+    const bool rgb = accessor_at(doc, p.color0, where + " COLOR_0").type == "VEC3";
+    std::vector<double> c;
+    read(p.color0, "COLOR_0", rgb ? 3 : 4, c);
+    if (rgb) {
+      r.color.resize(4 * nv);
+      for (size_t i = 0; i < nv; ++i) {
+        std::copy(c.begin() + static_cast<std::ptrdiff_t>(3 * i),
+                  c.begin() + static_cast<std::ptrdiff_t>(3 * i + 3),
+                  r.color.begin() + static_cast<std::ptrdiff_t>(4 * i));
+        r.color[4 * i + 3] = 1;
+      }
+    } else {
+      r.color = std::move(c);
+    }
+  }
+}
 
 /// `budget`: accessor elements still allowed (gltf_accessors.h); `cache`: positions by accessor.
 LocalPrimitive read_plain(const Document& doc, const Primitive& p, const std::string& where,
@@ -128,6 +168,8 @@ LocalPrimitive read_plain(const Document& doc, const Primitive& p, const std::st
     positions = std::make_shared<const std::vector<Vec3>>(
         read_positions(doc, p.position, where + " POSITION", budget));
   r.positions = positions;
+  r.material = p.material;
+  read_vertex_attributes(doc, p, where, budget, r);
   const uint64_t nv = positions->size();
   if (p.indices < 0) {
     if (p.mode == kTriangles && nv % 3)
@@ -197,6 +239,7 @@ LocalPrimitive read_draco(const Document& doc, const Primitive& p, const std::st
       r.triangles[f][k] = static_cast<int>(value);
     }
   r.positions = std::make_shared<const std::vector<Vec3>>(std::move(positions));
+  r.material = p.material;
   return r;
 }
 
@@ -211,15 +254,47 @@ class SceneSoup {
     segments_.push_back({triangles.size(), inst.node, inst.mesh, prim});
     const std::vector<Vec3>& positions = *local.positions;
     std::vector<int> vertex(positions.size(), -1);  // local index -> welded vertex
+    // Normals go to world space by the inverse transpose (then unit length again).
+    const Eigen::Matrix3d normal_map = inst.world.topLeftCorner<3, 3>().inverse().transpose();
     for (const auto& t : local.triangles) {
       std::array<int, 3> w{};
-      for (int k = 0; k < 3; ++k) {
-        int& v = vertex[static_cast<size_t>(t[static_cast<size_t>(k)])];
-        if (v < 0) v = weld(inst, prim, positions[static_cast<size_t>(t[static_cast<size_t>(k)])]);
-        w[static_cast<size_t>(k)] = v;
+      std::array<size_t, 3> c{};  // the local vertex of each corner
+      for (size_t k = 0; k < 3; ++k) {
+        c[k] = static_cast<size_t>(t[k]);
+        int& v = vertex[c[k]];
+        if (v < 0) v = weld(inst, prim, positions[c[k]]);
+        w[k] = v;
       }
-      if (inst.mirrored) std::swap(w[1], w[2]);
+      if (inst.mirrored) {
+        std::swap(w[1], w[2]);
+        std::swap(c[1], c[2]);
+      }
       triangles.push_back(w);
+      groups.push_back(local.material);
+      for (size_t k = 0; k < 3; ++k) {
+        const size_t i = c[k];
+        if (local.uv.empty()) {
+          ++no_uv;
+          corner_uv.emplace_back(0, 0);
+        } else {
+          corner_uv.emplace_back(local.uv[2 * i], local.uv[2 * i + 1]);
+        }
+        if (local.normal.empty()) {
+          ++no_normal;
+          corner_normal.emplace_back(0, 0, 0);
+        } else {
+          Vec3 n = normal_map * Vec3(local.normal[3 * i], local.normal[3 * i + 1], local.normal[3 * i + 2]);
+          if (n.norm() > 0) n.normalize();
+          corner_normal.push_back(n);
+        }
+        if (local.color.empty()) {
+          ++no_color;
+          corner_color.emplace_back(0, 0, 0, 0);
+        } else {
+          corner_color.emplace_back(local.color[4 * i], local.color[4 * i + 1],
+                                    local.color[4 * i + 2], local.color[4 * i + 3]);
+        }
+      }
     }
   }
 
@@ -235,6 +310,13 @@ class SceneSoup {
   std::vector<Vec3> points;
   Triangles triangles;
   int64_t corners_welded = 0;  ///< instance vertices merged into an equal earlier position
+  /// Per triangle: its primitive's material; per corner: TEXCOORD_0, NORMAL (world space) and
+  /// COLOR_0, zero where its primitive has none (counted).
+  std::vector<int> groups;
+  std::vector<Eigen::Vector2d> corner_uv;
+  std::vector<Vec3> corner_normal;
+  std::vector<Eigen::Vector4d> corner_color;
+  int64_t no_uv = 0, no_normal = 0, no_color = 0;
 
  private:
   struct Segment {
@@ -278,6 +360,47 @@ class SceneSoup {
   std::vector<Segment> segments_;
   std::unordered_map<std::array<double, 3>, int, KeyHash> index_;
 };
+
+/// The soup's normals and colours per point (a point's corners must agree), and what is
+/// dropped as a warning: a field some corners lack, or one that differs between the corners of
+/// a point (a normal crease, a colour seam).
+VertexFields point_fields(const SceneSoup& soup, std::vector<std::string>& warnings) {
+  VertexFields f;
+  const size_t nc = 3 * soup.triangles.size();
+  const auto consistent = [&](const auto& values, int64_t missing, const char* name) {
+    if (missing == static_cast<int64_t>(nc)) return false;
+    if (missing > 0) {
+      warnings.push_back("glTF: " + std::to_string(missing) + " of " + std::to_string(nc) +
+                         " triangle corners have no " + name + " (their primitives lack it); " +
+                         name + "s are not kept");
+      return false;
+    }
+    std::vector<int> first(soup.points.size(), -1);
+    int64_t differ = 0;
+    for (size_t c = 0; c < nc; ++c) {
+      int& f0 = first[static_cast<size_t>(soup.triangles[c / 3][c % 3])];
+      if (f0 < 0) f0 = static_cast<int>(c);
+      else if (values[c] != values[static_cast<size_t>(f0)]) ++differ;
+    }
+    if (differ > 0)
+      warnings.push_back("glTF: " + std::to_string(differ) + " triangle corners have another " +
+                         name + " than an earlier corner at their position; " + name +
+                         "s are not kept (only per-vertex " + name + "s are read)");
+    return differ == 0;
+  };
+  f.color = consistent(soup.corner_color, soup.no_color, "COLOR_0");
+  f.normal = consistent(soup.corner_normal, soup.no_normal, "NORMAL");
+  if (f.empty()) return f;
+  f.values.assign(soup.points.size() * static_cast<size_t>(f.channels()), 0.0);
+  for (size_t c = 0; c < nc; ++c) {
+    double* r = f.row(static_cast<size_t>(soup.triangles[c / 3][c % 3]));
+    if (f.color)
+      for (int k = 0; k < 4; ++k) *r++ = soup.corner_color[c][k];
+    if (f.normal)
+      for (int k = 0; k < 3; ++k) *r++ = soup.corner_normal[c][k];
+  }
+  return f;
+}
 
 std::string primitive_name(int mesh, int prim) {
   return "glTF: mesh " + std::to_string(mesh) + " primitive " + std::to_string(prim);
@@ -358,9 +481,31 @@ TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeR
   TriMesh mesh = build_mesh(
       soup.points, soup.triangles, [&](size_t t) { return soup.where(t); }, 0, report, nullptr,
       options.repair);
+  std::vector<std::string> warnings = doc.warnings;
+  attach_fields(mesh, point_fields(soup, warnings), soup.points);
+  // TEXCOORD_0 as corner UVs (when every primitive has it), materials as face groups.
+  if (soup.no_uv > 0 && soup.no_uv < static_cast<int64_t>(soup.corner_uv.size()))
+    warnings.push_back("glTF: " + std::to_string(soup.no_uv) + " of " +
+                       std::to_string(soup.corner_uv.size()) +
+                       " triangle corners have no TEXCOORD_0 (their primitives lack it); "
+                       "texture coordinates are not kept");
+  const bool uvs = soup.no_uv == 0;
+  const bool grouped = std::any_of(soup.groups.begin(), soup.groups.end(), [](int g) { return g >= 0; });
+  attach_face_data(mesh, soup.points, soup.triangles,
+                   uvs ? soup.corner_uv : std::vector<Eigen::Vector2d>{},
+                   grouped ? soup.groups : std::vector<int>{});
+  if (!doc.material_json.empty()) {
+    auto lib = std::make_shared<MaterialLibrary>();
+    lib->names = doc.material_names;
+    lib->gltf_json = doc.material_json;
+    for (const Image& im : doc.images) lib->gltf_images.emplace_back(im.bytes.begin(), im.bytes.end());
+    lib->gltf_image_mime = doc.image_mime;
+    lib->gltf_image_mime.resize(lib->gltf_images.size());
+    set_material_library(mesh, std::move(lib));
+  }
   if (report) {
     report->vertices_welded = soup.corners_welded;
-    report->warnings = doc.warnings;
+    report->warnings = std::move(warnings);
     if (!skipped.empty()) {
       std::string list;
       for (size_t i = 0; i < skipped.size() && i < 8; ++i) list += (i ? ", " : "") + skipped[i];
@@ -372,6 +517,160 @@ TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeR
   }
   return mesh;
 }
+
+namespace {
+
+/// The plain (not Draco) GLB content of `mesh`: float32 POSITION (accessor 0, with min/max),
+/// NORMAL (unit length; a zero normal becomes +z), COLOR_0 (RGBA float, clamped to [0, 1]) and
+/// TEXCOORD_0 (vertex UVs, or corner UVs, for which a vertex is split per distinct UV of its
+/// corners) when the mesh has them; one primitive, or with a glTF material library one per
+/// face group (in order of first use) with the group's material (none when the group is -1
+/// or past the library's materials), and the library's images in the BIN chunk.
+template <class Extend>
+void write_plain(const TriMesh& mesh, GlbContent& c, Accessor& position, const Extend& extend) {
+  const bool corner = has_corner_uvs(mesh);
+  const bool vertex_uv = !corner && mesh.has_vertex_texcoords2D();
+  const bool normal = mesh.has_vertex_normals(), color = mesh.has_vertex_colors();
+  // Output vertices: the mesh's, or (corner UVs) one per (vertex, UV) pair.
+  std::vector<int> source;                 // mesh vertex of each output vertex
+  std::vector<Eigen::Vector2d> uv;         // its UV (when any)
+  std::vector<std::array<uint32_t, 3>> face;  // output vertices of each face
+  face.reserve(mesh.n_faces());
+  if (corner) {
+    const auto uvs = corner_uvs(mesh);
+    std::unordered_map<std::string, uint32_t> index;
+    for (auto f : mesh.faces()) {
+      std::array<uint32_t, 3> t{};
+      size_t i = 0;
+      for (auto v : mesh.fv_range(f)) {
+        const Eigen::Vector2d& w = uvs[static_cast<size_t>(f.idx())][i];
+        std::string key(sizeof(int) + 2 * sizeof(double), '\0');
+        const int vi = v.idx();
+        std::memcpy(key.data(), &vi, sizeof vi);
+        std::memcpy(key.data() + sizeof vi, w.data(), 2 * sizeof(double));
+        const auto [it, added] = index.try_emplace(std::move(key), static_cast<uint32_t>(source.size()));
+        if (added) {
+          source.push_back(vi);
+          uv.push_back(w);
+        }
+        t[i++] = it->second;
+      }
+      face.push_back(t);
+    }
+  } else {
+    for (auto v : mesh.vertices()) {
+      source.push_back(v.idx());
+      if (vertex_uv) uv.push_back(mesh.texcoord2D(v));
+    }
+    for (auto f : mesh.faces()) {
+      std::array<uint32_t, 3> t{};
+      size_t i = 0;
+      for (auto v : mesh.fv_range(f)) t[i++] = static_cast<uint32_t>(v.idx());
+      face.push_back(t);
+    }
+  }
+  const size_t nv = source.size();
+  // Vertex attributes, one tightly packed float view each.
+  const auto add_view = [&](const std::vector<float>& data, int target) {
+    const size_t at = c.bin.size();
+    c.bin.resize(at + 4 * data.size());
+    std::memcpy(c.bin.data() + at, data.data(), 4 * data.size());
+    c.buffer_views.push_back({0, at, 4 * data.size(), 0, target});
+    return static_cast<int>(c.buffer_views.size() - 1);
+  };
+  std::vector<float> data(3 * nv);
+  for (size_t i = 0; i < nv; ++i) {
+    const Vec3& p = mesh.point(VertexHandle(source[i]));
+    const float x[3] = {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])};
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+      throw InvalidInput("glTF encode: vertex " + std::to_string(source[i]) +
+                         ": coordinate not finite in float32");
+    std::copy(x, x + 3, data.begin() + static_cast<std::ptrdiff_t>(3 * i));
+    extend(x);
+  }
+  position.count = nv;
+  position.buffer_view = add_view(data, 34962);  // ARRAY_BUFFER
+  c.accessors = {position};
+  const auto add_attribute = [&](const char* name, const char* type, std::vector<float> values) {
+    const int view = add_view(values, 34962);
+    c.accessors.push_back({view, 0, kFloat, type, false, nv, {}, {}, std::nullopt});
+    c.attributes.emplace_back(name, static_cast<int>(c.accessors.size() - 1));
+  };
+  if (normal) {
+    std::vector<float> n(3 * nv);
+    for (size_t i = 0; i < nv; ++i) {
+      Eigen::Vector3f x = mesh.normal(VertexHandle(source[i])).cast<float>();
+      x = x.allFinite() && x.norm() > 0 ? Eigen::Vector3f(x.normalized()) : Eigen::Vector3f(0, 0, 1);
+      std::copy(x.data(), x.data() + 3, n.begin() + static_cast<std::ptrdiff_t>(3 * i));
+    }
+    add_attribute("NORMAL", "VEC3", std::move(n));
+  }
+  if (!uv.empty()) {
+    std::vector<float> t(2 * nv);
+    for (size_t i = 0; i < nv; ++i)
+      for (int k = 0; k < 2; ++k) t[2 * i + static_cast<size_t>(k)] = static_cast<float>(uv[i][k]);
+    add_attribute("TEXCOORD_0", "VEC2", std::move(t));
+  }
+  if (color) {
+    std::vector<float> rgba(4 * nv);
+    for (size_t i = 0; i < nv; ++i) {
+      const auto& x = mesh.color(VertexHandle(source[i]));
+      for (int k = 0; k < 4; ++k)
+        rgba[4 * i + static_cast<size_t>(k)] = std::isfinite(x[k]) ? std::clamp(x[k], 0.0f, 1.0f) : 0.0f;
+    }
+    add_attribute("COLOR_0", "VEC4", std::move(rgba));
+  }
+  // Primitives: one per face group (with a glTF library), else one.
+  const auto library = material_library(mesh);
+  const bool materials = library && !library->gltf_json.empty();
+  const std::vector<int> groups = materials ? face_groups(mesh) : std::vector<int>{};
+  std::vector<int> order;  // groups in order of first use
+  std::map<int, std::vector<size_t>> faces_of;
+  for (size_t f = 0; f < face.size(); ++f) {
+    const int g = groups.empty() ? -1 : groups[f];
+    auto& list = faces_of[g];
+    if (list.empty()) order.push_back(g);
+    list.push_back(f);
+  }
+  const bool u16 = nv <= 65535;
+  const size_t isize = u16 ? 2 : 4;
+  for (int g : order) {
+    const auto& list = faces_of[g];
+    const size_t at = c.bin.size();
+    c.bin.resize(at + isize * 3 * list.size());
+    size_t k = 0;
+    for (size_t f : list)
+      for (uint32_t i : face[f]) {
+        const auto s = static_cast<uint16_t>(i);
+        std::memcpy(c.bin.data() + at + isize * k++, u16 ? static_cast<const void*>(&s) : &i, isize);
+      }
+    c.buffer_views.push_back({0, at, isize * 3 * list.size(), 0, 34963});  // ELEMENT_ARRAY_BUFFER
+    c.bin.resize((c.bin.size() + 3) / 4 * 4, 0);
+    c.accessors.push_back({static_cast<int>(c.buffer_views.size() - 1), 0,
+                           u16 ? kUnsignedShort : kUnsignedInt, "SCALAR", false,
+                           3 * uint64_t{list.size()}, {}, {}, std::nullopt});
+    const bool named = g >= 0 && static_cast<size_t>(g) < library->names.size();
+    c.primitives.push_back({static_cast<int>(c.accessors.size() - 1), named ? g : -1});
+  }
+  if (!materials) return;
+  // The images' bytes, one buffer view each.
+  c.material_json = library->gltf_json;
+  for (size_t i = 0; i < library->gltf_images.size(); ++i) {
+    const std::string& bytes = library->gltf_images[i];
+    c.image_mime.push_back(i < library->gltf_image_mime.size() ? library->gltf_image_mime[i] : "");
+    if (bytes.empty()) {
+      c.image_views.push_back(-1);
+      continue;
+    }
+    const size_t at = c.bin.size();
+    c.bin.insert(c.bin.end(), bytes.begin(), bytes.end());
+    c.buffer_views.push_back({0, at, bytes.size(), 0, 0});
+    c.image_views.push_back(static_cast<int>(c.buffer_views.size() - 1));
+    c.bin.resize((c.bin.size() + 3) / 4 * 4, 0);
+  }
+}
+
+}  // namespace
 
 std::string encode_glb(const TriMesh& mesh, const EncodeOptions& options) {
   check_draco_options(options);
@@ -410,39 +709,10 @@ std::string encode_glb(const TriMesh& mesh, const EncodeOptions& options) {
     c.bin.assign(drc.begin(), drc.end());
     c.buffer_views.push_back({0, 0, drc.size(), 0, 0});
     c.draco = DracoExtension{0, static_cast<int>(pos->unique_id())};
-  } else {
-    const size_t nv = mesh.n_vertices();
-    const bool u16 = nv <= 65535;
-    indices.component_type = u16 ? kUnsignedShort : kUnsignedInt;
-    position.count = nv;
-    position.buffer_view = 0;
-    indices.buffer_view = 1;
-    c.bin.resize(12 * nv);
-    for (auto v : mesh.vertices()) {
-      const Vec3& p = mesh.point(v);
-      const float x[3] = {static_cast<float>(p[0]), static_cast<float>(p[1]),
-                          static_cast<float>(p[2])};
-      if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
-        throw InvalidInput("glTF encode: vertex " + std::to_string(v.idx()) +
-                           ": coordinate not finite in float32");
-      std::memcpy(c.bin.data() + 12 * static_cast<size_t>(v.idx()), x, 12);
-      extend(x);
-    }
-    const size_t at = c.bin.size(), isize = u16 ? 2 : 4;
-    c.bin.resize(at + isize * indices.count);
-    size_t k = 0;
-    for (auto f : mesh.faces())
-      for (auto v : mesh.fv_range(f)) {
-        const auto i = static_cast<uint32_t>(v.idx());
-        const auto s = static_cast<uint16_t>(i);
-        std::memcpy(c.bin.data() + at + isize * k++, u16 ? static_cast<const void*>(&s) : &i,
-                    isize);
-      }
-    c.bin.resize((c.bin.size() + 3) / 4 * 4, 0);
-    c.buffer_views.push_back({0, 0, at, 0, 34962});                      // ARRAY_BUFFER
-    c.buffer_views.push_back({0, at, isize * indices.count, 0, 34963});  // ELEMENT_ARRAY_BUFFER
+    c.accessors = {position, indices};
+    return write_glb(c);
   }
-  c.accessors = {position, indices};
+  write_plain(mesh, c, position, extend);
   return write_glb(c);
 }
 

@@ -158,6 +158,52 @@ void check_resources(const Json& root, bool binary, std::vector<std::string>& wa
     }
 }
 
+/// The material part of the document (Document::material_json, material_names, image_mime).
+void read_materials(const Json& root, Document& doc) {
+  Json out = Json::object();
+  for (const char* key : {"materials", "textures", "samplers", "images"})
+    if (const auto it = root.find(key); it != root.end() && it->is_array() && !it->empty())
+      out[key] = *it;
+  if (out.empty()) return;
+  // Extensions the materials and textures use, declared again by the writer.
+  if (const auto used = root.find("extensionsUsed"); used != root.end() && used->is_array())
+    for (const Json& e : *used)
+      if (e.is_string() && (e.get<std::string>().rfind("KHR_materials_", 0) == 0 ||
+                            e.get<std::string>().rfind("KHR_texture_", 0) == 0 ||
+                            e.get<std::string>().rfind("EXT_texture_", 0) == 0))
+        out["extensionsUsed"].push_back(e);
+  if (const auto m = out.find("materials"); m != out.end())
+    for (const Json& mat : *m) {
+      const auto name = mat.is_object() ? mat.find("name") : mat.end();
+      doc.material_names.push_back(name != mat.end() && name->is_string() ? name->get<std::string>()
+                                                                         : std::string());
+    }
+  if (const auto im = out.find("images"); im != out.end())
+    for (size_t i = 0; i < im->size(); ++i) {
+      Json& image = (*im)[i];
+      std::string mime;
+      if (!image.is_object()) {
+        doc.image_mime.push_back(mime);
+        continue;
+      }
+      if (const auto t = image.find("mimeType"); t != image.end() && t->is_string())
+        mime = t->get<std::string>();
+      const auto uri = image.find("uri");
+      const bool data = uri != image.end() && uri->is_string() && is_data_uri(uri->get<std::string>());
+      if (data && mime.empty()) {
+        const std::string u = uri->get<std::string>();
+        mime = u.substr(5, std::min(u.find(';'), u.find(',')) - 5);
+      }
+      if (data || image.contains("bufferView")) {
+        image.erase("uri");
+        image["bufferView"] = i;
+        if (!mime.empty()) image["mimeType"] = mime;
+      }
+      doc.image_mime.push_back(mime);
+    }
+  doc.material_json = out.dump();
+}
+
 /// The JSON text of a GLB (the caller checked the header) or of a .gltf.
 std::string_view json_text(std::string_view bytes, bool binary) {
   if (!binary) return bytes;
@@ -313,8 +359,15 @@ Document convert(tinygltf::Model& m) {
       Primitive q;
       q.mode = p.mode;
       q.indices = p.indices;
-      if (const auto it = p.attributes.find("POSITION"); it != p.attributes.end())
-        q.position = it->second;
+      const auto attribute = [&](const char* name) {
+        const auto it = p.attributes.find(name);
+        return it != p.attributes.end() ? it->second : -1;
+      };
+      q.position = attribute("POSITION");
+      q.texcoord0 = attribute("TEXCOORD_0");
+      q.normal = attribute("NORMAL");
+      q.color0 = attribute("COLOR_0");
+      q.material = p.material;
       if (const auto it = p.extensions.find("KHR_draco_mesh_compression"); it != p.extensions.end())
         read_draco_extension(it->second, q);
       out.primitives.push_back(std::move(q));
@@ -338,6 +391,7 @@ Document parse(std::string_view bytes, bool binary) {
   const std::string_view text = json_text(bytes, binary);
   std::vector<std::string> warnings;
   std::map<std::pair<size_t, size_t>, int> draco_indices;
+  Document materials;
   std::string rebuilt;  // the bytes tinygltf reads instead, when its JSON had to change
   {
     Json root;
@@ -350,6 +404,7 @@ Document parse(std::string_view bytes, bool binary) {
     JsonPath path;
     scan_json(root, path, 0, false);
     check_resources(root, binary, warnings);
+    read_materials(root, materials);
     if (set_aside_draco_indices(root, draco_indices))
       rebuilt = binary ? glb_with_json(bytes, root.dump()) : root.dump();
   }
@@ -380,6 +435,9 @@ Document parse(std::string_view bytes, bool binary) {
     if (at.first < doc.meshes.size() && at.second < doc.meshes[at.first].primitives.size())
       doc.meshes[at.first].primitives[at.second].indices = indices;
   doc.warnings = std::move(warnings);
+  doc.material_json = std::move(materials.material_json);
+  doc.material_names = std::move(materials.material_names);
+  doc.image_mime = std::move(materials.image_mime);
   return doc;
 }
 
@@ -410,6 +468,16 @@ std::string write_glb(const GlbContent& content) {
     acc.maxValues = a.max;
     m.accessors.push_back(std::move(acc));
   }
+  tinygltf::Mesh mesh;
+  for (const GlbPrimitive& p : content.primitives) {
+    tinygltf::Primitive prim;
+    prim.attributes["POSITION"] = 0;
+    for (const auto& [name, accessor] : content.attributes) prim.attributes[name] = accessor;
+    prim.indices = p.indices;
+    prim.material = p.material;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    mesh.primitives.push_back(std::move(prim));
+  }
   tinygltf::Primitive prim;
   prim.attributes["POSITION"] = 0;
   prim.indices = 1;
@@ -422,8 +490,7 @@ std::string write_glb(const GlbContent& content) {
     m.extensionsUsed.push_back("KHR_draco_mesh_compression");
     m.extensionsRequired.push_back("KHR_draco_mesh_compression");
   }
-  tinygltf::Mesh mesh;
-  mesh.primitives.push_back(std::move(prim));
+  if (content.primitives.empty()) mesh.primitives.push_back(std::move(prim));
   m.meshes.push_back(std::move(mesh));
   tinygltf::Node node;
   node.mesh = 0;
@@ -436,7 +503,30 @@ std::string write_glb(const GlbContent& content) {
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToStream(&m, out, /*prettyPrint=*/false, /*writeBinary=*/true))
     throw InvalidInput("glTF encode: tinygltf could not serialize the mesh");
-  return std::move(out).str();
+  if (content.material_json.empty()) return std::move(out).str();
+  // The materials, textures, samplers and images, merged into tinygltf's JSON chunk.
+  const std::string glb = std::move(out).str();
+  const std::string_view text = json_text(glb, true);
+  Json root = Json::parse(text.begin(), text.end());
+  Json materials = Json::parse(content.material_json);
+  if (const auto im = materials.find("images"); im != materials.end() && im->is_array())
+    for (Json& image : *im) {
+      const auto view = image.is_object() ? image.find("bufferView") : image.end();
+      if (view == image.end() || !view->is_number_unsigned()) continue;
+      const auto i = view->get<size_t>();
+      if (i < content.image_views.size() && content.image_views[i] >= 0) {
+        image["bufferView"] = content.image_views[i];
+        if (!content.image_mime[i].empty()) image["mimeType"] = content.image_mime[i];
+      } else {
+        image.erase("bufferView");  // no bytes to point at
+      }
+    }
+  for (auto it = materials.begin(); it != materials.end(); ++it)
+    if (it.key() == "extensionsUsed")
+      for (const Json& e : it.value()) root["extensionsUsed"].push_back(e);
+    else
+      root[it.key()] = it.value();
+  return glb_with_json(glb, root.dump());
 }
 
 }  // namespace remesh::io::detail::gltf

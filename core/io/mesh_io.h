@@ -8,7 +8,8 @@
 ///
 /// Per-vertex attributes (core/mesh/attributes.h: colours, one UV and one normal per vertex)
 /// are read into the mesh's vertex properties where the file has them for every vertex, and
-/// written where the mesh has them (OBJ, PLY); what a reader cannot keep per vertex is dropped
+/// written where the mesh has them (OBJ, PLY, plain glTF); corner UVs, face groups and the
+/// material library are read and written by OBJ and glTF (below); what a reader cannot keep per vertex is dropped
 /// with a line in DecodeReport::warnings. With DecodeOptions::repair (or STL welding) they
 /// follow the positions (fields_by_position: welded points keep the first point's values).
 ///
@@ -42,7 +43,8 @@
 ///
 /// Draco note: edgebreaker encoding may drop degenerate faces and reorders vertices and
 /// faces; compute metrics on the decoded mesh and never compare by index across a round trip.
-/// Draco and glTF are read and written with positions only (a mesh's attributes are ignored).
+/// Draco, and glTF with EncodeOptions::glb_draco, are written with positions only (a mesh's
+/// attributes and materials are ignored); Draco files are read with positions only.
 /// Draco stores positions as float32 (positions only are written): "lossless"
 /// (draco_quantization_bits = 0) means exact at float32, and decoding yields the doubles of
 /// those float values. With q bits the error per axis is at most half a step,
@@ -74,9 +76,23 @@
 /// mesh instance of the default scene (else scene 0, else every root node) is placed by its
 /// node's world transform; mirrored instances have their triangles reversed; vertices are the
 /// unique world positions (points split by UV or normal seams become one vertex). POINTS and
-/// LINES primitives are skipped with a warning (DecodeReport::warnings); materials, textures
-/// and images are ignored (so are UVs, normals and colours). Writing: one mesh, float32 positions (with min/max) and u16/u32
+/// LINES primitives are skipped with a warning (DecodeReport::warnings). Attributes of plain
+/// (not Draco-compressed) primitives: TEXCOORD_0 as corner UVs (when every primitive has it,
+/// else dropped with a warning), NORMAL (to world space by the inverse transpose, unit length)
+/// and COLOR_0 (VEC3 or VEC4; float or normalized integers) as vertex normals and colours when
+/// every corner at a position has the same value (else dropped with a warning); TANGENT,
+/// TEXCOORD_1 and the other sets are ignored. Each primitive's material is its faces' group;
+/// the document's materials, textures, samplers and images (and the material and texture
+/// extensions of extensionsUsed) are kept in a MaterialLibrary (gltf_json; names = the
+/// materials' names; image bytes from buffer views or data: URIs in gltf_images, external
+/// images without bytes). Writing: one mesh, float32 positions (with min/max) and u16/u32
 /// indices, or (EncodeOptions::glb_draco) its Draco bitstream under KHR_draco_mesh_compression.
+/// A plain GLB also has the mesh's NORMAL (unit length), COLOR_0 (float RGBA in [0, 1]) and
+/// TEXCOORD_0 (vertex UVs, or corner UVs with vertices split per distinct (vertex, UV)), and,
+/// with a glTF material library, one primitive per face group (in order of first use) with its
+/// material (none for -1 or a group past the materials), and the library's materials,
+/// textures, samplers and images (each image a buffer view of the BIN chunk). A round trip
+/// keeps corner UVs, groups and the library; faces come back ordered by group.
 ///
 /// OpenMesh's log/error streams (omlog, omout, omerr) are disabled on first use of this module.
 

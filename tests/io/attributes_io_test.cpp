@@ -359,11 +359,13 @@ TEST(AttributesPly, ObjRepairKeepsUvsOnPositions) {
 
 // ---- positions-only formats -----------------------------------------------------------------
 
+// Draco, Draco-compressed GLB, OFF and STL (a plain GLB writes them: gltf_materials_test).
 TEST(AttributesOtherFormats, EncodeIgnoresAttributesAndDecodersAddNone) {
   const TriMesh m = attributed_sphere(true, true);
   for (MeshFormat f : {MeshFormat::draco, MeshFormat::glb, MeshFormat::off, MeshFormat::stl}) {
     for (bool glb_draco : {false, true}) {
       if (f != MeshFormat::glb && glb_draco) continue;
+      if (f == MeshFormat::glb && !glb_draco) continue;  // plain GLB: gltf_materials_test
       std::string bytes;
       ASSERT_NO_THROW(bytes = encode_mesh(m, f, {.glb_draco = glb_draco})) << format_name(f);
       const TriMesh back = decode_mesh(bytes, f);

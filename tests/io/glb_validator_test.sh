@@ -4,11 +4,16 @@
 # and a mesh read from the glTF corpus, all written by `remesh-client run`, then checked by
 # tests/tools/gltf/validate.mjs. Fails when node or the validator is missing
 # (scripts/deps.sh --test installs both).
-# Usage: glb_validator_test.sh REMESH_CLIENT SOURCE_DIR WORK_DIR
+# With IO_TEST, also the plain GLBs with attributes and materials that io_test's
+# GltfMaterials tests write (round trips of corpus files with TEXCOORD_0, NORMAL, COLOR_0,
+# materials, textures, samplers and an embedded PNG; a mesh of ours with corner UVs, colours,
+# normals and two groups).
+# Usage: glb_validator_test.sh REMESH_CLIENT SOURCE_DIR WORK_DIR [IO_TEST]
 set -uo pipefail
 CLIENT=$1
 SRC=$(cd "$2" && pwd)
 WORK=$3
+IO_TEST=${4:-}
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
 command -v node >/dev/null || { echo "FAIL: node not found (scripts/deps.sh --test installs it)"; exit 1; }
 
@@ -27,6 +32,14 @@ for m in ico.obj harmonic.obj "$SRC/tests/data/fandisk.obj" "$SRC/tests/data/glt
 done
 run fandisk.plain.glb fandisk.optimized.glb --optimize 2  # a job's result, read from our own GLB
 files+=(fandisk.optimized.glb)
+
+if [[ -n $IO_TEST ]]; then
+  REMESH_GLB_OUT="$WORK/materials" "$IO_TEST" --gtest_filter='GltfMaterials.*' >io_test.log 2>&1 ||
+    { cat io_test.log; echo "FAIL: io_test GltfMaterials.*"; exit 1; }
+  written=("$WORK"/materials/*.glb)
+  [[ ${#written[@]} -ge 4 && -f ${written[0]} ]] || { echo "FAIL: GltfMaterials wrote no GLBs"; exit 1; }
+  files+=("${written[@]}")
+fi
 
 node "$SRC/tests/tools/gltf/validate.mjs" "${files[@]}"
 rc=$?
