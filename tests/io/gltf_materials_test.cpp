@@ -157,6 +157,26 @@ TEST(GltfMaterials, TexturedCubeIsReadWithCornerUvsAndItsMaterial) {
   EXPECT_EQ(lib->gltf_image_mime, std::vector<std::string>{"image/png"});
 }
 
+TEST(GltfMaterials, DataUriImageBytesAreKeptAndWrittenIntoTheBinChunk) {
+  // embedded.gltf: the PNG as a data: URI (the same bytes as checker.png beside it).
+  const TriMesh m = decode_mesh(corpus("embedded.gltf"), MeshFormat::glb);
+  const auto lib = material_library(m);
+  ASSERT_TRUE(lib);
+  ASSERT_EQ(lib->gltf_images.size(), 1u);
+  EXPECT_EQ(lib->gltf_images[0], corpus("checker.png"));
+  EXPECT_EQ(lib->gltf_image_mime[0], "image/png");
+  const Json image = Json::parse(lib->gltf_json)["images"][0];
+  EXPECT_FALSE(image.contains("uri"));
+  EXPECT_EQ(image["bufferView"], 0);
+  EXPECT_TRUE(has_corner_uvs(m));
+  const std::string out = encode_mesh(m, MeshFormat::glb, kPlain);
+  save("embedded_as.glb", out);
+  const TriMesh back = decode_mesh(out, MeshFormat::glb);
+  ASSERT_TRUE(material_library(back));
+  EXPECT_EQ(material_library(back)->gltf_images, lib->gltf_images);
+  EXPECT_EQ(corner_uvs(back).size(), corner_uvs(m).size());
+}
+
 TEST(GltfMaterials, TwoMaterialsAreTwoFaceGroups) {
   const std::string glb = corpus("obj2gltf_cube.glb");
   const TriMesh m = decode_mesh(glb, MeshFormat::glb);
