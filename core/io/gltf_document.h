@@ -73,6 +73,9 @@ struct Accessor {
 struct DracoExtension {
   int buffer_view = -1;
   int position_id = -1;
+  int texcoord0_id = -1;  ///< the Draco attribute ids of TEXCOORD_0, NORMAL, COLOR_0 (-1 = none)
+  int normal_id = -1;
+  int color0_id = -1;
 };
 
 struct Primitive {

@@ -238,8 +238,56 @@ LocalPrimitive read_draco(const Document& doc, const Primitive& p, const std::st
                            std::to_string(positions.size()));
       r.triangles[f][k] = static_cast<int>(value);
     }
-  r.positions = std::make_shared<const std::vector<Vec3>>(std::move(positions));
   r.material = p.material;
+  // TEXCOORD_0, NORMAL, COLOR_0: per Draco point, so the local vertices become the points
+  // (each at its position's value; the scene soup welds equal positions again).
+  const auto attribute = [&](int id, const char* name, int components) -> const draco::PointAttribute* {
+    if (id < 0) return nullptr;
+    const draco::PointAttribute* a = dm->GetAttributeByUniqueId(static_cast<uint32_t>(id));
+    if (a == nullptr || a->num_components() < components - (components == 4 ? 1 : 0) ||
+        a->num_components() > components)
+      throw InvalidInput(what + ": no " + name + " attribute of " + std::to_string(components) +
+                         " components with the id " + std::to_string(id));
+    return a;
+  };
+  const draco::PointAttribute* uv = attribute(d.texcoord0_id, "TEXCOORD_0", 2);
+  const draco::PointAttribute* normal = attribute(d.normal_id, "NORMAL", 3);
+  const draco::PointAttribute* color = attribute(d.color0_id, "COLOR_0", 4);
+  if (uv || normal || color) {
+    const uint32_t n = dm->num_points();
+    std::vector<Vec3> at_points(n);
+    const auto read = [&](const draco::PointAttribute* a, const char* name, int components,
+                          std::vector<double>& out) {
+      if (!a) return;
+      out.assign(static_cast<size_t>(n) * static_cast<size_t>(components), 0.0);
+      if (components == 4)
+        for (uint32_t i = 0; i < n; ++i) out[4 * i + 3] = 1;  // RGB: alpha 1
+      for (uint32_t i = 0; i < n; ++i) {
+        double x[4] = {0, 0, 0, 1};
+        if (!a->ConvertValue(a->mapped_index(draco::PointIndex(i)), a->num_components(), x))
+          throw InvalidInput(what + ": cannot read " + name + " of point " + std::to_string(i));
+        for (int k = 0; k < a->num_components(); ++k) {
+          if (!std::isfinite(x[k]))
+            throw InvalidInput(what + ": " + name + " of point " + std::to_string(i) + " is not finite");
+          out[static_cast<size_t>(i) * static_cast<size_t>(components) + static_cast<size_t>(k)] = x[k];
+        }
+      }
+    };
+    read(uv, "TEXCOORD_0", 2, r.uv);
+    read(normal, "NORMAL", 3, r.normal);
+    read(color, "COLOR_0", 4, r.color);
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t value = pos->mapped_index(draco::PointIndex(i)).value();
+      if (value >= positions.size())
+        throw InvalidInput(what + ": point " + std::to_string(i) + " maps to position " +
+                           std::to_string(value) + ", past the " + std::to_string(positions.size()));
+      at_points[i] = positions[value];
+    }
+    for (uint32_t f = 0; f < dm->num_faces(); ++f)
+      for (int k = 0; k < 3; ++k) r.triangles[f][k] = static_cast<int>(dm->face(draco::FaceIndex(f))[k].value());
+    positions = std::move(at_points);
+  }
+  r.positions = std::make_shared<const std::vector<Vec3>>(std::move(positions));
   return r;
 }
 

@@ -323,6 +323,11 @@ void read_draco_extension(const tinygltf::Value& ext, Primitive& p) {
   } else if (!ext.Has("attributes") ||
              !int_member(ext.Get("attributes"), "POSITION", d.position_id)) {
     p.draco_error = "KHR_draco_mesh_compression has no integer attributes.POSITION";
+  } else {
+    const tinygltf::Value& a = ext.Get("attributes");
+    int_member(a, "TEXCOORD_0", d.texcoord0_id);
+    int_member(a, "NORMAL", d.normal_id);
+    int_member(a, "COLOR_0", d.color0_id);
   }
   p.draco = d;
 }

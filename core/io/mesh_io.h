@@ -76,8 +76,8 @@
 /// mesh instance of the default scene (else scene 0, else every root node) is placed by its
 /// node's world transform; mirrored instances have their triangles reversed; vertices are the
 /// unique world positions (points split by UV or normal seams become one vertex). POINTS and
-/// LINES primitives are skipped with a warning (DecodeReport::warnings). Attributes of plain
-/// (not Draco-compressed) primitives: TEXCOORD_0 as corner UVs (when every primitive has it,
+/// LINES primitives are skipped with a warning (DecodeReport::warnings). Attributes (of plain
+/// primitives, and inside KHR_draco_mesh_compression bitstreams): TEXCOORD_0 as corner UVs (when every primitive has it,
 /// else dropped with a warning), NORMAL (to world space by the inverse transpose, unit length)
 /// and COLOR_0 (VEC3 or VEC4; float or normalized integers) as vertex normals and colours when
 /// every corner at a position has the same value (else dropped with a warning); TANGENT,

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -175,6 +177,32 @@ TEST(GltfMaterials, DataUriImageBytesAreKeptAndWrittenIntoTheBinChunk) {
   ASSERT_TRUE(material_library(back));
   EXPECT_EQ(material_library(back)->gltf_images, lib->gltf_images);
   EXPECT_EQ(corner_uvs(back).size(), corner_uvs(m).size());
+}
+
+TEST(GltfMaterials, DracoCompressedPrimitivesHaveTheirUvs) {
+  // draco.glb (glTF-Transform's draco(), the scene of quantized.glb): TEXCOORD_0 and NORMAL
+  // inside the Draco bitstreams. UVs of a textured cube and sphere lie in [0, 1]; the sphere's
+  // corners at one position share a UV except on its seam and at its poles.
+  DecodeReport r;
+  const TriMesh m = decode_mesh(corpus("draco.glb"), MeshFormat::glb, {}, &r);
+  EXPECT_EQ(m.n_faces(), 348u);
+  ASSERT_TRUE(has_corner_uvs(m));
+  std::set<std::pair<double, double>> distinct;
+  for (const auto& face : corner_uvs(m))
+    for (const V2& t : face) {
+      EXPECT_TRUE(t[0] >= -1e-3 && t[0] <= 1.001 && t[1] >= -1e-3 && t[1] <= 1.001) << t.transpose();
+      distinct.emplace(t[0], t[1]);
+    }
+  EXPECT_GT(distinct.size(), 50u);
+  EXPECT_GT(attribute_border_edges(m).size(), 0u);
+  EXPECT_EQ(face_groups(m), std::vector<int>(m.n_faces(), 0));
+  // The same scene without Draco (quantized.glb): the same number of distinct UVs.
+  const TriMesh q = decode_mesh(corpus("quantized.glb"), MeshFormat::glb);
+  ASSERT_TRUE(has_corner_uvs(q));
+  std::set<std::pair<double, double>> distinct_q;
+  for (const auto& face : corner_uvs(q))
+    for (const V2& t : face) distinct_q.emplace(t[0], t[1]);
+  EXPECT_EQ(distinct.size(), distinct_q.size());
 }
 
 TEST(GltfMaterials, TwoMaterialsAreTwoFaceGroups) {
