@@ -735,7 +735,11 @@ std::string encode_glb(const TriMesh& mesh, const EncodeOptions& options) {
       position.max[k] = std::max<double>(position.max[k], x[k]);
     }
   };
-  if (options.glb_draco) {
+  // Draco compression carries positions only here: a mesh with attributes (colours, UVs,
+  // normals, materials) is written plain, so that none of them is lost.
+  const bool use_draco = options.glb_draco && !has_vertex_fields(mesh) && !has_corner_uvs(mesh) &&
+                     !has_face_groups(mesh) && !material_library(mesh);
+  if (use_draco) {
     const std::string drc = encode_draco_bytes(mesh, options, "glTF encode");
     // The accessors describe the decoded data (counts, min/max after quantization): decode it.
     draco::DecoderBuffer in;

@@ -43,8 +43,10 @@
 ///
 /// Draco note: edgebreaker encoding may drop degenerate faces and reorders vertices and
 /// faces; compute metrics on the decoded mesh and never compare by index across a round trip.
-/// Draco, and glTF with EncodeOptions::glb_draco, are written with positions only (a mesh's
-/// attributes and materials are ignored); Draco files are read with positions only.
+/// Draco is written with positions only (a mesh's attributes and materials are ignored), and
+/// read with positions only. glTF with EncodeOptions::glb_draco is Draco-compressed only for a
+/// mesh without attributes: one with colours, UVs, normals, groups or materials is written
+/// plain, so that none of them is lost.
 /// Draco stores positions as float32 (positions only are written): "lossless"
 /// (draco_quantization_bits = 0) means exact at float32, and decoding yields the doubles of
 /// those float values. With q bits the error per axis is at most half a step,

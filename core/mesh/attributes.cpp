@@ -171,7 +171,9 @@ void set_vertex_fields(TriMesh& mesh, const VertexFields& f) {
   if (!f.empty() && f.size() != mesh.n_vertices())
     throw InvalidInput("vertex attributes: " + std::to_string(f.size()) + " rows for " +
                        std::to_string(mesh.n_vertices()) + " vertices");
-  drop_vertex_fields(mesh);
+  while (mesh.has_vertex_colors()) mesh.release_vertex_colors();
+  while (mesh.has_vertex_texcoords2D()) mesh.release_vertex_texcoords2D();
+  while (mesh.has_vertex_normals()) mesh.release_vertex_normals();
   if (f.empty()) return;
   if (f.color) mesh.request_vertex_colors();
   if (f.uv) mesh.request_vertex_texcoords2D();

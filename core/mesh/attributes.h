@@ -41,7 +41,8 @@ struct VertexFields {
 
 /// The attributes `mesh` has (its requested colour, texcoord2D and normal vertex properties).
 VertexFields vertex_fields(const TriMesh& mesh);
-/// Requests the properties `fields` has and sets them; releases those it has not.
+/// Requests the vertex properties `fields` has and sets them; releases those it has not
+/// (corner UVs, face groups and the material library are left as they are).
 /// @throws InvalidInput when fields.size() differs from mesh.n_vertices() (and fields has any).
 void set_vertex_fields(TriMesh& mesh, const VertexFields& fields);
 /// Releases every attribute property (positions only): the vertex fields, and also corner
@@ -74,7 +75,8 @@ struct MaterialLibrary {
   std::string obj_mtllib;          ///< OBJ: the argument of the mtllib statement ("" = none)
   /// glTF: the source's "materials", "textures", "samplers" and "images" arrays as one JSON
   /// object {"materials": [...], ...} (group g = material g; an image's bufferView is replaced
-  /// by an index into gltf_images), "" = none.
+  /// by an index into gltf_images; "extensionsUsed" lists the material and texture extensions
+  /// they use), "" = none.
   std::string gltf_json;
   std::vector<std::string> gltf_images;  ///< image bytes (PNG, JPEG, ...), in image order
   std::vector<std::string> gltf_image_mime;

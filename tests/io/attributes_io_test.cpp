@@ -360,6 +360,8 @@ TEST(AttributesPly, ObjRepairKeepsUvsOnPositions) {
 // ---- positions-only formats -----------------------------------------------------------------
 
 // Draco, Draco-compressed GLB, OFF and STL (a plain GLB writes them: gltf_materials_test).
+// Draco, OFF, STL keep positions only; a Draco GLB is asked for but, the mesh having attributes,
+// a plain one is written.
 TEST(AttributesOtherFormats, EncodeIgnoresAttributesAndDecodersAddNone) {
   const TriMesh m = attributed_sphere(true, true);
   for (MeshFormat f : {MeshFormat::draco, MeshFormat::glb, MeshFormat::off, MeshFormat::stl}) {
@@ -369,7 +371,12 @@ TEST(AttributesOtherFormats, EncodeIgnoresAttributesAndDecodersAddNone) {
       std::string bytes;
       ASSERT_NO_THROW(bytes = encode_mesh(m, f, {.glb_draco = glb_draco})) << format_name(f);
       const TriMesh back = decode_mesh(bytes, f);
-      EXPECT_FALSE(has_vertex_fields(back)) << format_name(f);
+      if (f == MeshFormat::glb) {  // Draco asked for: written plain, so nothing is lost
+        EXPECT_TRUE(has_vertex_fields(back));
+        EXPECT_EQ(bytes.find("KHR_draco_mesh_compression"), std::string::npos);
+      } else {
+        EXPECT_FALSE(has_vertex_fields(back)) << format_name(f);
+      }
       EXPECT_EQ(back.n_faces(), m.n_faces()) << format_name(f);
     }
   }

@@ -2,7 +2,8 @@
 # Every GLB we write passes the Khronos glTF-Validator with 0 errors: plain (--glb-plain) and
 # Draco-compressed (the default, lossless and quantized) GLBs of generated meshes, a real mesh
 # and a mesh read from the glTF corpus, all written by `remesh-client run`, then checked by
-# tests/tools/gltf/validate.mjs. Fails when node or the validator is missing
+# tests/tools/gltf/validate.mjs; and a textured GLB made by glTF-Transform, remeshed. Fails when
+# node or the validator is missing
 # (scripts/deps.sh --test installs both).
 # With IO_TEST, also the plain GLBs with attributes and materials that io_test's
 # GltfMaterials tests write (round trips of corpus files with TEXCOORD_0, NORMAL, COLOR_0,
@@ -32,6 +33,14 @@ for m in ico.obj harmonic.obj "$SRC/tests/data/fandisk.obj" "$SRC/tests/data/glt
 done
 run fandisk.plain.glb fandisk.optimized.glb --optimize 2  # a job's result, read from our own GLB
 files+=(fandisk.optimized.glb)
+# A textured asset glTF-Transform wrote (a checkerboard cube, UV seams at its edges) through a
+# remeshing job with the defaults (Draco asked for: written plain, attributes kept): the output
+# keeps its texture coordinates, material, sampler and PNG.
+run "$SRC/tests/data/gltf/textured_cube.glb" textured.remeshed.glb --optimize 5 --adapt --target-edge-rel 0.5
+for want in TEXCOORD_0 baseColorTexture image/png; do
+  grep -aq "$want" textured.remeshed.glb || { echo "FAIL: textured.remeshed.glb has no $want"; exit 1; }
+done
+files+=(textured.remeshed.glb)
 
 if [[ -n $IO_TEST ]]; then
   REMESH_GLB_OUT="$WORK/materials" "$IO_TEST" --gtest_filter='GltfMaterials.*' >io_test.log 2>&1 ||

@@ -33,3 +33,12 @@ add_test(NAME gltf_symbols_test
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/gltf_symbols_test.sh $<TARGET_FILE:remesh-client>
           $<TARGET_FILE:io_test>)
 set_tests_properties(gltf_symbols_test PROPERTIES TIMEOUT 60 LABELS "io")
+# Textured GLBs made by other tools (glTF-Transform's checkerboard cube; obj2gltf's GLB of spot
+# with its UV seams), remeshed, render as before: three.js in headless Chromium, one camera,
+# mean pixel difference under 2 % (the pictures stay in glb_render_<case>/).
+foreach(case cube spot)
+  add_test(NAME glb_render_${case}_test
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/glb_render_test.sh $<TARGET_FILE:remesh-client>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/glb_render_${case} ${case})
+  set_tests_properties(glb_render_${case}_test PROPERTIES TIMEOUT 180 LABELS "io;cli" SKIP_RETURN_CODE 77)
+endforeach()
