@@ -4,7 +4,8 @@
 # WORK_DIR). CASE cube: glTF-Transform's checkerboard cube (tests/data/gltf/textured_cube.glb),
 # `--optimize 5 --adapt --target-edge-rel 0.5`. CASE spot: obj2gltf's GLB of tests/data/spot.obj
 # (its UVs, seams included) with the checkerboard as its texture, made here,
-# `--optimize 5 --adapt --target-edge-rel 1`. Exit 77 (skipped) without chromium, three.js or,
+# `--optimize 5 --adapt --target-edge-rel 1`. The output also passes the Khronos glTF-Validator
+# (when installed). Exit 77 (skipped) without chromium, three.js or,
 # for spot, node and obj2gltf (scripts/deps.sh --test installs them).
 # Usage: glb_render_test.sh REMESH_CLIENT SOURCE_DIR WORK_DIR CASE
 set -euo pipefail
@@ -30,4 +31,10 @@ case $CASE in
   *) echo "unknown case $CASE"; exit 2 ;;
 esac
 "$CLIENT" run input.glb remeshed.glb "${job[@]}" --quiet
+# The remeshed asset is valid glTF (the Khronos validator, when installed: exit 3 when not).
+if command -v node >/dev/null; then
+  rc=0
+  node "$SRC/tests/tools/gltf/validate.mjs" remeshed.glb || rc=$?
+  [[ $rc -eq 0 || $rc -eq 3 ]] || { echo "FAIL: validator errors on remeshed.glb"; exit 1; }
+fi
 python3 "$SRC/tests/io/glb_render_test.py" input.glb remeshed.glb "$WORK"
