@@ -166,7 +166,9 @@ class RoundTrip(unittest.TestCase):
     def test_glb_and_report(self):
         out = os.path.join(self.tmp, "spot.glb")
         page = os.path.join(self.tmp, "spot.html")
-        r = self.client.remesh_file(SPOT, out, optimize=1, report=page)
+        # Without its UVs, so that the GLB is Draco-compressed (a mesh with attributes is
+        # written plain: Draco output carries positions only).
+        r = self.client.remesh_file(SPOT, out, optimize=1, report=page, attributes="drop")
         self.assertEqual(r.format, "glb")
         with open(out, "rb") as fh:
             self.assertEqual(fh.read(4), b"glTF")
@@ -180,6 +182,9 @@ class RoundTrip(unittest.TestCase):
         self.assertEqual((plain.num_vertices, plain.num_faces), (2930, 5856))
         self.assertIsNone(plain.report)
         self.assertGreater(len(plain.data), len(r.data))  # no Draco compression
+        textured = self.client.remesh_file(SPOT, os.path.join(self.tmp, "textured.glb"), optimize=1)
+        self.assertIn(b"TEXCOORD_0", bytes(textured.data))
+        self.assertNotIn(b"KHR_draco_mesh_compression", bytes(textured.data))
 
     def test_duck_typed_mesh_object(self):
         class Mesh:  # what trimesh.Trimesh offers: .vertices and .faces
