@@ -8,11 +8,6 @@
 set -uo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 export REMESH_SERVER=$1
-# The tests start and kill servers and CLIs (fork + exec) while gRPC channels are open; with
-# gRPC's fork support on, grpcio 1.51 (Debian 12) can wait for ever in its pre-fork handler
-# ("Waiting for thread pool to idle before forking", grpc/grpc#31885): seen on a loaded
-# machine in test_batch. No test relies on gRPC in a forked child, so it is turned off.
-export GRPC_ENABLE_FORK_SUPPORT=false
 shift
 PY=
 for cand in "${REMESH_PYTHON:-}" python3 /usr/bin/python3; do
