@@ -2,11 +2,15 @@
 
 The server binary comes from $REMESH_SERVER (set by run_tests.sh from ctest's
 $<TARGET_FILE:remesh-server>), else build/bin/remesh-server of this checkout. Each server runs
-on 127.0.0.1 port 0 with --port-file and dies with the test process (PR_SET_PDEATHSIG), also
-when ctest kills a test on its timeout.
+on 127.0.0.1 port 0 with --port-file and dies with the test process, also when ctest kills a
+test on its timeout: it is started through util-linux's ``setpriv --pdeathsig KILL``, which sets
+PR_SET_PDEATHSIG and execs the server (the same pid). No ``preexec_fn``: with one, Python forks
+for real and runs grpcio's pre-fork handler, which can wait for ever for the thread pool of the
+test's open channels to idle (grpc/grpc#31885); without one it uses vfork, which runs no fork
+handlers.
 """
-import ctypes
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -30,12 +34,7 @@ def server_binary():
     return path
 
 
-def _die_with_parent():
-    try:
-        libc = ctypes.CDLL("libc.so.6", use_errno=True)
-        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-    except OSError:
-        pass
+SETPRIV = shutil.which("setpriv")
 
 
 class Server:
@@ -52,8 +51,9 @@ class Server:
 
     def start(self, timeout=20):
         self._log = open(self.log_path, "wb")
-        self.proc = subprocess.Popen(self.args, stdout=self._log, stderr=subprocess.STDOUT,
-                                     preexec_fn=_die_with_parent)
+        prefix = [SETPRIV, "--pdeathsig", "KILL", "--"] if SETPRIV else []
+        self.proc = subprocess.Popen(prefix + self.args, stdout=self._log,
+                                     stderr=subprocess.STDOUT)
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             if os.path.exists(self.port_file) and os.path.getsize(self.port_file) > 0:
