@@ -50,10 +50,12 @@ int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
   return resets;
 }
 
-/// Face pairs of the mesh that intersect (self_intersection.h), as face-index pairs.
-std::vector<std::pair<int, int>> intersecting(const TriMesh& mesh) {
+/// Face pairs of the mesh that intersect (self_intersection.h), as face-index pairs, at the
+/// mesh's current positions: `index` (built on this connectivity) is refitted to them.
+std::vector<std::pair<int, int>> intersecting(const TriMesh& mesh, quality::SelfIntersectionIndex& index) {
+  index.refit(mesh);
   std::vector<std::pair<int, int>> r;
-  for (const auto& [f, g] : quality::self_intersecting_pairs(mesh)) r.emplace_back(f.idx(), g.idx());
+  for (const auto& [f, g] : index.pairs()) r.emplace_back(f.idx(), g.idx());
   return r;
 }
 
@@ -67,12 +69,13 @@ std::vector<std::pair<int, int>> intersecting(const TriMesh& mesh) {
 /// its body) the intersection curve may move with the vertices; holding every vertex there
 /// left poor triangles (suzanne 13.8 -> 5.2 deg). @return the pairs at the final positions.
 std::vector<std::pair<int, int>> put_back_new_intersections(
-    TriMesh& mesh, const std::vector<Vec3>& old, const std::vector<std::pair<int, int>>& before) {
+    TriMesh& mesh, const std::vector<Vec3>& old, const std::vector<std::pair<int, int>>& before,
+    quality::SelfIntersectionIndex& index) {
   std::vector<char> involved(mesh.n_faces(), 0);
   for (const auto& [f, g] : before) involved[static_cast<size_t>(f)] = involved[static_cast<size_t>(g)] = 1;
   std::vector<int> halvings(mesh.n_vertices(), 0);
   for (bool pairwise = false;;) {
-    auto now = intersecting(mesh);
+    auto now = intersecting(mesh, index);
     if (now.size() <= before.size()) return now;
     bool changed = false;
     for (const auto& pair : now) {
@@ -110,9 +113,12 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
 
   std::vector<Vec3> old(mesh.n_vertices());
   for (auto v : mesh.vertices()) old[v.idx()] = mesh.point(v);
-  // Pairs that intersect before the moves: a move may not add one [ours].
+  // Pairs that intersect before the moves: a move may not add one [ours]. The moves keep the
+  // connectivity, so one hierarchy over the faces serves every count until the energy flips.
+  std::optional<quality::SelfIntersectionIndex> index;
+  if (options.guard_intersections) index.emplace(mesh);
   const auto intersecting_before =
-      options.guard_intersections ? intersecting(mesh) : std::vector<std::pair<int, int>>{};
+      index ? intersecting(mesh, *index) : std::vector<std::pair<int, int>>{};
   auto intersecting_now = intersecting_before;  // at the current positions (when guarded)
   // Feature vertices do not take the surface step: they slide along their curves below.
   const bool features = features::count_feature_edges(mesh) > 0;
@@ -139,7 +145,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
                                     /*guard_folds=*/true);
       r.max_displacement = s.max_displacement;
       if (options.guard_intersections)
-        intersecting_now = put_back_new_intersections(mesh, old, intersecting_before);
+        intersecting_now = put_back_new_intersections(mesh, old, intersecting_before, *index);
     } else {
       auto step = step_options;
       step.threads = options.threads;
@@ -147,7 +153,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
       r.max_displacement = r.step.max_displacement;
       put_back_new_folds(mesh, old);
       if (options.guard_intersections)
-        intersecting_now = put_back_new_intersections(mesh, old, intersecting_before);
+        intersecting_now = put_back_new_intersections(mesh, old, intersecting_before, *index);
     }
     r.fallbacks = surface->fallback_count();
   }
@@ -167,7 +173,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     // Slides are guarded as the surface step is: no new fold, no new intersection [ours].
     put_back_new_folds(mesh, before_slide);
     if (options.guard_intersections && slid.moved > 0)
-      put_back_new_intersections(mesh, before_slide, intersecting_now);
+      put_back_new_intersections(mesh, before_slide, intersecting_now, *index);
     r.feature_moves = slid.moved;
     r.max_displacement = std::max(r.max_displacement, slid.max_displacement);
     r.min_angle_after_deg = quality::min_angle(mesh) * kRadToDeg;

@@ -278,6 +278,32 @@ SelfIntersectionIndex::SelfIntersectionIndex(const TriMesh& mesh) {
   }
 }
 
+void SelfIntersectionIndex::refit(const TriMesh& mesh) {
+  for (auto v : mesh.vertices()) points_[static_cast<size_t>(v.idx())] = mesh.point(v);
+  for (const int f : order_) {
+    const auto& c = faces_[static_cast<size_t>(f)];
+    boxes_[static_cast<size_t>(f)] = box_of<Box>(
+        {points_[static_cast<size_t>(c[0])], points_[static_cast<size_t>(c[1])], points_[static_cast<size_t>(c[2])]});
+  }
+  // build() numbers a node before its children, so children come first in reverse order.
+  for (size_t id = nodes_.size(); id-- > 0;) {
+    Node& n = nodes_[id];
+    if (n.left < 0) {
+      Box box = boxes_[static_cast<size_t>(order_[static_cast<size_t>(n.begin)])];
+      for (int i = n.begin + 1; i < n.end; ++i) {
+        const Box& b = boxes_[static_cast<size_t>(order_[static_cast<size_t>(i)])];
+        box.lo = box.lo.cwiseMin(b.lo);
+        box.hi = box.hi.cwiseMax(b.hi);
+      }
+      n.box = box;
+    } else {
+      const Box& l = nodes_[static_cast<size_t>(n.left)].box;
+      const Box& r = nodes_[static_cast<size_t>(n.right)].box;
+      n.box = {l.lo.cwiseMin(r.lo), l.hi.cwiseMax(r.hi)};
+    }
+  }
+}
+
 int SelfIntersectionIndex::build(int begin, int end) {
   const int id = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
@@ -372,34 +398,76 @@ bool SelfIntersectionIndex::faces_intersect_any(std::span<const FaceHandle> face
   return std::any_of(faces.begin(), faces.end(), [&](FaceHandle f) { return face_intersects_any(f); });
 }
 
-FacePairs SelfIntersectionIndex::pairs_of_range(int begin, int end) const {
-  FacePairs out;
-  std::vector<int> hits;
-  for (int f = begin; f < end; ++f) {
-    if (faces_[f][0] < 0) continue;
+void SelfIntersectionIndex::leaf_pairs(const Node& a, const Node& b, FacePairs& out) const {
+  const bool same = &a == &b;
+  for (int i = a.begin; i < a.end; ++i) {
+    const int f = order_[i];
+    const Box& bf = boxes_[f];
+    if (!overlap(bf, b.box)) continue;
     const TriangleRef t = triangle(FaceHandle(f));
-    hits.clear();
-    visit_overlapping(boxes_[f], [&](int g) {
-      if (g > f && triangles_intersect(t, triangle(FaceHandle(g)))) hits.push_back(g);
-      return false;
-    });
-    std::sort(hits.begin(), hits.end());
-    for (int g : hits) out.emplace_back(FaceHandle(f), FaceHandle(g));
+    for (int j = same ? i + 1 : b.begin; j < b.end; ++j) {
+      const int g = order_[j];
+      if (overlap(bf, boxes_[g]) && triangles_intersect(t, triangle(FaceHandle(g))))
+        out.emplace_back(FaceHandle(std::min(f, g)), FaceHandle(std::max(f, g)));
+    }
   }
-  return out;
+}
+
+void SelfIntersectionIndex::join(int a, int b, FacePairs& out) const {
+  // The pairs of faces below a and b (a == b: the pairs within one node), each once: a node
+  // pair whose boxes are apart holds none; otherwise the larger of two inner nodes is split
+  // (an inner node joined with itself: its two children with themselves and each other).
+  const Node& na = nodes_[static_cast<size_t>(a)];
+  const Node& nb = nodes_[static_cast<size_t>(b)];
+  if (a == b) {
+    if (na.left < 0) return leaf_pairs(na, na, out);
+    join(na.left, na.left, out);
+    join(na.right, na.right, out);
+    join(na.left, na.right, out);
+    return;
+  }
+  if (!overlap(na.box, nb.box)) return;
+  if (na.left < 0 && nb.left < 0) return leaf_pairs(na, nb, out);
+  if (nb.left < 0 || (na.left >= 0 && na.end - na.begin >= nb.end - nb.begin)) {
+    join(na.left, b, out);
+    join(na.right, b, out);
+  } else {
+    join(a, nb.left, out);
+    join(a, nb.right, out);
+  }
 }
 
 FacePairs SelfIntersectionIndex::pairs(int threads) const {
-  // Fixed chunks of face indices, concatenated in order: the result does not depend on the
-  // thread count.
-  constexpr int64_t kChunk = 2048;
-  const int64_t n = static_cast<int64_t>(faces_.size());
-  std::vector<FacePairs> parts(static_cast<size_t>((n + kChunk - 1) / kChunk));
-  parallel_chunks(n, threads, kChunk, [&](int64_t b, int64_t e, int) {
-    parts[static_cast<size_t>(b / kChunk)] = pairs_of_range(static_cast<int>(b), static_cast<int>(e));
+  if (nodes_.empty()) return {};
+  // The join's node pairs down to a fixed depth are the tasks (the same list for every thread
+  // count); the pairs are sorted at the end, so the result does not depend on the threads.
+  std::vector<std::pair<int, int>> tasks{{0, 0}}, deeper;
+  for (int depth = 0; depth < 6; ++depth) {
+    deeper.clear();
+    for (const auto& [a, b] : tasks) {
+      const Node& na = nodes_[static_cast<size_t>(a)];
+      const Node& nb = nodes_[static_cast<size_t>(b)];
+      if (a == b && na.left >= 0) {
+        deeper.insert(deeper.end(), {{na.left, na.left}, {na.right, na.right}, {na.left, na.right}});
+      } else if (a != b && !overlap(na.box, nb.box)) {
+        continue;
+      } else if (a != b && na.left >= 0) {
+        deeper.insert(deeper.end(), {{na.left, b}, {na.right, b}});
+      } else {
+        deeper.emplace_back(a, b);
+      }
+    }
+    tasks.swap(deeper);
+  }
+  std::vector<FacePairs> parts(tasks.size());
+  parallel_chunks(static_cast<int64_t>(tasks.size()), threads, 1, [&](int64_t b, int64_t e, int) {
+    for (int64_t i = b; i < e; ++i)
+      join(tasks[static_cast<size_t>(i)].first, tasks[static_cast<size_t>(i)].second,
+           parts[static_cast<size_t>(i)]);
   });
   FacePairs out;
   for (auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  std::sort(out.begin(), out.end());
   return out;
 }
 

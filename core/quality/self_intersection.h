@@ -52,12 +52,19 @@ using FacePairs = std::vector<std::pair<FaceHandle, FaceHandle>>;
 /// O(n log n)), with exact intersection queries. It holds a copy of the vertex positions and
 /// faces as they were at construction: rebuild it after the mesh changes. Deleted faces are
 /// left out. All queries are const and safe to call from many threads.
-/// A query costs O(log n) plus the faces whose boxes meet the query's box, so pairs() is
-/// O(n log n) plus the overlapping box pairs: quadratic only where most boxes overlap (say
-/// thousands of faces crossing one spot).
+/// A query costs O(log n) plus the faces whose boxes meet the query's box. pairs() joins the
+/// hierarchy with itself (node pairs whose boxes meet, down to leaf pairs), so it costs about
+/// the overlapping box pairs: quadratic only where most boxes overlap (say thousands of faces
+/// crossing one spot).
 class SelfIntersectionIndex {
  public:
   explicit SelfIntersectionIndex(const TriMesh& mesh);
+
+  /// Takes the mesh's current vertex positions and refits the boxes bottom up, keeping the
+  /// hierarchy: O(n) instead of a rebuild's O(n log n). The queries stay exact; only their
+  /// speed depends on how far the vertices moved since the build.
+  /// @pre the mesh has the faces (and deleted faces) it had at construction.
+  void refit(const TriMesh& mesh);
 
   /// Faces of the mesh (not listed in `ignore`) that intersect t, in increasing index order.
   std::vector<FaceHandle> intersecting_faces(const TriangleRef& t,
@@ -91,7 +98,10 @@ class SelfIntersectionIndex {
   /// returns whether one did.
   template <class Visit>
   bool visit_overlapping(const Box& box, Visit&& visit) const;
-  FacePairs pairs_of_range(int begin, int end) const;
+  /// Appends the intersecting pairs of faces below nodes a and b (a == b: within one node).
+  void join(int a, int b, FacePairs& out) const;
+  /// The same for two leaves (the same leaf: its pairs within).
+  void leaf_pairs(const Node& a, const Node& b, FacePairs& out) const;
 
   std::vector<Vec3> points_;                ///< vertex positions by vertex index
   std::vector<std::array<int, 3>> faces_;   ///< vertex indices by face index (-1: deleted)

@@ -463,6 +463,29 @@ TEST(SelfIntersection, MatchesBruteForceOnFoldedMeshes) {
   EXPECT_GT(total, 200) << "the perturbations no longer fold the sphere";
 }
 
+// An index refitted to moved vertices answers as one built on them: from a clean sphere to
+// folded ones and back, each time against brute force.
+TEST(SelfIntersection, RefittedIndexMatchesBruteForce) {
+  const TriMesh base = shapes::icosphere(2);
+  quality::SelfIntersectionIndex index(base);
+  int64_t total = 0;
+  for (uint32_t seed = 1; seed <= 8; ++seed) {
+    const TriMesh m = seed == 8 ? base : jittered(base, 0.06 * seed, seed % 2 ? 0.0 : 0.125, seed);
+    index.refit(m);
+    const auto expected = brute_force_pairs(m);
+    EXPECT_EQ(index.pairs(1), expected) << "seed " << seed;
+    EXPECT_EQ(index.pairs(2), expected) << "seed " << seed;
+    for (auto f : m.faces())
+      ASSERT_EQ(index.face_intersects_any(f),
+                std::any_of(expected.begin(), expected.end(),
+                            [&](const auto& p) { return p.first == f || p.second == f; }))
+          << "seed " << seed;
+    total += static_cast<int64_t>(expected.size());
+  }
+  EXPECT_GT(total, 100) << "the perturbations no longer fold the sphere";
+  EXPECT_TRUE(index.pairs().empty());  // back at the clean sphere
+}
+
 // Power-of-two scalings are exact, and so are the predicates: the same pairs at every scale,
 // on a mesh full of coplanar, collinear and touching faces (an absolute epsilon would not be).
 TEST(SelfIntersection, PairsAreScaleInvariant) {
