@@ -444,7 +444,8 @@ AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options,
       const int64_t n = split_pass_impl(mesh, t, lazy);
       res.n_splits += n;
       changes += n;
-      mesh.garbage_collection();
+      // A split deletes nothing, so there is no garbage to collect (OpenMesh's
+      // garbage_collection walks and permutes every property even then).
       surface.reset();
       if (options.max_vertices > 0 && static_cast<int64_t>(mesh.n_vertices()) > options.max_vertices)
         break;
@@ -454,7 +455,7 @@ AdaptResult adapt(TriMesh& mesh, const AdaptOptions& options,
       res.n_collapses += n;
       res.n_rejected += rej;
       changes += n;
-      mesh.garbage_collection();
+      if (n > 0) mesh.garbage_collection();
       surface.reset();
     }
     if (changes == 0) {

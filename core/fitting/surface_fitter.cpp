@@ -498,15 +498,40 @@ Location SurfaceFitter::locate_global(const Vec3& p) const {
   std::vector<int> cand;
   m.grid->nearest(p, 1, cand);
   if (cand.empty()) throw InvalidInput("SurfaceFitter::locate_global: empty mesh");
-  Location loc = m.locate_copies(cand[0], p);
+  const int first = cand[0];
+  Location loc = m.locate_copies(first, p);
   if (loc.fallback) {
-    const int first = cand[0];
     m.grid->nearest(p, 12, cand);
     for (int c : cand) {
       if (c == first) continue;
       Location l2 = m.locate_copies(c, p);
       if (l2.outside < loc.outside) loc = l2;
       if (!loc.fallback) break;
+    }
+  }
+  // The nearest input vertex lies on the reconstruction, so a location whose surface point is
+  // farther from p than that vertex is not p's closest [ours]. On a coarse, curved mesh the
+  // prisms of the nearest vertex's triangles can hold p far up their fitted normals
+  // (decimated bunny, 606 vertices: points 0.05-0.17 mean edges from the input's facets were
+  // placed, and measured, 1-3 edges away). Then the 12 nearest vertices' locations compete by
+  // the distance of their surface points, and the vertex itself is the last resort.
+  const double to_vertex = (m.pts[static_cast<size_t>(first)] - p).norm();
+  if (loc.face.is_valid() && (m.blend(loc) - p).norm() > to_vertex) {
+    double best = (m.blend(loc) - p).norm();
+    m.grid->nearest(p, 12, cand);
+    for (int c : cand) {
+      const Location l2 = m.locate_copies(c, p);
+      if (!l2.face.is_valid()) continue;
+      const double d = (m.blend(l2) - p).norm();
+      if (d < best) best = d, loc = l2;
+    }
+    if (best > to_vertex && m.adj.vf_offset[first] < m.adj.vf_offset[first + 1]) {
+      const int f = m.adj.vf[static_cast<size_t>(m.adj.vf_offset[first])];
+      loc.face = FaceHandle(f);
+      loc.outside = 0;
+      loc.fallback = false;
+      for (int i = 0; i < 3; ++i) loc.bary[i] = m.adj.faces[f][i] == first ? 1.0 : 0.0;
+      loc.height = (p - m.pts[static_cast<size_t>(first)]).dot(m.fits[static_cast<size_t>(first)].w);
     }
   }
   if (loc.fallback) m.fallbacks.fetch_add(1, std::memory_order_relaxed);

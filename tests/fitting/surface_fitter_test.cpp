@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include "core/fitting/local_fit.h"
 #include "core/fitting/surface_fitter.h"
+#include "core/io/mesh_io.h"
 #include "tests/fitting/test_meshes.h"
 
 namespace remesh::fitting {
@@ -197,6 +199,40 @@ TEST(SurfaceFitter, SphereDifferentialAndFallback) {
     EXPECT_LT(eH, d == 1 ? 0.25 : 0.05);  // d = 1 uses the gradient-of-normals fallback
     EXPECT_LT(eK, d == 1 ? 0.5 : 0.1);
   }
+}
+
+// A global projection is never farther from the point than the nearest input vertex (which
+// lies on the reconstruction). On a coarse, curved mesh the first triangle of the nearest
+// vertex whose prism holds a point can hold it far up its fitted normals: on the 606-vertex
+// decimated bunny of tests/data, points a few hundredths of an edge off the facets were
+// projected up to 3 mean edges away before.
+TEST(SurfaceFitter, GlobalProjectionOfACoarseMeshIsNoFartherThanTheNearestVertex) {
+  const TriMesh mesh = io::read_mesh_file(std::string(REMESH_REAL_DATA) + "/bunny-decimated.obj",
+                                          {.repair = true});
+  const SurfaceFitter S(mesh, {.degree = 2});
+  const double h = S.mean_edge_length();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1), off(-0.2, 0.2);
+  double worst = 0, mean_sum = 0;
+  int n = 0;
+  for (auto f : mesh.faces()) {
+    auto it = mesh.cfv_iter(f);
+    const Vec3 a = mesh.point(*it), b = mesh.point(*++it), c = mesh.point(*++it);
+    double x = u(rng), y = u(rng);
+    if (x + y > 1) x = 1 - x, y = 1 - y;
+    const Vec3 nrm = (b - a).cross(c - a).normalized();
+    const Vec3 p = a + x * (b - a) + y * (c - a) + off(rng) * h * nrm;
+    double to_vertex = 1e300;
+    for (auto v : mesh.vertices()) to_vertex = std::min(to_vertex, (mesh.point(v) - p).norm());
+    const double d = (S.project_global(p) - p).norm();
+    ASSERT_LE(d, to_vertex * (1 + 1e-12) + 1e-15) << "face " << f.idx();
+    worst = std::max(worst, d / h);
+    mean_sum += d / h;
+    ++n;
+  }
+  std::printf("  %d points: projection distance max %.3f h, mean %.3f h\n", n, worst,
+              mean_sum / n);
+  EXPECT_GT(n, 900);
 }
 
 }  // namespace

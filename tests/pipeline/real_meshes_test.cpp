@@ -29,10 +29,12 @@
 // of the job whose zigzag corners (turns along the input's edges) never move, and its minimum
 // angle is 14.0 deg after adapt (17.1 optimize only); with `--attributes drop`, as CGAL (which
 // keeps no texture coordinates), 33.6 deg, asserted against CGAL's.
-// Known gaps on the two decimated meshes (a few hundred vertices): ours 15.4 deg on
-// bunny-decimated, and the WALF of so coarse a mesh leaves the facets: output vertices 0.64
-// mean edges from the input's facets (CGAL 0, on them), input vertices 1.01 edges from
-// spot-decimated's output (CGAL 0.70, bunny-decimated: ours 0.93, CGAL 1.12).
+// The two decimated meshes (a few hundred vertices) are asserted like the rest. They were
+// known gaps (bunny-decimated 15.4 deg; output vertices 0.64 mean edges from the facets)
+// while a global location could land far up a triangle's fitted normals and the adapt stage
+// took those points, and their measured distances, as 1-3 edges off; now bunny-decimated
+// 17.1 deg, output 0.41 h / input 0.93 h (CGAL 0 / 1.12 h), spot-decimated 38.7 deg, 0.25 h /
+// 0.93 h (CGAL 0 / 0.70 h).
 // and the self-intersecting pairs of CGAL's outputs: teapot 131 (input 179), suzanne 47
 // (146), beetle-alt 6 (5); the others 0 (input 0). TetGen tetrahedralizes CGAL's outputs
 // where the input has no intersection.
@@ -62,8 +64,6 @@ struct Case {
   double cgal_min_angle;  ///< CGAL's min angle on the same input (see above)
   bool adapt;
   bool at_least_cgal;     ///< asserted; false: a known gap, recorded in the table above
-  /// The distance checks are a known gap (recorded above): printed, not asserted.
-  bool distance_gap = false;
   /// `--attributes drop` (as CGAL, which keeps no texture coordinates).
   bool drop_attributes = false;
 };
@@ -151,16 +151,11 @@ TEST_P(RealMeshPipeline, CliDefaults) {
   if (c.at_least_cgal) {
     EXPECT_GE(q.min_angle_deg, c.cgal_min_angle) << "min angle lower than CGAL's";
   }
-  if (c.distance_gap) std::printf("  distances: a known gap (see the table above)\n");
-  if (!c.distance_gap) {
-    EXPECT_LE(d_out, 0.5 * h) << "output vertices away from the input";
-  }
+  EXPECT_LE(d_out, 0.5 * h) << "output vertices away from the input";
   // The other way one mean edge: where the WALF smooths what the faceted input has (the
   // noise of a scan, sharp tips, creases: up to 0.88 h on suzanne, 0.65 h on fandisk) input
   // vertices are over half an edge from the output; a lost part or a new hole is farther.
-  if (!c.distance_gap) {
-    EXPECT_LE(d_in, h) << "input vertices away from the output (a part lost)";
-  }
+  EXPECT_LE(d_in, h) << "input vertices away from the output (a part lost)";
   const int64_t si_in = o.result.history.front().self_intersections.value_or(-1);
   const int64_t si_out = o.result.summary.self_intersections.value_or(-1);
   std::printf("  self-intersecting face pairs: input %lld, output %lld\n",
@@ -173,14 +168,14 @@ TEST_P(RealMeshPipeline, CliDefaults) {
 INSTANTIATE_TEST_SUITE_P(
     Vendored, RealMeshPipeline,
     ::testing::Values(Case{"spot", 31.97, false, false}, Case{"spot", 31.97, true, false},
-                      Case{"spot", 31.97, true, true, false, true},
+                      Case{"spot", 31.97, true, true, true},
                       Case{"fandisk", 18.45, false, true}, Case{"fandisk", 18.45, true, true},
                       Case{"suzanne", 19.76, false, false}, Case{"suzanne", 19.76, true, false},
                       Case{"teapot", 14.52, false, true}, Case{"teapot", 14.52, true, true},
                       Case{"stanford-bunny", 21.60, false, false}, Case{"stanford-bunny", 21.60, true, true},
                       Case{"beetle-alt", 11.15, false, true}, Case{"beetle-alt", 11.15, true, true},
-                      Case{"bunny-decimated", 16.10, true, false, true},
-                      Case{"spot-decimated", 32.92, true, true, true}, Case{"thin-box", 34.44, true, true}),
+                      Case{"bunny-decimated", 16.10, true, true},
+                      Case{"spot-decimated", 32.92, true, true}, Case{"thin-box", 34.44, true, true}),
     [](const auto& info) {
       std::string s = info.param.name;
       for (char& ch : s)
