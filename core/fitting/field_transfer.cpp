@@ -11,6 +11,7 @@
 
 #include "core/fitting/local_fit.h"
 #include "core/fitting/stencil.h"
+#include "core/mesh/position_key.h"
 #include "core/util/errors.h"
 #include "core/util/parallel.h"
 
@@ -23,32 +24,19 @@ struct FieldTransfer::Impl {
   int degree = 0;
   int ncoef = 0;
   std::vector<double> coeffs;  // vertex-major: channels x ncoef per vertex
-  struct Key {
-    double x, y, z;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    size_t operator()(const Key& k) const {
-      const double c[3] = {k.x == 0 ? 0.0 : k.x, k.y == 0 ? 0.0 : k.y, k.z == 0 ? 0.0 : k.z};
-      size_t h = 0;
-      for (double d : c) {
-        uint64_t b = 0;
-        std::memcpy(&b, &d, sizeof b);
-        h ^= std::hash<uint64_t>{}(b) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-      }
-      return h;
-    }
-  };
-  std::unordered_map<Key, int, KeyHash> vertex_at;  // exact positions of the source vertices
+  // The exact positions of the source vertices.
+  std::unordered_map<PositionKey, int, PositionKeyHash> vertex_at;
   void fit_all(int threads);
   void blend(const Location& loc, const Vec3& x, double* r) const;
 
-  void fit_vertex(int j, StencilBuilder& sb, std::vector<int>& st, LocalFit& solver);
+  /// `st` and `used` are the calling thread's scratch.
+  void fit_vertex(int j, StencilBuilder& sb, std::vector<int>& st, std::vector<int>& used,
+                  LocalFit& solver);
   void finish(double* values) const;
 };
 
 void FieldTransfer::Impl::fit_vertex(int j, StencilBuilder& sb, std::vector<int>& st,
-                                     LocalFit& solver) {
+                                     std::vector<int>& used, LocalFit& solver) {
   const VertexFit& fit = fitter->fit(VertexHandle(j));
   const TriMesh& m = fitter->mesh();
   double* out = coeffs.data() + static_cast<size_t>(j) * static_cast<size_t>(channels * ncoef);
@@ -56,8 +44,7 @@ void FieldTransfer::Impl::fit_vertex(int j, StencilBuilder& sb, std::vector<int>
   sb.build(j, std::max(fit.ring, 1.0), st, kMaxStencil);
   double u[kMaxRows], v[kMaxRows], g[kMaxRows], w[kMaxRows], f[kMaxRows];
   int rows = 0;
-  std::vector<int> used;
-  used.reserve(st.size());
+  used.clear();  // the stencil points on this side, in row order
   for (int k : st) {
     if (!(fitter->frame_normal(VertexHandle(k)).dot(fit.w) > 0)) continue;  // the far side
     const Vec3 d = m.point(VertexHandle(k)) - fit.origin;
@@ -106,7 +93,7 @@ FieldTransfer::FieldTransfer(const SurfaceFitter& reference, const VertexFields&
   }
   for (size_t i = 0; i < fields.size(); ++i) {
     const Vec3& p = m.point(VertexHandle(static_cast<int>(i)));
-    s.vertex_at.emplace(Impl::Key{p.x(), p.y(), p.z()}, static_cast<int>(i));
+    s.vertex_at.emplace(PositionKey(p), static_cast<int>(i));
   }
   s.fit_all(threads);
 }
@@ -134,9 +121,9 @@ void FieldTransfer::Impl::fit_all(int threads) {
   coeffs.resize(static_cast<size_t>(nv) * static_cast<size_t>(channels * ncoef));
   parallel_chunks(nv, threads, 256, [&](int64_t b, int64_t e, int) {
     StencilBuilder sb(adj);
-    std::vector<int> st;
+    std::vector<int> st, used;
     auto solver = std::make_unique<LocalFit>();
-    for (int64_t j = b; j < e; ++j) fit_vertex(static_cast<int>(j), sb, st, *solver);
+    for (int64_t j = b; j < e; ++j) fit_vertex(static_cast<int>(j), sb, st, used, *solver);
   });
 }
 
@@ -146,7 +133,7 @@ void FieldTransfer::at(const Vec3& x, double* r) const {
   const Impl& s = *impl_;
   const int k = s.channels;
   if (k == 0) return;
-  if (const auto it = s.vertex_at.find(Impl::Key{x.x(), x.y(), x.z()}); it != s.vertex_at.end()) {
+  if (const auto it = s.vertex_at.find(PositionKey(x)); it != s.vertex_at.end()) {
     std::memcpy(r, s.fields.row(static_cast<size_t>(it->second)), static_cast<size_t>(k) * sizeof(double));
     return;
   }

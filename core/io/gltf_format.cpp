@@ -28,6 +28,7 @@
 #include "core/io/gltf_document.h"
 #include "core/io/gltf_scene.h"
 #include "core/io/mesh_builder.h"
+#include "core/mesh/position_key.h"
 #include "core/util/errors.h"
 
 namespace remesh::io::detail {
@@ -371,27 +372,13 @@ class SceneSoup {
     size_t first;
     int node, mesh, prim;
   };
-  struct KeyHash {
-    size_t operator()(const std::array<double, 3>& k) const {
-      uint64_t h = 0x9E3779B97F4A7C15ull;
-      for (double x : k) {  // splitmix64 steps over the bit patterns
-        uint64_t b;
-        std::memcpy(&b, &x, 8);
-        h = (h ^ b) * 0xBF58476D1CE4E5B9ull;
-        h ^= h >> 31;
-      }
-      return static_cast<size_t>(h);
-    }
-  };
-
   int weld(const Instance& inst, int prim, const Vec3& p) {
     const Vec3 w = (inst.world * p.homogeneous()).head<3>();
     if (!w.allFinite())
       throw InvalidInput("glTF: node " + std::to_string(inst.node) + " (mesh " +
                          std::to_string(inst.mesh) + " primitive " + std::to_string(prim) +
                          "): a world position is not finite");
-    const std::array<double, 3> key{w[0] + 0.0, w[1] + 0.0, w[2] + 0.0};  // -0 == +0
-    const auto [it, inserted] = index_.try_emplace(key, static_cast<int>(points.size()));
+    const auto [it, inserted] = index_.try_emplace(PositionKey(w), static_cast<int>(points.size()));
     if (!inserted) {
       ++corners_welded;
       return it->second;
@@ -406,7 +393,7 @@ class SceneSoup {
 
   const DecodeOptions& options_;
   std::vector<Segment> segments_;
-  std::unordered_map<std::array<double, 3>, int, KeyHash> index_;
+  std::unordered_map<PositionKey, int, PositionKeyHash> index_;
 };
 
 /// The soup's normals and colours per point (a point's corners must agree), and what is

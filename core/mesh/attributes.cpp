@@ -1,30 +1,14 @@
 #include "core/mesh/attributes.h"
 
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 #include <string>
 #include <unordered_map>
 
+#include "core/mesh/position_key.h"
 #include "core/util/errors.h"
 
 namespace remesh {
-namespace {
-
-struct PointHash {
-  size_t operator()(const Vec3& p) const {
-    size_t h = 0;
-    for (int i = 0; i < 3; ++i) {
-      const double c = p[i] == 0 ? 0.0 : p[i];  // -0 and +0 are one position
-      uint64_t b = 0;
-      std::memcpy(&b, &c, sizeof b);
-      h ^= std::hash<uint64_t>{}(b) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-    }
-    return h;
-  }
-};
-
-}  // namespace
 
 VertexFields vertex_fields(const TriMesh& mesh) {
   VertexFields f;
@@ -142,20 +126,32 @@ void set_material_library(TriMesh& mesh, std::shared_ptr<const MaterialLibrary> 
 }
 
 std::vector<std::pair<int, int>> attribute_border_edges(const TriMesh& mesh) {
+  return attribute_border_edges(mesh, corner_uvs(mesh), face_groups(mesh));
+}
+
+std::vector<std::pair<int, int>> attribute_border_edges(
+    const TriMesh& mesh, const std::vector<std::array<Eigen::Vector2d, 3>>& uvs,
+    const std::vector<int>& groups) {
   std::vector<std::pair<int, int>> edges;
-  OpenMesh::FPropHandleT<int> gp;
-  const bool groups = mesh.get_property_handle(gp, kGroupProperty);
-  const bool uvs = mesh.has_halfedge_texcoords2D();
-  if (!groups && !uvs) return edges;
+  if (uvs.empty() && groups.empty()) return edges;
+  // The UV of the corner of face(h) at to_vertex(h): entry i of the face, i the steps from
+  // halfedge_handle(face) to h (the fv order).
+  const auto corner = [&](HalfedgeHandle h) -> const Eigen::Vector2d& {
+    const FaceHandle f = mesh.face_handle(h);
+    size_t i = 0;
+    for (auto g = mesh.halfedge_handle(f); g != h && i < 2; g = mesh.next_halfedge_handle(g)) ++i;
+    return uvs[static_cast<size_t>(f.idx())][i];
+  };
   for (auto e : mesh.edges()) {
     if (mesh.is_boundary(e)) continue;
     const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
-    bool border = groups && mesh.property(gp, mesh.face_handle(h0)) != mesh.property(gp, mesh.face_handle(h1));
-    if (!border && uvs) {
+    bool border = !groups.empty() && groups[static_cast<size_t>(mesh.face_handle(h0).idx())] !=
+                                         groups[static_cast<size_t>(mesh.face_handle(h1).idx())];
+    if (!border && !uvs.empty()) {
       // h0 runs a -> b, h1 runs b -> a: the corners at b are h0 and prev(h1), at a prev(h0)
-      // and h1 (a halfedge's value is its to-vertex's corner).
-      border = mesh.texcoord2D(h0) != mesh.texcoord2D(mesh.prev_halfedge_handle(h1)) ||
-               mesh.texcoord2D(mesh.prev_halfedge_handle(h0)) != mesh.texcoord2D(h1);
+      // and h1.
+      border = corner(h0) != corner(mesh.prev_halfedge_handle(h1)) ||
+               corner(mesh.prev_halfedge_handle(h0)) != corner(h1);
     }
     if (border)
       edges.emplace_back(mesh.from_vertex_handle(h0).idx(), mesh.to_vertex_handle(h0).idx());
@@ -204,13 +200,13 @@ VertexFields fields_by_position(const VertexFields& fields, const std::vector<Ve
     throw InvalidInput("vertex attributes: " + std::to_string(fields.size()) + " rows for " +
                        std::to_string(points.size()) + " points");
   const size_t k = static_cast<size_t>(fields.channels());
-  std::unordered_map<Vec3, size_t, PointHash> first;
+  std::unordered_map<PositionKey, size_t, PositionKeyHash> first;
   first.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i) first.emplace(points[i], i);
+  for (size_t i = 0; i < points.size(); ++i) first.emplace(PositionKey(points[i]), i);
   out.values.assign(to.n_vertices() * k, 0.0);
   std::vector<char> found(to.n_vertices(), 0);
   for (auto v : to.vertices()) {
-    const auto it = first.find(to.point(v));
+    const auto it = first.find(PositionKey(to.point(v)));
     if (it == first.end()) continue;
     std::memcpy(out.row(static_cast<size_t>(v.idx())), fields.row(it->second), k * sizeof(double));
     found[static_cast<size_t>(v.idx())] = 1;
@@ -235,13 +231,14 @@ VertexFields fields_by_position(const VertexFields& fields, const std::vector<Ve
   return out;
 }
 
+float round_to_8bit(double c) { return static_cast<float>(std::round(c * 255.0)) / 255.0f; }
+
 bool colors_are_8bit(const VertexFields& f) {
   if (!f.color) return false;
   for (size_t v = 0; v < f.size(); ++v)
     for (int c = 0; c < 4; ++c) {
       const float x = static_cast<float>(f.row(v)[c]);
-      const float q = std::round(x * 255.0f);
-      if (!(q >= 0 && q <= 255) || q / 255.0f != x) return false;
+      if (!(x >= 0 && x <= 1) || round_to_8bit(x) != x) return false;
     }
   return true;
 }

@@ -103,9 +103,18 @@ void set_material_library(TriMesh& mesh, std::shared_ptr<const MaterialLibrary> 
 
 /// Edges between faces of different groups, and UV seams, as vertex index pairs (each once).
 std::vector<std::pair<int, int>> attribute_border_edges(const TriMesh& mesh);
+/// The same for a mesh whose corner UVs and face groups are held apart from it: `uvs` as
+/// corner_uvs() gives them and `groups` as face_groups() does (either empty: none), one entry
+/// per face of `mesh`.
+std::vector<std::pair<int, int>> attribute_border_edges(
+    const TriMesh& mesh, const std::vector<std::array<Eigen::Vector2d, 3>>& uvs,
+    const std::vector<int>& groups);
 
-/// Colours that came from 8-bit channels: every channel of every row is k / 255 to float
-/// precision (writers then write 8-bit channels again, exactly).
+/// The 8-bit value nearest to colour channel `c`: k / 255 in float precision, k = round(255 c)
+/// (not clamped).
+float round_to_8bit(double c);
+/// Colours that came from 8-bit channels: every channel of every row is, in float precision,
+/// in [0, 1] and its own round_to_8bit (writers then write 8-bit channels again, exactly).
 bool colors_are_8bit(const VertexFields& fields);
 
 }  // namespace remesh

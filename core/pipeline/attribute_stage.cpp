@@ -1,73 +1,34 @@
 #include "core/pipeline/attribute_stage.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstring>
 #include <unordered_map>
 
 #include "core/fitting/field_transfer.h"
+#include "core/mesh/position_key.h"
 #include "core/util/parallel.h"
 
 namespace remesh::pipeline {
 namespace {
 
-uint64_t bits(double d) {
-  if (d == 0) d = 0;  // -0 and +0 are one position
-  uint64_t b = 0;
-  std::memcpy(&b, &d, sizeof b);
-  return b;
-}
-
-struct PointKey {
-  uint64_t x, y, z;
-  explicit PointKey(const Vec3& p) : x(bits(p.x())), y(bits(p.y())), z(bits(p.z())) {}
-  bool operator==(const PointKey&) const = default;
-  bool operator<(const PointKey& o) const { return std::tie(x, y, z) < std::tie(o.x, o.y, o.z); }
-};
-
+/// A face by its three corner positions, in any order (sorted).
 struct FaceKey {
-  std::array<PointKey, 3> p;
+  std::array<PositionKey, 3> p;
   bool operator==(const FaceKey&) const = default;
 };
 struct FaceKeyHash {
   size_t operator()(const FaceKey& k) const {
     size_t h = 0;
-    for (const auto& q : k.p)
-      for (uint64_t b : {q.x, q.y, q.z}) h ^= std::hash<uint64_t>{}(b) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    for (const auto& q : k.p) hash_combine(h, PositionKeyHash{}(q));
     return h;
   }
 };
 
 FaceKey face_key(const TriMesh& m, FaceHandle f) {
-  std::array<Vec3, 3> q;
-  int i = 0;
-  for (auto v : m.fv_range(f)) q[static_cast<size_t>(i++)] = m.point(v);
-  FaceKey k{{PointKey(q[0]), PointKey(q[1]), PointKey(q[2])}};
+  FaceKey k;
+  size_t i = 0;
+  for (auto v : m.fv_range(f)) k.p[i++] = PositionKey(m.point(v));
   std::sort(k.p.begin(), k.p.end());
   return k;
-}
-
-// Edges whose faces have different groups or, at one end, different corner UVs.
-void add_borders(const TriMesh& m, const InputAttributes& a, std::vector<std::pair<int, int>>& out) {
-  auto corner_of = [&](FaceHandle f, VertexHandle v) -> const Eigen::Vector2d& {
-    int i = 0;
-    for (auto w : m.fv_range(f)) {
-      if (w == v) break;
-      ++i;
-    }
-    return a.corner_uvs[static_cast<size_t>(f.idx())][static_cast<size_t>(std::min(i, 2))];
-  };
-  for (auto e : m.edges()) {
-    if (m.is_boundary(e)) continue;
-    const auto h = m.halfedge_handle(e, 0);
-    const FaceHandle f0 = m.face_handle(h), f1 = m.opposite_face_handle(h);
-    const VertexHandle va = m.from_vertex_handle(h), vb = m.to_vertex_handle(h);
-    bool border = !a.groups.empty() && a.groups[static_cast<size_t>(f0.idx())] !=
-                                           a.groups[static_cast<size_t>(f1.idx())];
-    if (!border && !a.corner_uvs.empty())
-      border = corner_of(f0, va) != corner_of(f1, va) || corner_of(f0, vb) != corner_of(f1, vb);
-    if (border) out.emplace_back(va.idx(), vb.idx());
-  }
 }
 
 }  // namespace
@@ -123,9 +84,7 @@ void remap_after_repair(InputAttributes& a, const TriMesh& before, const TriMesh
 
 std::vector<std::pair<int, int>> attribute_feature_edges(const TriMesh& mesh,
                                                          const InputAttributes& a) {
-  std::vector<std::pair<int, int>> edges;
-  if (!a.corner_uvs.empty() || !a.groups.empty()) add_borders(mesh, a, edges);
-  return edges;
+  return attribute_border_edges(mesh, a.corner_uvs, a.groups);
 }
 
 void put_attributes(TriMesh& out, const InputAttributes& a, const fitting::SurfaceFitter& input,
@@ -137,10 +96,7 @@ void put_attributes(TriMesh& out, const InputAttributes& a, const fitting::Surfa
     // keep the input's colour depth (and 8-bit-only readers take the output).
     if (colors_are_8bit(a.fields))
       for (size_t v = 0; v < f.size(); ++v)
-        for (int c = 0; c < 4; ++c) {
-          double& x = f.row(v)[c];
-          x = static_cast<double>(static_cast<float>(std::round(x * 255.0)) / 255.0f);
-        }
+        for (int c = 0; c < 4; ++c) f.row(v)[c] = static_cast<double>(round_to_8bit(f.row(v)[c]));
     set_vertex_fields(out, f);
   }
   if (!a.corner_uvs.empty() || !a.groups.empty()) {
