@@ -3,11 +3,11 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
-#include <cstring>
 #include <limits>
 #include <mutex>
 #include <unordered_map>
 
+#include "core/mesh/position_key.h"
 #include "core/util/errors.h"
 
 namespace remesh::io::detail {
@@ -281,25 +281,6 @@ void attach_fields(TriMesh& mesh, const VertexFields& fields, const std::vector<
   set_vertex_fields(mesh, same ? fields : fields_by_position(fields, points, mesh));
 }
 
-namespace {
-
-/// Hash of a position's bits (-0 as +0, so that equal positions hash alike).
-struct PositionHash {
-  size_t operator()(const Vec3& p) const {
-    uint64_t h = 1469598103934665603ull;
-    for (int k = 0; k < 3; ++k) {
-      const double x = p[k] == 0 ? 0.0 : p[k];
-      uint64_t b;
-      std::memcpy(&b, &x, sizeof b);
-      h = (h ^ b) * 1099511628211ull;
-      h ^= h >> 29;
-    }
-    return static_cast<size_t>(h);
-  }
-};
-
-}  // namespace
-
 std::vector<std::array<int, 3>> face_origins(const TriMesh& mesh, const std::vector<Vec3>& points,
                                              const Triangles& triangles) {
   std::vector<std::array<int, 3>> origins(mesh.n_faces(), {-1, -1, -1});
@@ -323,18 +304,18 @@ std::vector<std::array<int, 3>> face_origins(const TriMesh& mesh, const std::vec
   if (same) return origins;
   std::fill(origins.begin(), origins.end(), std::array<int, 3>{-1, -1, -1});
   // Corners of the soup by position.
-  std::unordered_map<Vec3, std::vector<int>, PositionHash> at;
+  std::unordered_map<PositionKey, std::vector<int>, PositionKeyHash> at;
   at.reserve(points.size());
   for (size_t t = 0; t < triangles.size(); ++t)
     for (int c = 0; c < 3; ++c)
-      at[points[static_cast<size_t>(triangles[t][static_cast<size_t>(c)])]].push_back(
+      at[PositionKey(points[static_cast<size_t>(triangles[t][static_cast<size_t>(c)])])].push_back(
           static_cast<int>(3 * t) + c);
   for (auto f : mesh.faces()) {
     std::array<Vec3, 3> p;
     int i = 0;
     for (auto v : mesh.fv_range(f)) p[static_cast<size_t>(i++)] = mesh.point(v);
     for (size_t k = 0; k < 3; ++k) {
-      const auto it = at.find(p[k]);
+      const auto it = at.find(PositionKey(p[k]));
       if (it == at.end()) continue;
       int best = -1, best_score = -1;
       for (int corner : it->second) {

@@ -15,6 +15,7 @@
 
 #include "core/io/mesh_builder.h"
 #include "core/io/soup_readers.h"
+#include "core/mesh/position_key.h"
 #include "core/util/errors.h"
 
 namespace remesh::io::detail {
@@ -221,21 +222,14 @@ Soup read_stl_ascii(std::string_view bytes, const DecodeOptions& options) {
 /// Welds exact duplicate positions (STL has no shared vertices) and makes the corners;
 /// triangles that weld to fewer than 3 distinct vertices are dropped.
 void weld_stl(Soup& soup, const DecodeOptions& options, DecodeReport* report) {
-  struct Hash {
-    size_t operator()(const Vec3& p) const {
-      size_t h = 0;
-      for (int k = 0; k < 3; ++k) h = h * 1000003u ^ std::hash<double>()(p[k] + 0.0);
-      return h;
-    }
-  };
   const size_t n_raw = soup.points.size();
-  std::unordered_map<Vec3, int, Hash> first;
+  std::unordered_map<PositionKey, int, PositionKeyHash> first;
   first.reserve(n_raw);
   std::vector<Vec3> welded;
   std::vector<int> remap(n_raw);
   for (size_t i = 0; i < n_raw; ++i) {
-    const Vec3 p = soup.points[i] + Vec3::Zero();  // -0 == 0
-    auto [it, inserted] = first.emplace(p, static_cast<int>(welded.size()));
+    const auto [it, inserted] =
+        first.emplace(PositionKey(soup.points[i]), static_cast<int>(welded.size()));
     if (inserted) welded.push_back(soup.points[i]);
     remap[i] = it->second;
   }

@@ -2,32 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/mesh/position_key.h"
 #include "core/util/disjoint_sets.h"
 
 namespace remesh {
 namespace {
 
 using Tri = std::array<int, 3>;
-
-struct PosHash {
-  size_t operator()(const Vec3& p) const {
-    size_t h = 1469598103934665603ull;
-    for (int i = 0; i < 3; ++i) {
-      const double d = p[i] + 0.0;  // -0 and +0 alike
-      uint64_t b;
-      std::memcpy(&b, &d, sizeof b);
-      h = (h ^ b) * 1099511628211ull;
-    }
-    return h;
-  }
-};
-struct PosEq {
-  bool operator()(const Vec3& a, const Vec3& b) const { return a == b; }
-};
 
 struct TriHash {
   size_t operator()(const Tri& t) const {
@@ -39,11 +23,11 @@ struct TriHash {
 /// Merges vertices at exactly equal positions into the first; @return vertices merged that
 /// some face references.
 int64_t weld(const std::vector<Vec3>& points, std::vector<Tri>& faces) {
-  std::unordered_map<Vec3, int, PosHash, PosEq> first;
+  std::unordered_map<PositionKey, int, PositionKeyHash> first;
   first.reserve(points.size());
   std::vector<int> rep(points.size());
   for (size_t v = 0; v < points.size(); ++v)
-    rep[v] = first.try_emplace(points[v], static_cast<int>(v)).first->second;
+    rep[v] = first.try_emplace(PositionKey(points[v]), static_cast<int>(v)).first->second;
   std::vector<char> counted(points.size(), 0);
   int64_t welded = 0;
   for (auto& t : faces)
