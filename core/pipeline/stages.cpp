@@ -170,10 +170,16 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   // and untangling them flattened the geometry (suzanne: min angle 7.2 -> 0.48 deg, 28.9 away
   // from the input).
   constexpr int kNoProgress = 10;
+  // Started on its own, the stage gives up sooner [ours]: on the real meshes where no state
+  // beat the input (suzanne, a decimated bunny) every one of the 10 iterations was thrown
+  // away, half of the small job's time; where one did (stanford-bunny, beetle-alt, the
+  // teapot), it came within the first iterations.
+  constexpr int kNoProgressAutomatic = 4;
   const IterationMetrics entry = ctx.result.history.back();
   const double angle_floor = std::min(entry.min_angle_deg, 5.0);
   const double dist_cap = 0.5 * quality::mean_edge_length(mesh);
   const bool automatic = !ctx.options.untangle;
+  const int patience = automatic ? kNoProgressAutomatic : kNoProgress;
   auto eligible = [&](const IterationMetrics& m) {
     return !automatic || (m.min_angle_deg >= angle_floor && m.dist_to_input_max <= dist_cap);
   };
@@ -201,7 +207,7 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
       break;
     }
     if (!fold_free_start) {
-      if (!(ok && best.offer(mesh, m, it)) && it - best.iteration >= kNoProgress) break;
+      if (!(ok && best.offer(mesh, m, it)) && it - best.iteration >= patience) break;
       continue;
     }
     if (ok) best.offer(mesh, m, it);
