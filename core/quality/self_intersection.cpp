@@ -54,9 +54,25 @@ bool in_hull_2d(const Point2& x, const Tri2& t) {
   return true;
 }
 
+// Whether the line through an edge of t has t (or, for a flat t on that line, nothing) on one
+// side and every point of o strictly on the other: a sufficient, exact test that the hulls
+// are apart, which settles most disjoint pairs with a few orientations.
+bool edge_line_separates(const Tri2& t, const Tri2& o) {
+  for (int i = 0; i < 3; ++i) {
+    const Point2 &p = t[i], &q = t[(i + 1) % 3];
+    if (p.x == q.x && p.y == q.y) continue;
+    const int s = orient(p, q, t[(i + 2) % 3]);
+    const int s0 = orient(p, q, o[0]);
+    if (s0 == 0 || s0 == s) continue;
+    if (orient(p, q, o[1]) == s0 && orient(p, q, o[2]) == s0) return true;
+  }
+  return false;
+}
+
 // Whether the convex hulls of a and b meet: two convex sets meet exactly when their
 // boundaries cross or one holds a point of the other.
 bool hulls_meet_2d(const Tri2& a, const Tri2& b) {
+  if (edge_line_separates(a, b) || edge_line_separates(b, a)) return false;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (segments_meet_2d(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3])) return true;
@@ -65,11 +81,20 @@ bool hulls_meet_2d(const Tri2& a, const Tri2& b) {
 
 // ---- In space ----
 
-// Whether the convex hulls of two point sets lying in one common plane meet. Disjoint compact
+// Whether the convex hulls of two point sets lying in one common plane meet. An axis
+// projection whose normal component is not 0 maps the plane one-to-one, and a proper triangle
+// of the plane projects to a proper triangle exactly along such an axis: then that one
+// projection decides. Without a proper triangle (two segments or points): disjoint compact
 // convex sets of a plane are separated by a line of it, and some axis projection maps the
-// plane one-to-one (one whose normal component is not 0): the hulls meet exactly when they
-// meet in all three projections.
+// plane one-to-one, so the hulls meet exactly when they meet in all three projections.
 bool coplanar_hulls_meet(const Tri& a, const Tri& b) {
+  for (const Tri* t : {&a, &b})
+    for (int axis = 0; axis < 3; ++axis)
+      if (orient2d_projected((*t)[0], (*t)[1], (*t)[2], axis) != 0) {
+        const Tri2 pa{project(a[0], axis), project(a[1], axis), project(a[2], axis)};
+        const Tri2 pb{project(b[0], axis), project(b[1], axis), project(b[2], axis)};
+        return hulls_meet_2d(pa, pb);
+      }
   for (int axis = 0; axis < 3; ++axis) {
     const Tri2 pa{project(a[0], axis), project(a[1], axis), project(a[2], axis)};
     const Tri2 pb{project(b[0], axis), project(b[1], axis), project(b[2], axis)};
