@@ -495,7 +495,7 @@ Location SurfaceFitter::locate_global(const Vec3& p) const {
   std::call_once(m.grid_once, [&] {
     m.grid = std::make_unique<VertexGrid>(m.pts, std::max(m.mean_edge, 1e-300));
   });
-  std::vector<int> cand;
+  thread_local std::vector<int> cand;  // reused: one query per located point
   m.grid->nearest(p, 1, cand);
   if (cand.empty()) throw InvalidInput("SurfaceFitter::locate_global: empty mesh");
   const int first = cand[0];

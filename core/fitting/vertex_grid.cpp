@@ -41,8 +41,10 @@ VertexGrid::VertexGrid(const std::vector<Vec3>& points, double cell_size) : poin
 void VertexGrid::nearest(const Vec3& p, int k, std::vector<int>& out) const {
   out.clear();
   if (items_.empty() || k <= 0) return;
-  std::vector<std::pair<double, int>> best;  // sorted by distance, size <= k
-  best.reserve(k + 1);
+  // Sorted by (distance, index), size <= k; a thread's buffer is reused (no allocation per
+  // query: the nearest vertex is asked for every located point).
+  thread_local std::vector<std::pair<double, int>> best;
+  best.clear();
   int c[3];
   for (int a = 0; a < 3; ++a) {
     const double x = (p[a] - origin_[a]) / cell_;
