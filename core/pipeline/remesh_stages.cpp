@@ -144,6 +144,7 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, const AdaptPas
   adapt::AdaptOptions ao{.h = h, .degree = options.degree};
   ao.max_vertices = pass.max_vertices;
   ao.contract_boundary = true;  // open boundaries are adapted too (their polyline is kept)
+  ao.guarded = pass.guarded;
   // Reach the requested h when coarsening, too: edges under 0.7 h are contracted (the halves
   // of a split edge, over 0.75 h, are not). Measured with 0.5 h before: the 100k sphere asked
   // for 2h ended at 44.6k vertices (CGAL 23.8k), now 20.2k; edges in [0.7 h, 1.4 h] on the
@@ -246,7 +247,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   };
   TriMesh entry_mesh = mesh;
   // One adaptation and one optimization iteration per outer iteration.
-  const AdaptPass pass{.h = h,
+  AdaptPass pass{.h = h,
                        .optimize_steps = 1,
                        .reference = reference,
                        .max_vertices = static_cast<int64_t>(max_vertices),
@@ -256,29 +257,49 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   // The best adapted state without new folds, whatever its angle and distance: when no state
   // passes the floor, it is kept if it beats the optimized input on both (below).
   BestState unfloored;
-  for (it = 1; it <= n; ++it) {
-    ctx.begin_iteration("adapt");
-    if (adapting && it <= n - polish) {
-      const int64_t folds_before = ctx.result.history.back().folded;
-      TriMesh before = mesh;
-      adapt_and_optimize(mesh, ctx.options, pass);
-      const int64_t folds = quality::count_folded(mesh);
-      if (folds > folds_before || static_cast<double>(mesh.n_vertices()) > max_vertices) {
-        ctx.result.warnings.push_back(
-            "adapt: pass " + std::to_string(it) + " undone (" + std::to_string(folds_before) +
-            " -> " + std::to_string(folds) + " folded, " + std::to_string(before.n_vertices()) +
-            " -> " + std::to_string(mesh.n_vertices()) +
-            " vertices); the remaining iterations only optimize");
-        mesh = std::move(before);
-        adapting = false;
+  // An attempt of n iterations from the stage's input. When none of its states passes the
+  // floor, the stage tries once more with every split and contraction guarded [ours]:
+  // suzanne's (47 sharp "folds" by the neighbourhood rule) first pass made 68 and was undone,
+  // and the stage fell back to the optimized input (8.9 deg); guarded it keeps an adapted
+  // state (14.9 deg). Guarding every job instead cost the meshes that pass unguarded
+  // (spot-decimated 38.7 -> 35.5 deg, spot with its seams 14.0 -> 12.5, teapot 16.5 -> 14.6;
+  // bunny-decimated coarsened until input vertices were 1.7 edges from it) and 18 % more time.
+  auto attempt = [&] {
+    for (it = 1; it <= n; ++it) {
+      ctx.begin_iteration("adapt");
+      if (adapting && it <= n - polish) {
+        const int64_t folds_before = ctx.result.history.back().folded;
+        TriMesh before = mesh;
+        adapt_and_optimize(mesh, ctx.options, pass);
+        const int64_t folds = quality::count_folded(mesh);
+        if (folds > folds_before || static_cast<double>(mesh.n_vertices()) > max_vertices) {
+          ctx.result.warnings.push_back(
+              "adapt: pass " + std::to_string(it) + " undone (" + std::to_string(folds_before) +
+              " -> " + std::to_string(folds) + " folded, " + std::to_string(before.n_vertices()) +
+              " -> " + std::to_string(mesh.n_vertices()) +
+              " vertices); the remaining iterations only optimize");
+          mesh = std::move(before);
+          adapting = false;
+          optimize::optimize_iteration(mesh, oo);
+        }
+      } else {
         optimize::optimize_iteration(mesh, oo);
       }
-    } else {
-      optimize::optimize_iteration(mesh, oo);
+      const IterationMetrics& m = ctx.report(mesh, "adapt", it);
+      if (eligible(m)) best.offer(mesh, m, it);
+      else if (m.folded <= entry.folded) unfloored.offer(mesh, m, it);
     }
-    const IterationMetrics& m = ctx.report(mesh, "adapt", it);
-    if (eligible(m)) best.offer(mesh, m, it);
-    else if (m.folded <= entry.folded) unfloored.offer(mesh, m, it);
+  };
+  attempt();
+  if (!best.has() && ctx.iterations_used + n <= ctx.options.max_iterations) {
+    ctx.result.warnings.push_back(
+        "adapt: no adapted state kept the input's quality; adapting again from the stage's "
+        "input with every split and contraction guarded");
+    mesh = entry_mesh;
+    ctx.record_again(entry, "adapt", 0);
+    pass.guarded = true;
+    adapting = true;
+    attempt();
   }
   if (best.has()) {
     keep_best(mesh, best, ctx, "adapt", n);

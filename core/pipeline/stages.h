@@ -119,6 +119,8 @@ struct AdaptPass {
   /// `reference` (at face_samples) is split, for up to 3 rounds. nullptr: h everywhere.
   const adapt::SizingField* sizing = nullptr;
   double tolerance = 0;
+  /// Every split and contraction guarded (adapt::AdaptOptions::guarded).
+  bool guarded = false;
 };
 /// One adaptation (split/contract, new points on the job's reconstruction) followed by up to
 /// `pass.optimize_steps` outer optimization iterations (flips + variational step).
