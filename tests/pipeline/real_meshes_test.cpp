@@ -66,8 +66,10 @@ struct Case {
   double cgal_min_angle;  ///< CGAL's min angle on the same input (see above)
   bool adapt;
   bool at_least_cgal;     ///< asserted; false: a known gap, recorded in the table above
-  /// `--attributes drop` (as CGAL, which keeps no texture coordinates).
-  bool drop_attributes = false;
+  bool drop_attributes = false;  ///< `--attributes drop` (as CGAL, which keeps no texture coordinates)
+  /// A known gap's floor: the angle reached when it was recorded, less a margin, so that the
+  /// gap does not widen unseen (0: none).
+  double gap_floor = 0;
 };
 
 struct Outcome {
@@ -153,6 +155,7 @@ TEST_P(RealMeshPipeline, CliDefaults) {
   if (c.at_least_cgal) {
     EXPECT_GE(q.min_angle_deg, c.cgal_min_angle) << "min angle lower than CGAL's";
   }
+  EXPECT_GE(q.min_angle_deg, c.gap_floor) << "a known gap widened";
   EXPECT_LE(d_out, 0.5 * h) << "output vertices away from the input";
   // The other way one mean edge: where the WALF smooths what the faceted input has (the
   // noise of a scan, sharp tips, creases: up to 0.88 h on suzanne, 0.65 h on fandisk) input
@@ -169,12 +172,15 @@ TEST_P(RealMeshPipeline, CliDefaults) {
 
 INSTANTIATE_TEST_SUITE_P(
     Vendored, RealMeshPipeline,
-    ::testing::Values(Case{"spot", 31.97, false, false}, Case{"spot", 31.97, true, false},
+    ::testing::Values(Case{"spot", 31.97, false, false, false, 16.5},
+                      Case{"spot", 31.97, true, false, false, 13.5},
                       Case{"spot", 31.97, true, true, true},
                       Case{"fandisk", 18.45, false, true}, Case{"fandisk", 18.45, true, true},
-                      Case{"suzanne", 19.76, false, false}, Case{"suzanne", 19.76, true, false},
+                      Case{"suzanne", 19.76, false, false, false, 8.5},
+                      Case{"suzanne", 19.76, true, false, false, 14.0},
                       Case{"teapot", 14.52, false, true}, Case{"teapot", 14.52, true, true},
-                      Case{"stanford-bunny", 21.60, false, false}, Case{"stanford-bunny", 21.60, true, true},
+                      Case{"stanford-bunny", 21.60, false, false, false, 15.5},
+                      Case{"stanford-bunny", 21.60, true, true},
                       Case{"beetle-alt", 11.15, false, true}, Case{"beetle-alt", 11.15, true, true},
                       Case{"bunny-decimated", 16.10, true, true},
                       Case{"spot-decimated", 32.92, true, true}, Case{"thin-box", 34.44, true, true}),
