@@ -92,7 +92,8 @@ std::string encode_obj(const TriMesh& mesh);
 TriMesh decode_draco(std::string_view bytes, const DecodeOptions& options, DecodeReport* report);
 std::string encode_draco(const TriMesh& mesh, const EncodeOptions& options);
 
-/// glTF 2.0: .glb or .gltf in (gltf_format.cpp, through gltf_tinygltf.cpp), .glb out.
+/// glTF 2.0: .glb or .gltf in (gltf_format.cpp, through gltf_tinygltf.cpp), .glb out
+/// (gltf_writer.cpp).
 TriMesh decode_glb(std::string_view bytes, const DecodeOptions& options, DecodeReport* report);
 std::string encode_glb(const TriMesh& mesh, const EncodeOptions& options);
 
