@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
   auto deadline_frame = remesh::server::worker_wire::read_frame(kChannel);
   if (!deadline_frame) return 0;  // the server stopped without using this worker
   remesh::CancelToken token;
+  bool linger = false;  // test fault: the worker stays after its answer instead of exiting
   try {
     auto spec_frame = remesh::server::worker_wire::read_frame(kChannel);
     auto mesh_frame = remesh::server::worker_wire::read_frame(kChannel);
@@ -151,6 +152,7 @@ int main(int argc, char** argv) {
     if (!spec.ParseFromString(spec_frame->payload)) throw remesh::InvalidInput("JobSpec: unreadable");
     std::string().swap(spec_frame->payload);
     if (args.fault_hooks) run_fault_hook(spec.client_tag(), args);
+    linger = args.fault_hooks && spec.client_tag() == "fault:linger";
 
     remesh::server::JobPlan plan;
     remesh::server::plan_job(spec, args.max_mesh_bytes, args.max_iterations, plan);
@@ -182,5 +184,6 @@ int main(int argc, char** argv) {
   } catch (...) {
     send_failure(remesh::server::to_status(std::current_exception(), &token));
   }
+  while (linger) std::this_thread::sleep_for(std::chrono::hours(1));
   return 0;
 }

@@ -416,7 +416,11 @@ JobOutput run_in_worker(WorkerStarter& starter, const v1::JobSpec& spec, std::st
   JobOutput out;
   bool have_header = false, have_summary = false;
   std::optional<grpc::Status> failure;
-  while (auto f = sup.next()) {
+  // The answer is complete at its summary or its failure status, the worker's last frame.
+  auto complete = [&] { return failure.has_value() || (have_header && have_summary); };
+  while (!complete()) {
+    auto f = sup.next();
+    if (!f) break;
     switch (f->type) {
       case 'D': {
         if (f->payload.size() != 16) break;
@@ -451,14 +455,20 @@ JobOutput run_in_worker(WorkerStarter& starter, const v1::JobSpec& spec, std::st
         throw RpcError(grpc::StatusCode::INTERNAL, "worker process sent an unknown frame");
     }
   }
-  // End of the stream: the worker exits (or was killed); reap it within the deadline's grace.
+  // End of the answer or of the stream: the worker exits (or was killed). It is reaped within
+  // the deadline's grace, and within the same grace after a complete answer (a worker that
+  // lingers at exit costs a pool thread 2 s at most, and its answer is kept).
+  const auto answered = Clock::now();
+  const bool done = complete();
   while (!child.try_wait()) {
     const auto d = cancel.deadline();
-    if (cancel.cancel_requested() || (d && Clock::now() > *d + kKillGrace)) child.kill();
+    if (cancel.cancel_requested() || (d && Clock::now() > *d + kKillGrace) ||
+        (done && Clock::now() > answered + kKillGrace))
+      child.kill();
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   sup.drain_stderr();
-  if (child.killed()) {
+  if (child.killed() && !(done && !cancel.cancel_requested())) {
     if (cancel.deadline_passed())
       throw Cancelled("the worker process was still running " +
                       std::to_string(std::chrono::seconds(kKillGrace).count()) +
@@ -466,6 +476,7 @@ JobOutput run_in_worker(WorkerStarter& starter, const v1::JobSpec& spec, std::st
     throw Cancelled("the worker process was stopped");
   }
   if (failure) throw RpcError(failure->error_code(), failure->error_message());
+  if (child.killed()) return out;  // complete, then killed for lingering at exit
   const int st = child.status();
   const std::string words = sup.last_words();
   const std::string said = words.empty() ? "" : "; its last output: " + words;

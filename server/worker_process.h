@@ -71,7 +71,8 @@ class WorkerStarter {
 /// Runs the job in a worker process from `starter` and waits for it. `on_metrics` gets every metrics
 /// event as it arrives (on this thread); `on_decoded` the input's size. `cancel`'s deadline
 /// is the job's: the worker enforces it itself and is killed 2 s after it if still running;
-/// an explicit cancel kills it at once.
+/// an explicit cancel kills it at once. A worker still there 2 s after its complete answer
+/// (its summary or its failure status) is killed too, and the answer stands.
 /// @throws RpcError with the worker's status (its own failure, or the way it died),
 ///         Cancelled when `cancel` stopped it.
 JobOutput run_in_worker(WorkerStarter& starter, const v1::JobSpec& spec, std::string input,

@@ -416,12 +416,28 @@ class ObjParser {
     return static_cast<int>(i);
   }
 
+  /// A face with more than max_face_vertices corners, `p` at the first one over: refused,
+  /// with the corners counted (not read) to the end of the statement.
+  [[noreturn]] void refuse_long_face(const char* p, const char* e, int64_t line) const {
+    int64_t k = options_.max_face_vertices;
+    for (; p < e && *p != '#'; p = skip_space(p, e)) {
+      ++k;
+      p = token_end(p, e);
+    }
+    throw LimitExceeded("OBJ line " + std::to_string(line) + ": face has " + std::to_string(k) +
+                        " vertices (limit max_face_vertices = " +
+                        std::to_string(options_.max_face_vertices) + ")");
+  }
+
   void parse_face(const char* p, const char* e, int64_t line) {
     poly_.clear();
     poly_vt_.clear();
     poly_vn_.clear();
     const int64_t n_now = static_cast<int64_t>(points_.size());
     for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+      if (options_.max_face_vertices > 0 &&
+          static_cast<int64_t>(poly_.size()) == options_.max_face_vertices)
+        refuse_long_face(p, e, line);
       long long idx = 0;
       const auto r = std::from_chars(p, e, idx);
       if (r.ec != std::errc()) fail(line, "bad vertex index " + snippet(p, e));
@@ -464,10 +480,6 @@ class ObjParser {
     }
     const size_t k = poly_.size();
     if (k < 3) fail(line, "face needs at least 3 vertices, got " + std::to_string(k));
-    if (options_.max_face_vertices > 0 && static_cast<int64_t>(k) > options_.max_face_vertices)
-      throw LimitExceeded("OBJ line " + std::to_string(line) + ": face has " + std::to_string(k) +
-                          " vertices (limit max_face_vertices = " +
-                          std::to_string(options_.max_face_vertices) + ")");
     // Repeated corners: O(k) for triangles, O(k log k) (sorted copy) for polygons.
     int repeated = -1;
     if (k == 3) {

@@ -3,7 +3,7 @@
 // to hang past its time limit fails only its own job, with its own status, while other jobs run
 // beside it and finish with the same bytes as alone; the server answers SERVING afterwards.
 // The faults come from the test-only hooks that --enable-test-faults turns on (JobSpec
-// client_tag "fault:segv|abort|alloc|hang", honoured by remesh-worker).
+// client_tag "fault:segv|abort|alloc|hang|linger", honoured by remesh-worker).
 #include <sys/wait.h>
 
 #include <filesystem>
@@ -117,6 +117,26 @@ TEST_F(IsolationTest, CrashesOomAndHangsFailOnlyTheirOwnJob) {
     }
     return true;
   }, kSlow * 5000ms)) << children().size() << " child processes: worker processes left behind";
+}
+
+TEST_F(IsolationTest, AWorkerThatLingersAfterItsAnswerIsKilledAndTheAnswerKept) {
+  // "fault:linger": the worker sends its whole answer, then stays instead of exiting. The
+  // client gets the same bytes as a normal job, well before the job's time limit, and the one
+  // pool thread is free again for the next job.
+  start({"--workers", "1", "--enable-test-faults"});
+  auto c = client();
+  const auto normal = outcome(c, fault_job(""));
+  ASSERT_EQ(normal.first, Code::OK) << normal.second;
+  const double limit_s = 15.0 * kSlow;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto lingered = outcome(c, fault_job("fault:linger", limit_s));
+  const std::chrono::duration<double> took = std::chrono::steady_clock::now() - t0;
+  EXPECT_EQ(lingered.first, Code::OK) << lingered.second;
+  EXPECT_TRUE(lingered.second == normal.second) << "the lingering worker's answer was not kept";
+  EXPECT_LT(took.count(), limit_s / 2) << "the answer waited for the job's time limit";
+  const auto after = outcome(c, fault_job(""));
+  EXPECT_EQ(after.first, Code::OK) << after.second;
+  expect_server_still_serving(*server_);
 }
 
 TEST_F(IsolationTest, EveryCorpusGltfEndsWithItsOwnStatusAndTheServerStays) {

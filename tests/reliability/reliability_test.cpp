@@ -128,7 +128,7 @@ const std::vector<Code> kTyped{Code::INVALID_ARGUMENT, Code::FAILED_PRECONDITION
 /// Flags of the server the hostile cases run against (limits that the bombs hit).
 const std::vector<std::string> kHostileServerFlags{
     "--workers", "2", "--max-vertices", "50000", "--max-mesh-bytes", "16000000",
-    "--max-iterations", "200", "--job-time-limit", "20"};
+    "--max-iterations", "200", "--job-time-limit", std::to_string(20 * kSlow)};
 
 const std::vector<HostileCase>& hostile_cases() {
   static const std::vector<HostileCase> cases = [] {
@@ -366,6 +366,8 @@ TEST(HostileServer, AllHostileInputsOnOneServerThenValidJobsSucceed) {
   if (!test_support::kSanitized) {
     EXPECT_LT(peak - rss0, 200 * 1024) << "server RSS grew from " << rss0 << " to " << peak << " KiB";
   }
+  if (HasFailure())  // each job's queue, run and total seconds, to tell a slow stage from a stall
+    for (const auto& l : lines) std::cerr << l << "\n";
   RecordProperty("rss_kb_before", static_cast<int>(rss0));
   RecordProperty("rss_kb_peak", static_cast<int>(peak));
 }
