@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/features/features.h"
+#include "core/geometry/angles.h"
 #include "core/quality/quality.h"
 #include "core/quality/self_intersection.h"
 #include "core/optimize/smoothing.h"
@@ -46,6 +47,48 @@ int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
           for (auto w : mesh.vv_range(v)) moved |= reset(w);
       changed |= moved;
     }
+  }
+  return resets;
+}
+
+/// Smallest interior angle of `f` at the mesh's positions, in degrees.
+double face_min_angle_deg(const TriMesh& mesh, FaceHandle f) {
+  auto h = mesh.halfedge_handle(f);
+  const Vec3& a = mesh.point(mesh.from_vertex_handle(h));
+  const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
+  const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+  const auto t = geometry::triangle_angles(a, b, c);
+  return std::min({t[0], t[1], t[2]}) * kRadToDeg;
+}
+
+/// After vertices moved from `old` [ours]: every triangle whose smallest angle fell below both
+/// its own smallest angle at the old positions and `below_deg` has its moved vertices put back
+/// (repeated until none is left; resets only restore old positions, so this terminates): a
+/// step may not make a triangle's worst angle worse where it is under `below_deg`.
+/// @return vertices put back.
+int64_t put_back_worse_angles(TriMesh& mesh, const std::vector<Vec3>& old, double below_deg) {
+  std::vector<Vec3> moved(mesh.n_vertices());
+  for (auto v : mesh.vertices()) moved[v.idx()] = mesh.point(v), mesh.set_point(v, old[v.idx()]);
+  std::vector<double> before(mesh.n_faces());
+  for (auto f : mesh.faces()) before[f.idx()] = face_min_angle_deg(mesh, f);
+  for (auto v : mesh.vertices()) mesh.set_point(v, moved[v.idx()]);
+  int64_t resets = 0;
+  std::vector<FaceHandle> todo(mesh.faces_begin(), mesh.faces_end());
+  while (!todo.empty()) {
+    std::vector<FaceHandle> next;
+    for (auto f : todo) {
+      const double a = face_min_angle_deg(mesh, f);
+      if (!(a < below_deg && a < before[f.idx()])) continue;
+      for (auto v : mesh.fv_range(f)) {
+        if (mesh.point(v) == old[v.idx()]) continue;
+        mesh.set_point(v, old[v.idx()]);
+        ++resets;
+        for (auto g : mesh.vf_range(v)) next.push_back(g);
+      }
+    }
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    todo = std::move(next);
   }
   return resets;
 }
@@ -152,8 +195,15 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
       r.step = variational_step(mesh, surface.get(), step);
       r.max_displacement = r.step.max_displacement;
       put_back_new_folds(mesh, old);
-      if (options.guard_intersections)
-        intersecting_now = put_back_new_intersections(mesh, old, intersecting_before, *index);
+      // The intersection guard's half-way moves can make a triangle worse again: the two
+      // alternate (a few rounds), and the intersection guard has the last word.
+      for (int round = 0; round < 4; ++round) {
+        const bool reset = options.guard_angles_below_deg > 0 &&
+                           put_back_worse_angles(mesh, old, options.guard_angles_below_deg) > 0;
+        if (options.guard_intersections && (round == 0 || reset))
+          intersecting_now = put_back_new_intersections(mesh, old, intersecting_before, *index);
+        if (!reset) break;
+      }
     }
     r.fallbacks = surface->fallback_count();
   }

@@ -28,6 +28,10 @@ struct OptimizeOptions {
   bool guard_intersections = true;
   double smoothing_below_deg = 5;   ///< min angle below this: §7 smoothing instead (§4.8)
   double strict_accept_deg = 27;    ///< min angle at or above this: accept only improvements
+  /// The variational step's moves that make a triangle's smallest angle worse than it was,
+  /// where it is under this, are put back [ours]; 0: off (the adapt stage's guarded attempt
+  /// sets 30).
+  double guard_angles_below_deg = 0;
   int threads = 0;                  ///< 0 = hardware threads (fits, step, projection)
   ops::FlipPolicy flip_policy;      ///< which edges may flip (boundary never)
   /// Builds the reconstruction of each iteration on the mesh after the valence flips (the

@@ -21,6 +21,10 @@
 namespace remesh::pipeline {
 namespace {
 
+/// The adapt stage's guarded attempt also puts back the optimization moves that make a
+/// triangle's smallest angle worse than it was, under this (OptimizeOptions).
+constexpr double kGuardedAngleDeg = 30;
+
 /// Fit options of the reconstruction that adaptation and refinement place points on: the
 /// job's degree, unlike the steps' job_fit_options without one-sided fits; a degree-2 fit
 /// for linear (it only locates).
@@ -155,6 +159,7 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, const AdaptPas
   // Splits and contractions renumber the vertices: no hints.
   auto oo = stage_optimize_options(options, reference, /*hints=*/false);
   oo.curves = pass.curves;
+  if (pass.guarded) oo.guard_angles_below_deg = kGuardedAngleDeg;
   const fitting::ReconstructionFactory surfaces =
       reference ? fitting::reference_reconstruction(
                       std::shared_ptr<const fitting::SurfaceFitter>(reference, [](const auto*) {}),
@@ -261,9 +266,10 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   // floor, the stage tries once more with every split and contraction guarded [ours]:
   // suzanne's (47 sharp "folds" by the neighbourhood rule) first pass made 68 and was undone,
   // and the stage fell back to the optimized input (8.9 deg); guarded it keeps an adapted
-  // state (14.9 deg). Guarding every job instead cost the meshes that pass unguarded
-  // (spot-decimated 38.7 -> 35.5 deg, spot with its seams 14.0 -> 12.5, teapot 16.5 -> 14.6;
-  // bunny-decimated coarsened until input vertices were 1.7 edges from it) and 18 % more time.
+  // state (14.9 deg; 18.6 with its optimization moves guarded too, kGuardedAngleDeg).
+  // Guarding every job instead cost the meshes that pass unguarded (spot-decimated 38.7 ->
+  // 35.5 deg, spot with its seams 14.0 -> 12.5, teapot 16.5 -> 14.6; bunny-decimated
+  // coarsened until input vertices were 1.7 edges from it) and 18 % more time.
   auto attempt = [&] {
     for (it = 1; it <= n; ++it) {
       ctx.begin_iteration("adapt");
@@ -298,6 +304,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
     mesh = entry_mesh;
     ctx.record_again(entry, "adapt", 0);
     pass.guarded = true;
+    oo.guard_angles_below_deg = kGuardedAngleDeg;
     adapting = true;
     attempt();
   }
