@@ -30,7 +30,7 @@ struct OptimizeOptions {
   double strict_accept_deg = 27;    ///< min angle at or above this: accept only improvements
   /// The variational step's moves that make a triangle's smallest angle worse than it was,
   /// where it is under this, are put back [ours]; 0: off (the adapt stage's guarded attempt
-  /// sets 30).
+  /// sets 20).
   double guard_angles_below_deg = 0;
   int threads = 0;                  ///< 0 = hardware threads (fits, step, projection)
   ops::FlipPolicy flip_policy;      ///< which edges may flip (boundary never)

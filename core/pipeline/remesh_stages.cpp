@@ -22,8 +22,10 @@ namespace remesh::pipeline {
 namespace {
 
 /// The adapt stage's guarded attempt also puts back the optimization moves that make a
-/// triangle's smallest angle worse than it was, under this (OptimizeOptions).
-constexpr double kGuardedAngleDeg = 30;
+/// triangle's smallest angle worse than it was, under this (OptimizeOptions). Chosen on
+/// suzanne, the one real mesh that reaches the attempt: 15-24 deg give it 20.3-21.9 deg (CGAL
+/// 19.8), 10 gives 14.9, 26-30 give 18.6, 35 or more stall adaptation (13.5, 8.9).
+constexpr double kGuardedAngleDeg = 20;
 
 /// Fit options of the reconstruction that adaptation and refinement place points on: the
 /// job's degree, unlike the steps' job_fit_options without one-sided fits; a degree-2 fit
@@ -266,7 +268,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   // floor, the stage tries once more with every split and contraction guarded [ours]:
   // suzanne's (47 sharp "folds" by the neighbourhood rule) first pass made 68 and was undone,
   // and the stage fell back to the optimized input (8.9 deg); guarded it keeps an adapted
-  // state (14.9 deg; 18.6 with its optimization moves guarded too, kGuardedAngleDeg).
+  // state (14.9 deg; 20.4 with its optimization moves guarded too, kGuardedAngleDeg).
   // Guarding every job instead cost the meshes that pass unguarded (spot-decimated 38.7 ->
   // 35.5 deg, spot with its seams 14.0 -> 12.5, teapot 16.5 -> 14.6; bunny-decimated
   // coarsened until input vertices were 1.7 edges from it) and 18 % more time.

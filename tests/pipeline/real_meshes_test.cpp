@@ -35,9 +35,9 @@
 // took those points, and their measured distances, as 1-3 edges off; now bunny-decimated
 // 17.1 deg, output 0.41 h / input 0.93 h (CGAL 0 / 1.12 h), spot-decimated 38.7 deg, 0.25 h /
 // 0.93 h (CGAL 0 / 0.70 h).
-// Suzanne after adapt: 18.6 deg (optimize only: 8.9), the adapt stage's second, guarded
-// attempt (its first pass made 68 "folds" from 47 and was undone; 14.9 deg before that
-// attempt's optimization moves were guarded too); CGAL 19.76, a known gap.
+// Suzanne after adapt: 20.4 deg (optimize only: 8.9, a known gap), the adapt stage's second,
+// guarded attempt (its first pass made 68 "folds" from 47 and was undone; 14.9 deg before
+// that attempt's optimization moves were guarded too): asserted against CGAL's 19.76.
 // The self-intersecting pairs of CGAL's outputs: teapot 131 (input 179), suzanne 47
 // (146), beetle-alt 6 (5); the others 0 (input 0). TetGen tetrahedralizes CGAL's outputs
 // where the input has no intersection.
@@ -178,7 +178,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"spot", 31.97, true, true, true},
                       Case{"fandisk", 18.45, false, true}, Case{"fandisk", 18.45, true, true},
                       Case{"suzanne", 19.76, false, false, false, 8.5},
-                      Case{"suzanne", 19.76, true, false, false, 18.0},
+                      Case{"suzanne", 19.76, true, true},
                       Case{"teapot", 14.52, false, true}, Case{"teapot", 14.52, true, true},
                       Case{"stanford-bunny", 21.60, false, false, false, 15.5},
                       Case{"stanford-bunny", 21.60, true, true},
