@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "core/features/features.h"
-#include "core/geometry/angles.h"
 #include "core/quality/quality.h"
 #include "core/quality/self_intersection.h"
 #include "core/optimize/smoothing.h"
@@ -51,33 +50,30 @@ int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
   return resets;
 }
 
-/// Smallest interior angle of `f` at the mesh's positions, in degrees.
-double face_min_angle_deg(const TriMesh& mesh, FaceHandle f) {
-  auto h = mesh.halfedge_handle(f);
-  const Vec3& a = mesh.point(mesh.from_vertex_handle(h));
-  const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
-  const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
-  const auto t = geometry::triangle_angles(a, b, c);
-  return std::min({t[0], t[1], t[2]}) * kRadToDeg;
+/// Smallest interior angle of every face at the positions `at`, in degrees (the mesh is put
+/// back as it was).
+std::vector<double> face_min_angles_deg_at(TriMesh& mesh, const std::vector<Vec3>& at) {
+  std::vector<Vec3> now(mesh.n_vertices());
+  for (auto v : mesh.vertices()) now[v.idx()] = mesh.point(v), mesh.set_point(v, at[v.idx()]);
+  std::vector<double> r(mesh.n_faces());
+  for (auto f : mesh.faces()) r[f.idx()] = quality::face_min_angle(mesh, f) * kRadToDeg;
+  for (auto v : mesh.vertices()) mesh.set_point(v, now[v.idx()]);
+  return r;
 }
 
 /// After vertices moved from `old` [ours]: every triangle whose smallest angle fell below both
-/// its own smallest angle at the old positions and `below_deg` has its moved vertices put back
-/// (repeated until none is left; resets only restore old positions, so this terminates): a
-/// step may not make a triangle's worst angle worse where it is under `below_deg`.
-/// @return vertices put back.
-int64_t put_back_worse_angles(TriMesh& mesh, const std::vector<Vec3>& old, double below_deg) {
-  std::vector<Vec3> moved(mesh.n_vertices());
-  for (auto v : mesh.vertices()) moved[v.idx()] = mesh.point(v), mesh.set_point(v, old[v.idx()]);
-  std::vector<double> before(mesh.n_faces());
-  for (auto f : mesh.faces()) before[f.idx()] = face_min_angle_deg(mesh, f);
-  for (auto v : mesh.vertices()) mesh.set_point(v, moved[v.idx()]);
+/// its own smallest angle at the old positions (`before`, degrees) and `below_deg` has its
+/// moved vertices put back (repeated until none is left; resets only restore old positions,
+/// so this terminates): a step may not make a triangle's worst angle worse where it is under
+/// `below_deg`. @return vertices put back.
+int64_t put_back_worse_angles(TriMesh& mesh, const std::vector<Vec3>& old,
+                              const std::vector<double>& before, double below_deg) {
   int64_t resets = 0;
   std::vector<FaceHandle> todo(mesh.faces_begin(), mesh.faces_end());
   while (!todo.empty()) {
     std::vector<FaceHandle> next;
     for (auto f : todo) {
-      const double a = face_min_angle_deg(mesh, f);
+      const double a = quality::face_min_angle(mesh, f) * kRadToDeg;
       if (!(a < below_deg && a < before[f.idx()])) continue;
       for (auto v : mesh.fv_range(f)) {
         if (mesh.point(v) == old[v.idx()]) continue;
@@ -197,9 +193,12 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
       put_back_new_folds(mesh, old);
       // The intersection guard's half-way moves can make a triangle worse again: the two
       // alternate (a few rounds), and the intersection guard has the last word.
+      const bool guard_angles = options.guard_angles_below_deg > 0;
+      const auto angles_before = guard_angles ? face_min_angles_deg_at(mesh, old) : std::vector<double>{};
       for (int round = 0; round < 4; ++round) {
-        const bool reset = options.guard_angles_below_deg > 0 &&
-                           put_back_worse_angles(mesh, old, options.guard_angles_below_deg) > 0;
+        const bool reset =
+            guard_angles &&
+            put_back_worse_angles(mesh, old, angles_before, options.guard_angles_below_deg) > 0;
         if (options.guard_intersections && (round == 0 || reset))
           intersecting_now = put_back_new_intersections(mesh, old, intersecting_before, *index);
         if (!reset) break;

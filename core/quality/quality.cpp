@@ -25,6 +25,11 @@ std::array<double, 3> triangle_angles(const std::array<Vec3, 3>& p) {
 
 }  // namespace
 
+double face_min_angle(const TriMesh& mesh, FaceHandle f) {
+  const auto t = triangle_angles(face_points(mesh, f));
+  return std::min({t[0], t[1], t[2]});
+}
+
 double triangle_energy(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double s = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
   const double area2 = (b - a).cross(c - a).norm();

@@ -33,6 +33,8 @@ QualityReport quality_report(const TriMesh& mesh);
 
 /// Smallest interior angle of the mesh, in radians.
 double min_angle(const TriMesh& mesh);
+/// Smallest interior angle of face f at the mesh's positions, in radians.
+double face_min_angle(const TriMesh& mesh, FaceHandle f);
 double mean_edge_length(const TriMesh& mesh);
 
 }  // namespace remesh::quality

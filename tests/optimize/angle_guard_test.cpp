@@ -1,4 +1,4 @@
-// OptimizeOptions::guard_angles_below_deg (the adapt stage's guarded attempt sets 30): after
+// OptimizeOptions::guard_angles_below_deg (the adapt stage's guarded attempt sets 20): after
 // the variational step, no triangle's smallest angle is below both its own before the step
 // and the guard's angle. Without the guard the same step on the same mesh makes some worse,
 // so the property is the guard's, not the step's.
@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/geometry/angles.h"
 #include "core/optimize/optimize.h"
+#include "core/quality/quality.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
 
@@ -18,12 +18,7 @@ namespace {
 
 std::vector<double> face_min_angles_deg(const TriMesh& mesh) {
   std::vector<double> r;
-  for (auto f : mesh.faces()) {
-    std::vector<Vec3> p;
-    for (auto v : mesh.fv_range(f)) p.push_back(mesh.point(v));
-    const auto t = geometry::triangle_angles(p[0], p[1], p[2]);
-    r.push_back(std::min({t[0], t[1], t[2]}) * 180.0 / M_PI);
-  }
+  for (auto f : mesh.faces()) r.push_back(quality::face_min_angle(mesh, f) * 180.0 / M_PI);
   return r;
 }
 
