@@ -100,6 +100,19 @@ bool turns_over(const Vec3& n_new, const Vec3& n_old) {
   return !(l > 0) || n_new.dot(n_old) < kGuardCos * l;
 }
 
+/// Whether p, the surface point placed to split edge (xa, xb), lies within half the edge's
+/// length of its midpoint [ours]. A surface point near an edge is far nearer (the sagitta,
+/// l^2 / 8R for a curvature radius R); one beyond is the reconstruction's last resort where
+/// the mesh has moved away from it (the input vertex nearest the midpoint). Splitting there
+/// made long edges whose own points went farther still: in one pass on a coarse decimated
+/// bunny (606 vertices, 0.15 across), split points 0.03, 0.26, 0.66 and 6.2 from their edges,
+/// and 18 folded triangles (the pass was undone; 2 without them). [Contractions place
+/// their point the same way and meet such points too (suzanne 404, bunny-decimated 11 over
+/// a quarter edge); keeping an endpoint there instead cost beetle-alt 27.4 -> 21.8 deg.]
+bool near_edge(const Vec3& xa, const Vec3& xb, const Vec3& p) {
+  return (p - 0.5 * (xa + xb)).norm() <= 0.5 * (xb - xa).norm();
+}
+
 /// The guard of a split of e at p [ours]: the four (or two) triangles it makes keep their old
 /// triangle's orientation (within 60 deg) and intersect no other face of the mesh.
 bool split_allowed(const TriMesh& mesh, EdgeHandle e, const Vec3& p,
@@ -148,6 +161,7 @@ int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle
     // Feature edges are split on their curve, the rest on the surface.
     const bool on_curve = mesh.is_boundary(e) ? boundary_curves : mesh.status(e).feature();
     const Vec3 p = on_curve ? features::feature_edge_point(mesh, e) : surface.edge_point(a, b, 0.5);
+    if (!near_edge(mesh.point(a), mesh.point(b), p)) continue;
     if (guarded && !split_allowed(mesh, e, p, &*guard)) continue;
     const VertexHandle m = features::split_feature_edge(mesh, e, p);
     std::vector<FaceHandle> around;

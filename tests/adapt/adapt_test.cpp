@@ -8,8 +8,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 
+#include "core/fitting/reconstruction.h"
+#include "core/fitting/surface_fitter.h"
 #include "core/quality/quality.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
@@ -100,6 +103,34 @@ TEST(Adapt, SinglePassesCountAndKeepManifold) {
     mesh.garbage_collection();
     EXPECT_GT(n, 0) << "rejected " << rej;
     EXPECT_EQ(euler_characteristic(mesh), chi);
+  }
+}
+
+// A split's new vertex lies within half the edge's length of the edge's midpoint; a surface
+// point beyond that (the mesh has moved away from the reference, as a coarse decimated mesh's
+// adapted state did) is refused and the edge stays. Control: on the reference itself every
+// long edge is split, near its midpoint.
+TEST(Adapt, ASplitPointFarFromItsEdgeIsRefused) {
+  const TriMesh sphere = shapes::icosphere(2);
+  const auto reference = std::make_shared<const fitting::SurfaceFitter>(sphere, fitting::FitOptions{.degree = 2});
+  const auto on_reference = fitting::reference_reconstruction(reference, fitting::ReconstructionKind::walf,
+                                                              /*hints=*/false);
+  for (const double scale : {1.0, 1.6}) {
+    TriMesh mesh = sphere;
+    for (VertexHandle v : mesh.vertices()) mesh.set_point(v, scale * mesh.point(v));
+    const double h0 = quality::mean_edge_length(mesh);
+    const auto surface = on_reference(mesh);
+    const int n_before = static_cast<int>(mesh.n_vertices());
+    const int64_t n = detail::split_pass(mesh, resolve_thresholds({.h = 0.5 * h0}), *surface);
+    if (scale == 1.0) {
+      EXPECT_GT(n, 0);
+      for (VertexHandle v : mesh.vertices()) EXPECT_NEAR(mesh.point(v).norm(), 1.0, 0.02);
+    } else {
+      // The reference is 0.6 below the edges, which are 0.5 long: every split point is refused.
+      EXPECT_EQ(n, 0);
+      EXPECT_EQ(static_cast<int>(mesh.n_vertices()), n_before);
+      for (VertexHandle v : mesh.vertices()) EXPECT_GT(mesh.point(v).norm(), 1.5);
+    }
   }
 }
 
