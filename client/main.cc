@@ -6,10 +6,15 @@
 //   generate SHAPE OUT                      test meshes (latlong-harmonic, latlong-sphere, ...)
 //   options [--json|--markdown]             the job options (pipeline::job_option_table())
 // Exit codes: 0 ok, 1 the job or call failed (reason on one line on stderr), 2 bad usage.
+// Built twice: remesh-client without gRPC (run, generate, options; a service command is
+// handed to the other build, remesh-client-service, in the same directory, with the same
+// arguments) and remesh-client-service with it (every command).
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <iostream>
@@ -291,9 +296,34 @@ int cmd_generate(const std::string& shape, const std::string& out, int n, double
   return 0;
 }
 
+#if REMESH_SERVICE_BESIDE
+/// A service command (submit, batch, health, info) goes to remesh-client-service beside this
+/// program, which replaces this process with the same arguments; @return 1 (with the reason
+/// on stderr) when it cannot be started, else does not return. Other commands: 0.
+int hand_to_service(int argc, char** argv) {
+  int i = 1;
+  while (i < argc && argv[i][0] == '-') ++i;
+  if (i == argc) return 0;
+  const std::string cmd = argv[i];
+  if (cmd != "submit" && cmd != "batch" && cmd != "health" && cmd != "info") return 0;
+  std::string self(4096, '\0');
+  const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
+  self.resize(n > 0 ? static_cast<size_t>(n) : 0);
+  const std::string dir = self.substr(0, self.rfind('/') + 1);
+  const std::string service = (dir.empty() ? std::string("./") : dir) + "remesh-client-service";
+  execv(service.c_str(), argv);
+  std::fprintf(stderr, "remesh-client: %s needs %s (the client built with the service): %s\n",
+               cmd.c_str(), service.c_str(), std::strerror(errno));
+  return 1;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#if REMESH_SERVICE_BESIDE
+  if (const int rc = hand_to_service(argc, argv)) return rc;
+#endif
   CLI::App app{"remesh-client: high-order surface remeshing (in-process or through the service)"};
   app.require_subcommand(1);
   JobArgs run_args, submit_args;

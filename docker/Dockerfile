@@ -45,7 +45,7 @@ COPY client/ /src/client/
 COPY tests/  /src/tests/
 COPY bench/  /src/bench/
 WORKDIR /src
-RUN targets="remesh-server remesh-worker remesh-client"; BUILD_TESTS=OFF; \
+RUN targets="remesh-server remesh-worker remesh-client remesh-client-service"; BUILD_TESTS=OFF; \
     if [ "$RUN_TESTS" = 1 ]; then BUILD_TESTS=ON; targets="$targets $TEST_TARGETS"; fi; \
     cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DREMESH_BUILD_BENCH=OFF \
           -DREMESH_BUILD_TESTS=$BUILD_TESTS \
@@ -55,7 +55,8 @@ RUN if [ "$RUN_TESTS" = 1 ]; then \
       ctest --test-dir /build --output-on-failure -j"$JOBS" -R "$tests" $CTEST_ARGS; \
     fi
 RUN mkdir -p /out/bin \
- && cp /build/bin/remesh-server /build/bin/remesh-worker /build/bin/remesh-client /out/bin/ \
+ && cp /build/bin/remesh-server /build/bin/remesh-worker /build/bin/remesh-client \
+       /build/bin/remesh-client-service /out/bin/ \
  && strip --strip-unneeded /out/bin/*
 
 ##################################################################### runtime base stage
@@ -108,13 +109,17 @@ CMD []
 
 ######################################################## prebuilt target (CI on the host)
 FROM runtime-base AS prebuilt
-COPY build/bin/remesh-server build/bin/remesh-worker build/bin/remesh-client /usr/local/bin/
+COPY build/bin/remesh-server build/bin/remesh-worker build/bin/remesh-client \
+     build/bin/remesh-client-service /usr/local/bin/
 # Fails the build when a shared library is missing from docker/runtime-packages.txt.
-RUN ! ldd /usr/local/bin/remesh-server /usr/local/bin/remesh-worker /usr/local/bin/remesh-client | grep 'not found'
+RUN ! ldd /usr/local/bin/remesh-server /usr/local/bin/remesh-worker /usr/local/bin/remesh-client \
+         /usr/local/bin/remesh-client-service | grep 'not found'
 USER 10001:10001
 
 ############################################################ runtime target (default)
 FROM runtime-base AS runtime
-COPY --from=build /out/bin/remesh-server /out/bin/remesh-worker /out/bin/remesh-client /usr/local/bin/
-RUN ! ldd /usr/local/bin/remesh-server /usr/local/bin/remesh-worker /usr/local/bin/remesh-client | grep 'not found'
+COPY --from=build /out/bin/remesh-server /out/bin/remesh-worker /out/bin/remesh-client \
+     /out/bin/remesh-client-service /usr/local/bin/
+RUN ! ldd /usr/local/bin/remesh-server /usr/local/bin/remesh-worker /usr/local/bin/remesh-client \
+         /usr/local/bin/remesh-client-service | grep 'not found'
 USER 10001:10001
