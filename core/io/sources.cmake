@@ -2,7 +2,9 @@ target_sources(remesh_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/mesh_io.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mesh_builder.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mesh_peek.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/obj_attributes.cpp
   ${CMAKE_CURRENT_LIST_DIR}/obj_format.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/obj_lexer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/obj_writer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/draco_format.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_format.cpp
