@@ -108,7 +108,9 @@ bool turns_over(const Vec3& n_new, const Vec3& n_old) {
 /// bunny (606 vertices, 0.15 across), split points 0.03, 0.26, 0.66 and 6.2 from their edges,
 /// and 18 folded triangles (the pass was undone; 2 without them). [Contractions place
 /// their point the same way and meet such points too (suzanne 404, bunny-decimated 11 over
-/// a quarter edge); keeping an endpoint there instead cost beetle-alt 27.4 -> 21.8 deg.]
+/// a quarter edge). Keeping an endpoint there instead cost beetle-alt 27.4 -> 21.8 deg;
+/// refusing them over a quarter target edge left bunny-decimated's input 1.36 edges from its
+/// output (0.93 before), over half a target edge changed no real mesh.]
 bool near_edge(const Vec3& xa, const Vec3& xb, const Vec3& p) {
   return (p - 0.5 * (xa + xb)).norm() <= 0.5 * (xb - xa).norm();
 }
