@@ -8,7 +8,7 @@
 #
 # Targets (see docker/README.md):
 #   runtime  (default, last stage)  self-contained: compiles the project in the `build` stage,
-#                                   runs a fast unit-test subset, copies the three binaries.
+#                                   runs a fast unit-test subset, copies the four binaries.
 #   prebuilt                        the same runtime image, but with the binaries that
 #                                   scripts/build.sh made on the host (build/bin/); for CI on a
 #                                   Debian 12 host, where the compile stage would cost minutes.
@@ -24,7 +24,7 @@ ARG JOBS=2
 # fast subset of tests/; building every test would double the compile time) and ctest runs
 # their tests plus cli_test (a smoke test of the two binaries, server SIGTERM included).
 # CTEST_ARGS: extra ctest arguments (the real meshes the tests read are in tests/data).
-# RUN_TESTS=0 builds only the three binaries (server, worker, client).
+# RUN_TESTS=0 builds only the four binaries (server, worker, client, client-service).
 ARG RUN_TESTS=1
 ARG TEST_TARGETS="mesh_test quality_test shapes_test io_test ops_test"
 ARG CTEST_ARGS="--timeout 300"
