@@ -3,14 +3,15 @@
 //   scaling   lat-long unit spheres of about 10k, 100k and 1M vertices (71 x 142, 225 x 448,
 //             708 x 1416 rings x segments, poles included), --optimize 3: wall time, each stage's
 //             time (the summary's timings; "io" = wall - stages: process start, read, write),
-//             peak RSS (wait4) per vertex, and the log-log exponents of every stage;
+//             peak RSS (wait4) per vertex, and the log-log exponents of every stage; with
+//             --adapt the job is --optimize 5 --adapt --target-edge-rel 1 (the adapt stage's time);
 //   quality   time to quality: the minimum angle after each iteration against the seconds
 //             since the start (the metrics' elapsed_s plus the read time), for --optimize N and
 //             --optimize N --adapt --target-edge-rel 1, on the 100k sphere and the real meshes
 //             of tests/data; with --cgal RUNNER also CGAL's isotropic_remeshing (the
 //             peer runner, a separate program built outside the tree) for 1..5 iterations at
 //             the input's mean edge, each a separate timed run.
-//   job_bench CLIENT [scaling] [quality] [--cgal RUNNER] [--work DIR] [--max-size N]
+//   job_bench CLIENT [scaling] [quality] [--adapt] [--cgal RUNNER] [--work DIR] [--max-size N]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -104,6 +105,7 @@ Metrics read_metrics(const std::string& path) {
 struct Args {
   std::string client, cgal, work = "/tmp/job_bench";
   bool scaling = false, quality = false;
+  bool adapt = false;  ///< scaling with --optimize 5 --adapt --target-edge-rel 1
   long max_size = 2'000'000;
 };
 
@@ -112,9 +114,15 @@ void scaling(const Args& a) {
     int rings, segments;
   };
   const std::vector<Size> sizes{{71, 142}, {225, 448}, {708, 1416}};
-  std::printf("\n== scaling: remesh-client run SPHERE OUT.obj --optimize 3 (wall and per stage, s)\n");
+  const std::vector<std::string> job =
+      a.adapt ? std::vector<std::string>{"--optimize", "5", "--adapt", "--target-edge-rel", "1"}
+              : std::vector<std::string>{"--optimize", "3"};
+  const char* last = a.adapt ? "adapt" : "optimize";
+  std::string job_text;
+  for (const auto& w : job) job_text += " " + w;
+  std::printf("\n== scaling: remesh-client run SPHERE OUT.obj%s (wall and per stage, s)\n", job_text.c_str());
   std::printf("%9s %8s %8s %8s %8s %8s %10s %9s\n", "vertices", "wall", "io", "input", "untangle",
-              "optimize", "peak MB", "B/vertex");
+              last, "peak MB", "B/vertex");
   std::vector<double> n;
   std::map<std::string, std::vector<double>> t;
   for (const auto& s : sizes) {
@@ -123,8 +131,10 @@ void scaling(const Args& a) {
     const std::string in = a.work + "/sphere_" + std::to_string(mesh.n_vertices()) + ".obj";
     io::write_mesh_file(mesh, in);
     const std::string metrics = a.work + "/scaling.jsonl";
-    const Run r = spawn({a.client, "run", in, a.work + "/out.obj", "--optimize", "3", "--quiet",
-                         "--metrics", metrics});
+    std::vector<std::string> argv{a.client, "run", in, a.work + "/out.obj"};
+    argv.insert(argv.end(), job.begin(), job.end());
+    argv.insert(argv.end(), {"--quiet", "--metrics", metrics});
+    const Run r = spawn(argv);
     if (r.rc != 0) {
       std::printf("run failed (rc %d)\n", r.rc);
       return;
@@ -136,10 +146,10 @@ void scaling(const Args& a) {
     m.stages["wall"] = r.wall;
     const double nv = static_cast<double>(mesh.n_vertices());
     std::printf("%9.0f %8.2f %8.2f %8.2f %8.2f %8.2f %10.1f %9.0f\n", nv, r.wall, m.stages["io"],
-                m.stages["input"], m.stages["untangle"], m.stages["optimize"], r.rss_kb / 1024.0,
+                m.stages["input"], m.stages["untangle"], m.stages[last], r.rss_kb / 1024.0,
                 r.rss_kb * 1024.0 / nv);
     n.push_back(nv);
-    for (const char* k : {"wall", "io", "input", "untangle", "optimize"}) t[k].push_back(m.stages[k]);
+    for (const char* k : {"wall", "io", "input", "untangle", last}) t[k].push_back(m.stages[k]);
   }
   if (n.size() < 2) return;
   std::printf("log-log exponents (least squares over the sizes):");
@@ -220,6 +230,7 @@ int main(int argc, char** argv) {
     const std::string s = argv[i];
     if (s == "scaling") a.scaling = true;
     else if (s == "quality") a.quality = true;
+    else if (s == "--adapt") a.adapt = true;
     else if (s == "--cgal" && i + 1 < argc) a.cgal = argv[++i];
     else if (s == "--work" && i + 1 < argc) a.work = argv[++i];
     else if (s == "--max-size" && i + 1 < argc) a.max_size = std::atol(argv[++i]);
@@ -230,7 +241,7 @@ int main(int argc, char** argv) {
     }
   }
   if (a.client.empty()) {
-    std::fprintf(stderr, "usage: job_bench CLIENT [scaling] [quality] [--cgal RUNNER] [--work DIR] [--max-size N]\n");
+    std::fprintf(stderr, "usage: job_bench CLIENT [scaling] [quality] [--adapt] [--cgal RUNNER] [--work DIR] [--max-size N]\n");
     return 2;
   }
   if (!a.scaling && !a.quality) a.scaling = a.quality = true;
