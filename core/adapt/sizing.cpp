@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/features/features.h"
 #include "core/util/errors.h"
 
 namespace remesh::adapt {
@@ -121,6 +122,49 @@ double SizingField::operator()(const Vec3& p) const {
   int i = 0;
   for (VertexHandle v : ref_->mesh().fv_range(loc.face)) h += loc.bary[i++] * h_[static_cast<size_t>(v.idx())];
   return h;
+}
+
+ShortFeatureSizing::ShortFeatureSizing(const TriMesh& mesh, double h, double short_len,
+                                       double gradation)
+    : h_(h), gradation_(gradation), cell_(h / gradation) {
+  auto stays = [&](VertexHandle v) {
+    return features::feature_degree(mesh, v) != 2 || features::is_corner(mesh, v);
+  };
+  for (EdgeHandle e : mesh.edges()) {
+    if (!features::is_feature(mesh, e) || mesh.is_boundary(e)) continue;
+    const HalfedgeHandle he = mesh.halfedge_handle(e, 0);
+    const VertexHandle a = mesh.from_vertex_handle(he), b = mesh.to_vertex_handle(he);
+    const double len = mesh.calc_edge_length(e);
+    if (!(len < short_len) || !stays(a) || !stays(b)) continue;
+    const Vec3 mid = 0.5 * (mesh.point(a) + mesh.point(b));
+    grid_[key(mid)].push_back(static_cast<int>(edges_.size()));
+    edges_.push_back({mid, len});
+  }
+}
+
+int64_t ShortFeatureSizing::key(const Vec3& p, int dx, int dy, int dz) const {
+  // 21 bits a coordinate: cells wrap around beyond +-2^20 (a query then sees extra edges,
+  // never misses one within reach).
+  auto c = [&](double x, int d) {
+    return (static_cast<int64_t>(std::floor(x / cell_)) + d) & ((int64_t{1} << 21) - 1);
+  };
+  return (c(p.x(), dx) << 42) | (c(p.y(), dy) << 21) | c(p.z(), dz);
+}
+
+double ShortFeatureSizing::operator()(const Vec3& p) const {
+  double s = h_;
+  // An edge raises the size above h beyond h / gradation (one cell) of its midpoint.
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = grid_.find(key(p, dx, dy, dz));
+        if (it == grid_.end()) continue;
+        for (const int i : it->second) {
+          const Edge& e = edges_[static_cast<size_t>(i)];
+          s = std::min(s, e.len + gradation_ * (p - e.mid).norm());
+        }
+      }
+  return s;
 }
 
 }  // namespace remesh::adapt

@@ -11,7 +11,9 @@
 /// Clamped to [min_edge, max_edge], with a gradation limit (neighbouring sizes differ by at most
 /// (gradation - 1) x their distance, relative), queried anywhere near the surface.
 
+#include <cstdint>
 #include <memory>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -63,6 +65,32 @@ class SizingField {
   std::vector<double> h_;
   double lo_ = 0, gradation_ = 1.5;
   double h_min_ = 0, h_max_ = 0, predicted_ = 0;
+};
+
+/// The size near short feature edges that no contraction can remove [ours]: interior feature
+/// edges (creases, UV seams; not open boundaries, whose corners may go) shorter than
+/// `short_len` whose two ends both stay (curve ends, junctions, crease corners). A triangle on
+/// such an edge of length l with its apex an edge h away has an angle of about l / h at the
+/// apex, so near it the size grows from l at the edge's midpoint by `gradation` x the
+/// distance: size(p) = min over the edges of l + gradation |p - midpoint|, and h where none
+/// is that close. Measured on spot with its UV seams (junctions 0.15 h apart): adapted min
+/// angle 14.0 -> 24.2 deg, the other real meshes unchanged.
+class ShortFeatureSizing {
+ public:
+  ShortFeatureSizing(const TriMesh& mesh, double h, double short_len, double gradation);
+  bool empty() const { return edges_.empty(); }
+  size_t size() const { return edges_.size(); }
+  double operator()(const Vec3& p) const;
+
+ private:
+  struct Edge {
+    Vec3 mid;
+    double len;
+  };
+  int64_t key(const Vec3& p, int dx = 0, int dy = 0, int dz = 0) const;
+  double h_, gradation_, cell_;
+  std::vector<Edge> edges_;
+  std::unordered_map<int64_t, std::vector<int>> grid_;  ///< cell -> edges whose midpoint is in it
 };
 
 }  // namespace remesh::adapt

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/adapt/adapt.h"
+#include "core/adapt/sizing.h"
 #include "core/evolve/mcf.h"
 #include "core/features/feature_curves.h"
 #include "core/optimize/optimize.h"
@@ -168,7 +169,16 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, const AdaptPas
                       kind, /*hints=*/false)
                 : fitting::reconstruction_factory(kind, placement_fit(kind, options.degree));
   const auto* sizing = pass.sizing;
-  if (sizing) ao.sizing = [sizing](const Vec3& p) { return (*sizing)(p); };
+  // Short feature edges that no contraction can remove: the size grows from their length
+  // away from them (ShortFeatureSizing; the contraction threshold, 0.7 h, and half the
+  // distance: spot with its seams 24.2 deg; 0.5 h the same, 0.3 h 21.3; a third of the
+  // distance 23.5, 0.7 of it 21.0, all of it 15.5).
+  const auto short_features = std::make_shared<const adapt::ShortFeatureSizing>(mesh, h, 0.7 * h, 0.5);
+  if (!short_features->empty() || sizing)
+    ao.sizing = [sizing, short_features](const Vec3& p) {
+      const double s = (*short_features)(p);
+      return sizing ? std::min((*sizing)(p), s) : s;
+    };
   adapt::adapt(mesh, ao, surfaces);
   if (sizing && pass.reference && pass.tolerance > 0 && options.refine == RefineOrder::none) {
     // A posteriori (flat output): split where a triangle is still farther than eps from the

@@ -4,13 +4,16 @@
 // mesh. Asserted: the output's triangles (points inside them, not only the vertices) are
 // within 1.1 eps of the exact surface, no folds, min angle >= 30 deg, the vertex count grows
 // as eps^-1 (within 15 %), and a uniform mesh that meets the same eps (its h found by
-// bisection, each step a uniform adapt run) needs at least twice the vertices.
+// bisection, each step a uniform adapt run) needs at least twice the vertices. Also the size
+// near short feature edges that no contraction removes (adapt::ShortFeatureSizing).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
+#include "core/adapt/sizing.h"
 #include "core/pipeline/pipeline.h"
 #include "core/quality/quality.h"
 #include "core/shapes/generators.h"
@@ -113,3 +116,43 @@ TEST(Sizing, CurvedElementsNeedFewerVertices) {
 
 }  // namespace
 }  // namespace remesh::pipeline
+
+namespace remesh::adapt {
+namespace {
+
+// ShortFeatureSizing: a short feature edge whose two ends stay (here curve ends, then a crease
+// corner) sets the size to its length at its midpoint, growing by half the distance, up to h;
+// an end that may slide along its curve, a long edge or no feature leave h everywhere.
+TEST(ShortFeatureSizing, GrowsFromTheEdgesNoContractionRemoves) {
+  TriMesh mesh = shapes::icosphere(3);
+  const EdgeHandle e0(0);
+  const HalfedgeHandle h0 = mesh.halfedge_handle(e0, 0);
+  const VertexHandle a = mesh.from_vertex_handle(h0), b = mesh.to_vertex_handle(h0);
+  const double len = mesh.calc_edge_length(e0), h = 4 * len;
+  const Vec3 mid = 0.5 * (mesh.point(a) + mesh.point(b));
+  EXPECT_TRUE(ShortFeatureSizing(mesh, h, 0.7 * h, 0.5).empty()) << "no feature edge";
+
+  mesh.status(e0).set_feature(true);  // an isolated piece: both ends are curve ends
+  {
+    const ShortFeatureSizing s(mesh, h, 0.7 * h, 0.5);
+    ASSERT_EQ(s.size(), 1u);
+    EXPECT_DOUBLE_EQ(s(mid), len);
+    for (VertexHandle v : mesh.vertices()) {
+      const double d = (mesh.point(v) - mid).norm();
+      EXPECT_NEAR(s(mesh.point(v)), std::min(h, len + 0.5 * d), 1e-12);
+    }
+    EXPECT_DOUBLE_EQ(s(-mid), h);  // the far side of the sphere
+    EXPECT_TRUE(ShortFeatureSizing(mesh, h, 0.9 * len, 0.5).empty()) << "not short";
+  }
+  // The curve goes on through b: b may slide along it, so a contraction can remove e0.
+  HalfedgeHandle next;
+  for (HalfedgeHandle g : mesh.voh_range(b))
+    if (mesh.to_vertex_handle(g) != a) next = g;
+  mesh.status(mesh.edge_handle(next)).set_feature(true);
+  EXPECT_TRUE(ShortFeatureSizing(mesh, h, 0.7 * h, 0.5).empty());
+  mesh.status(b).set_feature(true);  // b a crease corner: both edges stay
+  EXPECT_EQ(ShortFeatureSizing(mesh, h, 0.7 * h, 0.5).size(), 2u);
+}
+
+}  // namespace
+}  // namespace remesh::adapt

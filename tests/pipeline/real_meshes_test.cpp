@@ -27,8 +27,10 @@
 //   thin-box        34.44                  0 (0)      (0, 0)
 // spot's texture coordinates have seams (3225 `vt`): kept (the default), they are feature lines
 // of the job whose zigzag corners (turns along the input's edges) never move, and its minimum
-// angle is 14.0 deg after adapt (17.1 optimize only); with `--attributes drop`, as CGAL (which
-// keeps no texture coordinates), 33.6 deg, asserted against CGAL's.
+// angle is 24.2 deg after adapt (17.1 optimize only; 14.0 before the size near the short seam
+// edges that no contraction removes grew from their length, adapt::ShortFeatureSizing: its
+// worst triangle had a 0.15 h edge between two seam junctions); with `--attributes drop`, as
+// CGAL (which keeps no texture coordinates), 33.6 deg, asserted against CGAL's.
 // The two decimated meshes (a few hundred vertices) are asserted like the rest. They were
 // known gaps (bunny-decimated 15.4 deg; output vertices 0.64 mean edges from the facets)
 // while a global location could land far up a triangle's fitted normals and the adapt stage
@@ -174,7 +176,7 @@ TEST_P(RealMeshPipeline, CliDefaults) {
 INSTANTIATE_TEST_SUITE_P(
     Vendored, RealMeshPipeline,
     ::testing::Values(Case{"spot", 31.97, false, false, false, 16.5},
-                      Case{"spot", 31.97, true, false, false, 13.5},
+                      Case{"spot", 31.97, true, false, false, 23.5},
                       Case{"spot", 31.97, true, true, true},
                       Case{"fandisk", 18.45, false, true}, Case{"fandisk", 18.45, true, true},
                       Case{"suzanne", 19.76, false, false, false, 8.5},
