@@ -153,7 +153,8 @@ int64_t ShortFeatureSizing::key(const Vec3& p, int dx, int dy, int dz) const {
 
 double ShortFeatureSizing::operator()(const Vec3& p) const {
   double s = h_;
-  // An edge raises the size above h beyond h / gradation (one cell) of its midpoint.
+  // An edge lowers the size below h only within h / gradation (one cell) of its midpoint: the
+  // 27 cells around p hold every edge that can.
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
