@@ -4,7 +4,7 @@ target_include_directories(remesh_cli_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(remesh_cli_support PUBLIC remesh::core PRIVATE remesh::warnings)
 
 # remesh-client: `run`, `generate` and `options` in-process, without gRPC (its libraries cost
-# a small job's start-up 21 ms against 6); `submit`, `batch`, `health` and `info` are handed to
+# a small job's start-up 21 ms against 8); `submit`, `batch`, `health` and `info` are handed to
 # remesh-client-service, the same CLI built with the service, beside it.
 add_executable(remesh-client main.cc)
 target_link_libraries(remesh-client PRIVATE remesh_cli_support remesh::core remesh::warnings)

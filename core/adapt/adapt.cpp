@@ -250,8 +250,7 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
       // than 30 deg left its adapted min angle at 12.6 deg, against 24.3 without).
       const bool boundary = mesh.is_boundary(e);
       auto stays = [&](VertexHandle v) {
-        return (fixed && fixed(v)) || features::feature_degree(mesh, v) != 2 ||
-               (!boundary && features::is_corner(mesh, v));
+        return (fixed && fixed(v)) || features::stays_on_curve(mesh, v, boundary);
       };
       const bool ua = stays(a), ub = stays(b);
       if ((ua && ub) || live <= 4) continue;

@@ -127,15 +127,14 @@ double SizingField::operator()(const Vec3& p) const {
 ShortFeatureSizing::ShortFeatureSizing(const TriMesh& mesh, double h, double short_len,
                                        double gradation)
     : h_(h), gradation_(gradation), cell_(h / gradation) {
-  auto stays = [&](VertexHandle v) {
-    return features::feature_degree(mesh, v) != 2 || features::is_corner(mesh, v);
-  };
   for (EdgeHandle e : mesh.edges()) {
     if (!features::is_feature(mesh, e) || mesh.is_boundary(e)) continue;
     const HalfedgeHandle he = mesh.halfedge_handle(e, 0);
     const VertexHandle a = mesh.from_vertex_handle(he), b = mesh.to_vertex_handle(he);
     const double len = mesh.calc_edge_length(e);
-    if (!(len < short_len) || !stays(a) || !stays(b)) continue;
+    if (!(len < short_len) || !features::stays_on_curve(mesh, a, false) ||
+        !features::stays_on_curve(mesh, b, false))
+      continue;
     const Vec3 mid = 0.5 * (mesh.point(a) + mesh.point(b));
     grid_[key(mid)].push_back(static_cast<int>(edges_.size()));
     edges_.push_back({mid, len});

@@ -68,6 +68,12 @@ inline bool is_corner(const TriMesh& m, VertexHandle v) { return m.status(v).fea
 /// Number of feature edges at v.
 int feature_degree(const TriMesh& m, VertexHandle v);
 inline bool on_feature(const TriMesh& m, VertexHandle v) { return feature_degree(m, v) > 0; }
+/// A feature vertex that a contraction along its curve never removes (adaptation, §6.3): a
+/// curve end or junction (not two feature edges) or, on an interior curve, a corner (boundary
+/// corners may go: scans' holes are jagged).
+inline bool stays_on_curve(const TriMesh& m, VertexHandle v, bool boundary_curve) {
+  return feature_degree(m, v) != 2 || (!boundary_curve && is_corner(m, v));
+}
 /// A vertex that may move along its curve: on a feature, not a corner, exactly two feature
 /// edges; `prev`/`next` receive the other ends of those edges.
 bool curve_neighbours(const TriMesh& m, VertexHandle v, VertexHandle& prev, VertexHandle& next);
