@@ -26,6 +26,7 @@
 #include "core/shapes/generators.h"
 #include "core/util/errors.h"
 #include "server/server.h"
+#include "tests/support/server_process.h"
 
 namespace remesh::service_test {
 
@@ -95,7 +96,9 @@ class ServiceTest : public ::testing::Test {
   client::ClientOptions client_options() const {
     client::ClientOptions o;
     o.server = "127.0.0.1:" + std::to_string(server_->port());
-    o.timeout_s = 30;  // every call has a deadline
+    // Every call has a deadline; x4 under sanitizers: under TSan, with ctest -j2 beside it,
+    // BigMeshInManyChunks (a 6 MB OBJ) took 37 s once against 11 s alone.
+    o.timeout_s = test_support::kSanitized ? 120 : 30;
     o.retries = 0;
     return o;
   }
