@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "core/geometry/angles.h"
@@ -31,6 +32,70 @@ int64_t mark_corners(TriMesh& m, double corner_angle_deg) {
     }
     m.status(v).set_feature(corner);
     n += corner;
+  }
+  return n;
+}
+
+/// Tips (FeatureOptions::tip_defect_deg). The defects of a closed surface sum to 720 deg; the
+/// apex of a cone of half-angle a has 360 (1 - sin a): 150 deg is a half-angle under 36 deg.
+/// A cluster of more than kTipCluster vertices within half a mean edge is a dense pole (the
+/// teapot's spout has one of 14), not a tip.
+constexpr size_t kTipCluster = 6;
+
+int64_t mark_tips(TriMesh& m, double tip_defect_deg) {
+  if (!(tip_defect_deg > 0) || m.n_edges() == 0) return 0;
+  double mean = 0;
+  for (EdgeHandle e : m.edges()) mean += m.calc_edge_length(e);
+  const double r = 0.5 * mean / static_cast<double>(m.n_edges());
+  std::vector<double> defect(m.n_vertices(), 0);
+  for (VertexHandle v : m.vertices()) {
+    if (m.is_isolated(v) || m.is_boundary(v)) continue;
+    double sum = 0;
+    for (HalfedgeHandle h : m.voh_range(v)) {
+      if (m.is_boundary(h)) continue;
+      const Vec3 a = m.point(m.to_vertex_handle(h)) - m.point(v);
+      const Vec3 b = m.point(m.to_vertex_handle(m.next_halfedge_handle(h))) - m.point(v);
+      sum += std::atan2(a.cross(b).norm(), a.dot(b));
+    }
+    defect[static_cast<size_t>(v.idx())] = 2 * M_PI - sum;
+  }
+  // The vertices reached from v through edges within `radius` of it (up to limit + 1).
+  std::vector<VertexHandle> cluster, stack;
+  auto gather = [&](VertexHandle v, double radius, size_t limit) {
+    cluster.assign(1, v);
+    stack.assign(1, v);
+    while (!stack.empty() && cluster.size() <= limit) {
+      const VertexHandle x = stack.back();
+      stack.pop_back();
+      for (VertexHandle y : m.vv_range(x))
+        if ((m.point(y) - m.point(v)).norm() < radius &&
+            std::find(cluster.begin(), cluster.end(), y) == cluster.end()) {
+          cluster.push_back(y);
+          stack.push_back(y);
+        }
+    }
+  };
+  std::vector<double> total(m.n_vertices(), 0);
+  for (VertexHandle v : m.vertices()) {
+    const auto i = static_cast<size_t>(v.idx());
+    if (!(defect[i] > 0) || feature_degree(m, v) > 0) continue;
+    gather(v, r, kTipCluster);
+    if (cluster.size() > kTipCluster) continue;
+    for (VertexHandle x : cluster) total[i] += defect[static_cast<size_t>(x.idx())];
+  }
+  int64_t n = 0;
+  for (VertexHandle v : m.vertices()) {
+    const auto i = static_cast<size_t>(v.idx());
+    if (!(total[i] > tip_defect_deg * kDeg)) continue;
+    gather(v, 2 * r, std::numeric_limits<size_t>::max());
+    bool largest = true;
+    for (VertexHandle x : cluster) {
+      const auto k = static_cast<size_t>(x.idx());
+      if (total[k] > total[i] || (total[k] == total[i] && k < i)) largest = false;
+    }
+    if (!largest) continue;
+    m.status(v).set_feature(true);
+    ++n;
   }
   return n;
 }
@@ -166,8 +231,8 @@ void clear_features(TriMesh& m) {
 }
 
 FeatureReport mark_features(TriMesh& m, const FeatureOptions& o) {
-  if (!(o.feature_angle_deg >= 0) || !(o.corner_angle_deg >= 0))
-    throw InvalidInput("feature_angle / corner_angle: must be >= 0 degrees");
+  if (!(o.feature_angle_deg >= 0) || !(o.corner_angle_deg >= 0) || !(o.tip_defect_deg >= 0))
+    throw InvalidInput("feature_angle / corner_angle / tip_defect: must be >= 0 degrees");
   clear_features(m);
   FeatureReport r;
   std::vector<char> is_explicit(m.n_edges(), 0);
@@ -214,6 +279,8 @@ FeatureReport mark_features(TriMesh& m, const FeatureOptions& o) {
   if (r.crease_edges > 0) drop_noise(m, o, is_explicit, r);
   if (r.crease_edges > 0 && o.continue_angle_deg > 0) r.crease_edges += extend_creases(m, o, near_fold);
   r.corners = mark_corners(m, o.corner_angle_deg);
+  r.tips = mark_tips(m, o.tip_defect_deg);
+  r.corners += r.tips;
   return r;
 }
 
@@ -246,6 +313,12 @@ int64_t count_feature_edges(const TriMesh& m) {
   int64_t n = 0;
   for (EdgeHandle e : m.edges()) n += is_feature(m, e);
   return n;
+}
+
+bool has_tips(const TriMesh& m) {
+  for (VertexHandle v : m.vertices())
+    if (is_tip(m, v)) return true;
+  return false;
 }
 
 bool has_interior_features(const TriMesh& m) {

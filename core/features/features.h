@@ -33,6 +33,12 @@ struct FeatureOptions {
   double continue_angle_deg = 35;
   /// A feature vertex whose two feature edges turn by more than this is a corner.
   double corner_angle_deg = 20;
+  /// Tips: a vertex on no feature edge whose angle defect (2 pi minus its angles), summed over
+  /// the vertices within half the mesh's mean edge of it (at most 6: a dense pole is not a
+  /// tip), is over this many degrees is a corner; of such vertices within a mean edge of each
+  /// other, the one of the largest sum. 0 = none (the default). A kept tip bounds the angles around it: its triangles share the
+  /// 360 deg minus the defect, so a 270 deg tip of valence 3 has angles of 30 deg at most.
+  double tip_defect_deg = 0;
   /// Connected pieces of detected creases (touching no explicit feature) with fewer edges than
   /// this, or that kink (turn by more than corner_angle_deg) at more than
   /// max_kink_fraction of their vertices, are noise and are not kept: scans' sharp edges are
@@ -47,7 +53,8 @@ struct FeatureReport {
   int64_t crease_edges = 0;    ///< detected by the angle
   int64_t explicit_edges = 0;  ///< given by the user (that are not boundary edges)
   int64_t boundary_edges = 0;
-  int64_t corners = 0;
+  int64_t corners = 0;         ///< tips included
+  int64_t tips = 0;            ///< corners on no feature edge (tip_defect_deg)
   int64_t dropped_short = 0;   ///< detected edges dropped as noise (short or zigzag pieces)
   int64_t feature_edges() const { return crease_edges + explicit_edges + boundary_edges; }
   std::string describe() const;
@@ -67,7 +74,10 @@ inline bool is_corner(const TriMesh& m, VertexHandle v) { return m.status(v).fea
 
 /// Number of feature edges at v.
 int feature_degree(const TriMesh& m, VertexHandle v);
-inline bool on_feature(const TriMesh& m, VertexHandle v) { return feature_degree(m, v) > 0; }
+/// On a feature edge, or a corner (a tip is a corner on no feature edge).
+inline bool on_feature(const TriMesh& m, VertexHandle v) {
+  return is_corner(m, v) || feature_degree(m, v) > 0;
+}
 /// A feature vertex that a contraction along its curve never removes (adaptation, §6.3): a
 /// curve end or junction (not two feature edges) or, on an interior curve, a corner (boundary
 /// corners may go: scans' holes are jagged).
@@ -81,6 +91,10 @@ bool curve_neighbours(const TriMesh& m, VertexHandle v, VertexHandle& prev, Vert
 int64_t count_feature_edges(const TriMesh& m);
 /// Whether any interior edge carries a feature bit.
 bool has_interior_features(const TriMesh& m);
+/// A tip: a corner on no feature edge (FeatureOptions::tip_defect_deg).
+inline bool is_tip(const TriMesh& m, VertexHandle v) { return is_corner(m, v) && feature_degree(m, v) == 0; }
+/// Whether any vertex is a tip.
+bool has_tips(const TriMesh& m);
 
 /// A copy of `mesh` cut open along its interior feature edges: a vertex on features gets one
 /// copy per fan sector between feature edges, so that each side of a crease is a separate

@@ -165,11 +165,12 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
   std::optional<features::FeatureCurves> own_curves;
   const features::FeatureCurves* curves = options.curves;
   StepOptions step_options = options.step;
-  if (features && features::has_interior_features(mesh)) {
+  const bool interior = features && features::has_interior_features(mesh);
+  if (interior || features::has_tips(mesh)) {
     locked.assign(mesh.n_vertices(), 0);
     for (auto v : mesh.vertices()) {
       const auto i = static_cast<size_t>(v.idx());
-      locked[i] = features::on_feature(mesh, v) ||
+      locked[i] = (interior ? features::on_feature(mesh, v) : features::is_tip(mesh, v)) ||
                   (options.step.locked && i < options.step.locked->size() && (*options.step.locked)[i]);
     }
     step_options.locked = &locked;

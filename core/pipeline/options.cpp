@@ -162,6 +162,12 @@ const std::vector<OptionSpec> kTable = [] {
       "refuse every flip and vertex move that would make two triangles intersect (exact "
       "predicates); false skips the check (faster, for output that no volume mesher or "
       "simulation needs)"));
+  t.push_back(row<&JobOptions::tip_defect_deg>(
+      "tip_defect_deg", "", real,
+      "keep sharp tips: a vertex where the surface's angle defect within half a mean edge is "
+      "over this many degrees (150: a cone of half-angle under 36 deg) stays where it is; "
+      "closer to the input's tips, at the cost of the angles there",
+      {.min = 0, .max = 720, .zero_means = "none"}));
   OptionSpec attributes{
       .name = "attributes", .flag = "", .type = choice,
       .help = "the input's per-vertex colours, texture coordinates and normals: carried to the "

@@ -59,6 +59,7 @@ struct JobOptions {
   double max_edge = 0;
   double gradation = 1.5;
   bool guard_intersections = true;
+  double tip_defect_deg = 0;
   bool keep_attributes = true;  ///< the option `attributes`: keep | drop
 };
 

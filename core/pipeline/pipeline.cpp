@@ -72,6 +72,7 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
   // The feature model: creases by angle, explicit edges, boundaries; corners never move.
   features::FeatureOptions fo;
   fo.feature_angle_deg = options.feature_angle_deg;
+  fo.tip_defect_deg = options.tip_defect_deg;
   fo.edges = options.feature_edges;
   for (const auto& e : attribute_feature_edges(mesh, attributes)) fo.edges.push_back(e);
   const auto features = features::mark_features(mesh, fo);

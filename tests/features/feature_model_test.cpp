@@ -9,6 +9,7 @@
 #include "core/fitting/surface_fitter.h"
 #include "core/shapes/feature_shapes.h"
 #include "core/shapes/generators.h"
+#include "core/util/errors.h"
 
 namespace remesh::features {
 namespace {
@@ -47,6 +48,42 @@ TEST(FeatureModel, DetectsCreasesAndCorners) {
   // 0 = no detection.
   EXPECT_EQ(mark_features(m, {.feature_angle_deg = 0}).crease_edges, 0);
   EXPECT_FALSE(has_interior_features(m));
+}
+
+/// A closed cone: apex (0, 0, height), n rim vertices on the unit circle, a base centre.
+TriMesh closed_cone(double height, int n = 24) {
+  std::vector<Vec3> p = {Vec3(0, 0, height), Vec3(0, 0, 0)};
+  std::vector<std::array<int, 3>> f;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * i / n;
+    p.emplace_back(std::cos(t), std::sin(t), 0);
+    const int a = 2 + i, b = 2 + (i + 1) % n;
+    f.push_back({0, a, b});
+    f.push_back({1, b, a});
+  }
+  return mesh_from_arrays(p, f);
+}
+
+// Tips (tip_defect_deg): the apex of a sharp cone is a corner, off every feature edge (the rim
+// is a crease); a blunt cone's apex and a sphere have none; 0 (the default) marks none.
+TEST(FeatureModel, MarksSharpTipsAsCorners) {
+  TriMesh sharp = closed_cone(2);  // half-angle 27 deg: a defect of about 200 deg
+  const FeatureReport r = mark_features(sharp, {.tip_defect_deg = 150});
+  EXPECT_EQ(r.tips, 1);
+  EXPECT_EQ(r.crease_edges, 24);  // the rim
+  EXPECT_TRUE(is_corner(sharp, VertexHandle(0)));
+  EXPECT_TRUE(on_feature(sharp, VertexHandle(0)));
+  EXPECT_EQ(feature_degree(sharp, VertexHandle(0)), 0);
+  EXPECT_FALSE(is_corner(sharp, VertexHandle(1)));  // the flat base centre
+  EXPECT_EQ(mark_features(sharp, {}).tips, 0);
+  EXPECT_FALSE(is_corner(sharp, VertexHandle(0)));
+  EXPECT_EQ(mark_features(sharp, {.tip_defect_deg = 300}).tips, 0);
+
+  TriMesh blunt = closed_cone(0.5);  // half-angle 63 deg: about 40 deg
+  EXPECT_EQ(mark_features(blunt, {.tip_defect_deg = 150}).tips, 0);
+  TriMesh sphere = shapes::icosphere(2);
+  EXPECT_EQ(mark_features(sphere, {.tip_defect_deg = 150}).tips, 0);
+  EXPECT_THROW(mark_features(sphere, {.tip_defect_deg = -1}), InvalidInput);
 }
 
 TEST(FeatureModel, DropsShortPieces) {

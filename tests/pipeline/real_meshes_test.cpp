@@ -101,6 +101,17 @@ Outcome run_user_path(const std::string& obj_bytes, const JobOptions& options) {
   return out;
 }
 
+/// A vendored real mesh's file as the user has it (polygons, unreferenced vertices and all);
+/// empty when it cannot be read.
+std::string read_real_mesh(const std::string& name) {
+  FILE* f = std::fopen((std::string(REMESH_REAL_DATA) + "/" + name + ".obj").c_str(), "rb");
+  std::string s;
+  char buf[65536];
+  for (size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, n);
+  if (f) std::fclose(f);
+  return s;
+}
+
 /// Debian's TetGen (`tetgen -pYQ`, a constrained tetrahedralization of the surface) accepts the
 /// mesh: it refuses surfaces whose faces intersect. Skipped (with a message) without tetgen.
 void expect_tetgen_accepts(const TriMesh& mesh, const std::string& name) {
@@ -120,16 +131,8 @@ class RealMeshPipeline : public ::testing::TestWithParam<Case> {};
 
 TEST_P(RealMeshPipeline, CliDefaults) {
   const Case& c = GetParam();
-  const std::string bytes = [&] {
-    // The file as the user has it (polygons, unreferenced vertices and all).
-    FILE* f = std::fopen((std::string(REMESH_REAL_DATA) + "/" + c.name + ".obj").c_str(), "rb");
-    EXPECT_NE(f, nullptr);
-    std::string s;
-    char buf[65536];
-    for (size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, n);
-    if (f) std::fclose(f);
-    return s;
-  }();
+  const std::string bytes = read_real_mesh(c.name);
+  ASSERT_FALSE(bytes.empty()) << c.name;
   const auto t0 = std::chrono::steady_clock::now();
   JobOptions options = cli_defaults(c.adapt);
   options.keep_attributes = !c.drop_attributes;
@@ -170,7 +173,10 @@ TEST_P(RealMeshPipeline, CliDefaults) {
               static_cast<long long>(si_in), static_cast<long long>(si_out));
   ASSERT_GE(si_in, 0);
   EXPECT_LE(si_out, si_in) << "new self-intersections";
-  if (si_in == 0) expect_tetgen_accepts(o.output, std::string(c.name) + (c.adapt ? "_adapt" : "_opt"));
+  // One file per case: ctest -j runs the cases of a mesh side by side.
+  if (si_in == 0)
+    expect_tetgen_accepts(o.output, std::string(c.name) + (c.adapt ? "_adapt" : "_opt") +
+                                        (c.drop_attributes ? "_drop" : ""));
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -195,16 +201,43 @@ INSTANTIATE_TEST_SUITE_P(
              (info.param.drop_attributes ? "_drop_attributes" : "");
     });
 
+// tip_defect_deg (off by default): the decimated spot's horn tips (angle defects of 266-270 deg
+// within half a mean edge) are kept, and its input vertices come within half a mean edge of the
+// output, where the default cuts the tips (0.93 h; CGAL 0.70 h). The price is the angle there:
+// a kept tip's triangles share its 90-94 deg of total angle (38.7 -> 29.4 deg when measured).
+TEST(RealMeshTips, KeptWhereAsked) {
+  const std::string bytes = read_real_mesh("spot-decimated");
+  ASSERT_FALSE(bytes.empty());
+  auto run = [&](double tip_defect_deg) {
+    JobOptions options = cli_defaults(true);
+    options.tip_defect_deg = tip_defect_deg;
+    Outcome o = run_user_path(bytes, options);
+    const double h = quality::mean_edge_length(o.input);
+    const test_support::MeshDistance to_output(o.output, 2 * h), to_input(o.input, 2 * h);
+    const auto q = quality::quality_report(o.output);
+    const double d_in = to_output.max_from_vertices(o.input) / h;
+    const double d_out = to_input.max_from_vertices(o.output) / h;
+    std::printf("spot-decimated adapt, tip_defect_deg %g: in->out %.2f h, out->in %.2f h, "
+                "min angle %.2f deg, folded %lld\n",
+                tip_defect_deg, d_in, d_out, q.min_angle_deg, static_cast<long long>(q.folded));
+    EXPECT_EQ(q.folded, 0);
+    EXPECT_LE(d_out, 0.5);
+    return std::pair{d_in, q.min_angle_deg};
+  };
+  const auto [cut, cut_angle] = run(0);
+  const auto [kept, kept_angle] = run(150);
+  EXPECT_GT(cut, 0.5);  // the default cuts the tips: this test sees the option's effect
+  EXPECT_LE(kept, 0.5);
+  EXPECT_GE(kept_angle, 25.0);  // bounded by the tips' total angle (valence 3: about 30 deg)
+  EXPECT_GE(cut_angle, kept_angle);
+}
+
 // spot's texture through `--optimize 5 --adapt`: every output corner has a UV within the
 // input's UV range, the seams stay (their length within 5 % of the input's), and no more UV
 // triangles are reversed or degenerate than in the input (177 there).
 TEST(RealMeshAttributes, SpotKeepsItsTextureCoordinatesAndSeams) {
-  FILE* f = std::fopen((std::string(REMESH_REAL_DATA) + "/spot.obj").c_str(), "rb");
-  ASSERT_NE(f, nullptr);
-  std::string bytes;
-  char buf[65536];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.append(buf, n);
-  std::fclose(f);
+  const std::string bytes = read_real_mesh("spot");
+  ASSERT_FALSE(bytes.empty());
   Outcome o = run_user_path(bytes, cli_defaults(true));
   ASSERT_TRUE(has_corner_uvs(o.input));
   ASSERT_TRUE(has_corner_uvs(o.output));

@@ -28,6 +28,7 @@ FIELD_COMMENTS: Dict[str, str] = {
     'JobOptions.gradation': 'Sizing: neighbouring sizes grow by at most (gradation - 1) x their distance, >= 1 (unset = 1.5).',
     'JobOptions.guard_intersections': 'Refuse every flip and vertex move that would make two triangles intersect (exact predicates); false skips the check (unset = true).',
     'JobOptions.attributes': "The input's per-vertex colours, texture coordinates and normals: kept (carried to the output at high order, the default) or dropped.",
+    'JobOptions.tip_defect_deg': "Keep sharp tips: a vertex where the surface's angle defect within half a mean edge is over this many degrees stays where it is (0 = none).",
     'JobSpec.options': 'Pipeline options.',
     'JobSpec.input_format': 'Encoding of the uploaded mesh bytes (required).',
     'JobSpec.output_format': 'Encoding of the result; UNSPECIFIED = the input format.',

@@ -103,7 +103,7 @@ class IterationMetrics(_message.Message):
     def __init__(self, stage: _Optional[str] = ..., iteration: _Optional[int] = ..., vertices: _Optional[int] = ..., faces: _Optional[int] = ..., min_angle_deg: _Optional[float] = ..., max_angle_deg: _Optional[float] = ..., valence_min: _Optional[int] = ..., valence_max: _Optional[int] = ..., folded: _Optional[int] = ..., energy: _Optional[float] = ..., max_displacement: _Optional[float] = ..., dist_to_input_max: _Optional[float] = ..., dist_to_input_rms: _Optional[float] = ..., elapsed_s: _Optional[float] = ..., ref: _Optional[_Union[ReferenceMetrics, _Mapping]] = ..., evolve: _Optional[_Union[EvolveMetrics, _Mapping]] = ..., repaired: _Optional[int] = ..., feature_edges: _Optional[int] = ..., faceted_dist_max: _Optional[float] = ..., self_intersections: _Optional[int] = ...) -> None: ...
 
 class JobOptions(_message.Message):
-    __slots__ = ["adapt", "adapt_every", "attributes", "degree", "evolve_dt", "evolve_time", "feature_angle_deg", "feature_edges", "gradation", "guard_intersections", "max_edge", "min_edge", "optimize_iterations", "projection", "reference", "refine", "repair", "surface", "target_edge", "target_edge_rel", "tolerance", "tolerance_rel", "untangle"]
+    __slots__ = ["adapt", "adapt_every", "attributes", "degree", "evolve_dt", "evolve_time", "feature_angle_deg", "feature_edges", "gradation", "guard_intersections", "max_edge", "min_edge", "optimize_iterations", "projection", "reference", "refine", "repair", "surface", "target_edge", "target_edge_rel", "tip_defect_deg", "tolerance", "tolerance_rel", "untangle"]
     ADAPT_EVERY_FIELD_NUMBER: _ClassVar[int]
     ADAPT_FIELD_NUMBER: _ClassVar[int]
     ATTRIBUTES_FIELD_NUMBER: _ClassVar[int]
@@ -124,6 +124,7 @@ class JobOptions(_message.Message):
     SURFACE_FIELD_NUMBER: _ClassVar[int]
     TARGET_EDGE_FIELD_NUMBER: _ClassVar[int]
     TARGET_EDGE_REL_FIELD_NUMBER: _ClassVar[int]
+    TIP_DEFECT_DEG_FIELD_NUMBER: _ClassVar[int]
     TOLERANCE_FIELD_NUMBER: _ClassVar[int]
     TOLERANCE_REL_FIELD_NUMBER: _ClassVar[int]
     UNTANGLE_FIELD_NUMBER: _ClassVar[int]
@@ -147,10 +148,11 @@ class JobOptions(_message.Message):
     surface: ReferenceSurface
     target_edge: float
     target_edge_rel: float
+    tip_defect_deg: float
     tolerance: float
     tolerance_rel: float
     untangle: bool
-    def __init__(self, optimize_iterations: _Optional[int] = ..., untangle: bool = ..., adapt: bool = ..., target_edge: _Optional[float] = ..., target_edge_rel: _Optional[float] = ..., refine: _Optional[_Union[RefineOrder, str]] = ..., degree: _Optional[int] = ..., projection: _Optional[_Union[Projection, str]] = ..., reference: _Optional[str] = ..., evolve_time: _Optional[float] = ..., evolve_dt: _Optional[float] = ..., adapt_every: _Optional[int] = ..., surface: _Optional[_Union[ReferenceSurface, str]] = ..., repair: _Optional[_Union[RepairMode, str]] = ..., feature_angle_deg: _Optional[float] = ..., feature_edges: _Optional[_Iterable[int]] = ..., tolerance: _Optional[float] = ..., tolerance_rel: _Optional[float] = ..., min_edge: _Optional[float] = ..., max_edge: _Optional[float] = ..., gradation: _Optional[float] = ..., guard_intersections: bool = ..., attributes: _Optional[_Union[AttributeMode, str]] = ...) -> None: ...
+    def __init__(self, optimize_iterations: _Optional[int] = ..., untangle: bool = ..., adapt: bool = ..., target_edge: _Optional[float] = ..., target_edge_rel: _Optional[float] = ..., refine: _Optional[_Union[RefineOrder, str]] = ..., degree: _Optional[int] = ..., projection: _Optional[_Union[Projection, str]] = ..., reference: _Optional[str] = ..., evolve_time: _Optional[float] = ..., evolve_dt: _Optional[float] = ..., adapt_every: _Optional[int] = ..., surface: _Optional[_Union[ReferenceSurface, str]] = ..., repair: _Optional[_Union[RepairMode, str]] = ..., feature_angle_deg: _Optional[float] = ..., feature_edges: _Optional[_Iterable[int]] = ..., tolerance: _Optional[float] = ..., tolerance_rel: _Optional[float] = ..., min_edge: _Optional[float] = ..., max_edge: _Optional[float] = ..., gradation: _Optional[float] = ..., guard_intersections: bool = ..., attributes: _Optional[_Union[AttributeMode, str]] = ..., tip_defect_deg: _Optional[float] = ...) -> None: ...
 
 class JobSpec(_message.Message):
     __slots__ = ["client_tag", "draco_quantization_bits", "glb_uncompressed", "input_format", "options", "output_format", "report", "time_limit_s", "total_bytes"]
