@@ -140,6 +140,14 @@ bool split_allowed(const TriMesh& mesh, EdgeHandle e, const Vec3& p,
   return !guard || !guard->adds_intersections(made, replaced);
 }
 
+/// Whether an end of e is in AdaptThresholds::frozen.
+bool frozen(const TriMesh& mesh, EdgeHandle e, const AdaptThresholds& t) {
+  if (!t.frozen) return false;
+  const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
+  return (*t.frozen)(mesh.point(mesh.from_vertex_handle(h))) ||
+         (*t.frozen)(mesh.point(mesh.to_vertex_handle(h)));
+}
+
 /// Splits the candidates (sorted here, longest first), at most one split per face.
 int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle>> cand,
                          const fitting::Reconstruction& surface, bool boundary_curves, bool guarded) {
@@ -177,6 +185,7 @@ int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle
 int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazySurface& lazy_surface) {
   std::vector<std::pair<double, EdgeHandle>> cand;
   for (EdgeHandle e : mesh.edges()) {
+    if (frozen(mesh, e, t)) continue;
     const EdgeStats s = edge_stats(mesh, e);
     if (wants_split(s, local(mesh, e, t))) cand.emplace_back(s.len, e);
   }
@@ -217,7 +226,7 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
   std::vector<std::pair<double, EdgeHandle>> cand;
   for (EdgeHandle e : mesh.edges()) l_mesh = std::max(l_mesh, mesh.calc_edge_length(e));
   for (EdgeHandle e : mesh.edges()) {
-    if (mesh.is_boundary(e) && !t.boundary) continue;
+    if ((mesh.is_boundary(e) && !t.boundary) || frozen(mesh, e, t)) continue;
     const EdgeStats s = edge_stats(mesh, e);
     if (wants_contract(s, local(mesh, e, t), l_mesh)) cand.emplace_back(s.len, e);
   }
@@ -321,6 +330,7 @@ AdaptThresholds resolve_thresholds(const AdaptOptions& o) {
   t.boundary = o.contract_boundary;
   t.guarded = o.guarded;
   if (o.sizing) t.sizing = &o.sizing;
+  if (o.frozen) t.frozen = &o.frozen;
   return t;
 }
 

@@ -56,6 +56,9 @@ struct AdaptOptions {
   /// triangles turn by over 60 deg from the triangle they replace, is skipped; the pass goes
   /// on elsewhere.
   bool guarded = false;
+  /// Places left as they are [ours]: no edge with an end where frozen(x) holds is split or
+  /// contracted (the pipeline's redo of a pass that folded, around its folds). Empty: none.
+  std::function<bool(const Vec3&)> frozen;
   /// Local target edge length at a point (error-driven sizing, sizing.h); empty: h everywhere.
   /// Every length threshold of an edge is scaled by sizing(midpoint) / h.
   std::function<double(const Vec3&)> sizing;
@@ -69,6 +72,8 @@ struct AdaptThresholds {
   bool guarded = true;   ///< AdaptOptions::guarded
   /// AdaptOptions::sizing (points into the options, which must outlive the thresholds), or null.
   const std::function<double(const Vec3&)>* sizing = nullptr;
+  /// AdaptOptions::frozen (as sizing), or null.
+  const std::function<bool(const Vec3&)>* frozen = nullptr;
 };
 /// The thresholds with every length scaled by s (local sizing).
 AdaptThresholds scaled(const AdaptThresholds& t, double s);

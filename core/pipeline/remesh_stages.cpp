@@ -15,6 +15,7 @@
 #include "core/features/feature_curves.h"
 #include "core/optimize/optimize.h"
 #include "core/pipeline/stages.h"
+#include "core/quality/mesh_distance.h"
 #include "core/quality/quality.h"
 #include "core/refine/refine.h"
 #include "core/util/errors.h"
@@ -152,6 +153,11 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, const AdaptPas
   ao.max_vertices = pass.max_vertices;
   ao.contract_boundary = true;  // open boundaries are adapted too (their polyline is kept)
   ao.guarded = pass.guarded;
+  if (!pass.frozen_at.empty())
+    ao.frozen = [&pass](const Vec3& x) {
+      return std::any_of(pass.frozen_at.begin(), pass.frozen_at.end(),
+                         [&](const Vec3& c) { return (x - c).norm() < pass.frozen_radius; });
+    };
   // Reach the requested h when coarsening, too: edges under 0.7 h are contracted (the halves
   // of a split edge, over 0.75 h, are not). Measured with 0.5 h before: the 100k sphere asked
   // for 2h ended at 44.6k vertices (CGAL 23.8k), now 20.2k; edges in [0.7 h, 1.4 h] on the
@@ -263,6 +269,22 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
            m.dist_to_input_max <= dist_cap;
   };
   TriMesh entry_mesh = mesh;
+  // A state counts only if it also covers the input [ours]: every input vertex within dist_cap
+  // of it. dist_to_input looks from the output's side, where a cut tip or a lost part does not
+  // show (a coarse decimated bunny: input vertices 1.4 edges from a state 0.78 from it). Checked
+  // only for a state that would be kept.
+  const TriMesh& input = ctx.measure.input_fitter ? ctx.measure.input_fitter->mesh() : entry_mesh;
+  auto covers_input = [&](const TriMesh& state) {
+    return quality::MeshDistance(state, dist_cap).covers(input);
+  };
+  // The best adapted state without new folds, whatever its angle and distance: when no state
+  // passes the floor, it is kept if it beats the optimized input on both (below).
+  BestState unfloored;
+  auto offer = [&](const IterationMetrics& m, int iteration) {
+    const bool would_keep = !best.has() || BestState::score(m) >= BestState::score(best.metrics);
+    if (eligible(m) && (!would_keep || covers_input(mesh))) best.offer(mesh, m, iteration);
+    else if (m.folded <= entry.folded) unfloored.offer(mesh, m, iteration);
+  };
   // One adaptation and one optimization iteration per outer iteration.
   AdaptPass pass{.h = h,
                        .optimize_steps = 1,
@@ -271,9 +293,6 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
                        .curves = &curves,
                        .sizing = sizing ? &*sizing : nullptr,
                        .tolerance = tolerance};
-  // The best adapted state without new folds, whatever its angle and distance: when no state
-  // passes the floor, it is kept if it beats the optimized input on both (below).
-  BestState unfloored;
   // An attempt of n iterations from the stage's input. When none of its states passes the
   // floor, the stage tries once more with every split and contraction guarded [ours]:
   // suzanne's (47 sharp "folds" by the neighbourhood rule) first pass made 68 and was undone,
@@ -282,6 +301,8 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   // Guarding every job instead cost the meshes that pass unguarded (spot-decimated 38.7 ->
   // 35.5 deg, spot with its seams 14.0 -> 12.5, teapot 16.5 -> 14.6; bunny-decimated
   // coarsened until input vertices were 1.7 edges from it) and 18 % more time.
+  constexpr int kRedos = 3;
+  constexpr double kFrozenEdges = 2;
   auto attempt = [&] {
     for (it = 1; it <= n; ++it) {
       ctx.begin_iteration("adapt");
@@ -289,13 +310,38 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
         const int64_t folds_before = ctx.result.history.back().folded;
         TriMesh before = mesh;
         adapt_and_optimize(mesh, ctx.options, pass);
-        const int64_t folds = quality::count_folded(mesh);
-        if (folds > folds_before || static_cast<double>(mesh.n_vertices()) > max_vertices) {
+        int64_t folds = quality::count_folded(mesh);
+        // One bad spot does not cost the whole pass [ours]: the pass is redone from its start
+        // with no split or contraction within kFrozenEdges h of the folded triangles (up to
+        // kRedos times, the places adding up) before it is undone.
+        for (int redo = 1; redo <= kRedos && folds > folds_before &&
+                           static_cast<double>(mesh.n_vertices()) <= max_vertices;
+             ++redo) {
+          const auto folded = quality::folded_faces(mesh);
+          for (FaceHandle f : mesh.faces())
+            if (folded[static_cast<size_t>(f.idx())]) {
+              Vec3 c = Vec3::Zero();
+              for (VertexHandle v : mesh.fv_range(f)) c += mesh.point(v) / 3;
+              pass.frozen_at.push_back(c);
+            }
+          pass.frozen_radius = kFrozenEdges * h;
+          mesh = before;
+          adapt_and_optimize(mesh, ctx.options, pass);
+          folds = quality::count_folded(mesh);
+          if (folds <= folds_before)
+            ctx.result.warnings.push_back("adapt: pass " + std::to_string(it) + " redone without splits or contractions near " +
+                                          std::to_string(pass.frozen_at.size()) + " folded triangles");
+        }
+        pass.frozen_at.clear();
+        const bool too_many = static_cast<double>(mesh.n_vertices()) > max_vertices;
+        const bool uncovered = folds <= folds_before && !too_many && !covers_input(mesh);
+        if (folds > folds_before || too_many || uncovered) {
           ctx.result.warnings.push_back(
               "adapt: pass " + std::to_string(it) + " undone (" + std::to_string(folds_before) +
               " -> " + std::to_string(folds) + " folded, " + std::to_string(before.n_vertices()) +
-              " -> " + std::to_string(mesh.n_vertices()) +
-              " vertices); the remaining iterations only optimize");
+              " -> " + std::to_string(mesh.n_vertices()) + " vertices" +
+              (uncovered ? ", input vertices over " + num(dist_cap) + " from it" : "") +
+              "); the remaining iterations only optimize");
           mesh = std::move(before);
           adapting = false;
           optimize::optimize_iteration(mesh, oo);
@@ -303,9 +349,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
       } else {
         optimize::optimize_iteration(mesh, oo);
       }
-      const IterationMetrics& m = ctx.report(mesh, "adapt", it);
-      if (eligible(m)) best.offer(mesh, m, it);
-      else if (m.folded <= entry.folded) unfloored.offer(mesh, m, it);
+      offer(ctx.report(mesh, "adapt", it), it);
     }
   };
   attempt();

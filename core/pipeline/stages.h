@@ -121,6 +121,9 @@ struct AdaptPass {
   double tolerance = 0;
   /// Every split and contraction guarded (adapt::AdaptOptions::guarded).
   bool guarded = false;
+  /// No split or contraction within frozen_radius of these points (adapt::AdaptOptions::frozen).
+  std::vector<Vec3> frozen_at;
+  double frozen_radius = 0;
 };
 /// One adaptation (split/contract, new points on the job's reconstruction) followed by up to
 /// `pass.optimize_steps` outer optimization iterations (flips + variational step).

@@ -35,11 +35,17 @@
 // known gaps (bunny-decimated 15.4 deg; output vertices 0.64 mean edges from the facets)
 // while a global location could land far up a triangle's fitted normals and the adapt stage
 // took those points, and their measured distances, as 1-3 edges off; now bunny-decimated
-// 17.1 deg, output 0.41 h / input 0.93 h (CGAL 0 / 1.12 h), spot-decimated 38.7 deg, 0.25 h /
-// 0.93 h (CGAL 0 / 0.70 h).
+// 17.1 deg, output 0.41 h / input 0.93 h (CGAL 0 / 1.12 h), spot-decimated 38.8 deg, 0.25 h /
+// 0.85 h (CGAL 0 / 0.70 h; 0.43 h with tip_defect_deg 150, RealMeshTips below).
 // Suzanne after adapt: 20.4 deg (optimize only: 8.9, a known gap), the adapt stage's second,
 // guarded attempt (its first pass made 68 "folds" from 47 and was undone; 14.9 deg before
 // that attempt's optimization moves were guarded too): asserted against CGAL's 19.76.
+// An adaptation pass that folds is redone around its folds (no split or contraction within
+// 2 h of them, up to 3 times) before it is undone: the teapot's first pass folded 6 triangles
+// and was undone, so its adapt job stayed at the optimized input (16.5 deg); now it adapts,
+// 24.5 deg (floor 23.5), its input vertices 0.53 h from the output (CGAL's 0.67 h). A pass
+// is undone when its state leaves an input vertex over a mean edge from it: bunny-decimated's
+// second pass (after its redo) cut the ears, input vertices 1.42 h from the output.
 // The self-intersecting pairs of CGAL's outputs: teapot 131 (input 179), suzanne 47
 // (146), beetle-alt 6 (5); the others 0 (input 0). TetGen tetrahedralizes CGAL's outputs
 // where the input has no intersection.
@@ -70,8 +76,8 @@ struct Case {
   bool adapt;
   bool at_least_cgal;     ///< asserted; false: a known gap, recorded in the table above
   bool drop_attributes = false;  ///< `--attributes drop` (as CGAL, which keeps no texture coordinates)
-  /// A known gap's floor: the angle reached when it was recorded, less a margin, so that the
-  /// gap does not widen unseen (0: none).
+  /// A floor: the angle reached when it was recorded, less a margin, so that a known gap does
+  /// not widen, or a gain fall back, unseen (0: none).
   double gap_floor = 0;
 };
 
@@ -187,7 +193,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"fandisk", 18.45, false, true}, Case{"fandisk", 18.45, true, true},
                       Case{"suzanne", 19.76, false, false, false, 8.5},
                       Case{"suzanne", 19.76, true, true},
-                      Case{"teapot", 14.52, false, true}, Case{"teapot", 14.52, true, true},
+                      Case{"teapot", 14.52, false, true},
+                      Case{"teapot", 14.52, true, true, false, 23.5},
                       Case{"stanford-bunny", 21.60, false, false, false, 15.5},
                       Case{"stanford-bunny", 21.60, true, true},
                       Case{"beetle-alt", 11.15, false, true}, Case{"beetle-alt", 11.15, true, true},
@@ -203,8 +210,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 // tip_defect_deg (off by default): the decimated spot's horn tips (angle defects of 266-270 deg
 // within half a mean edge) are kept, and its input vertices come within half a mean edge of the
-// output, where the default cuts the tips (0.93 h; CGAL 0.70 h). The price is the angle there:
-// a kept tip's triangles share its 90-94 deg of total angle (38.7 -> 29.4 deg when measured).
+// output, where the default cuts the tips (0.85 h; CGAL 0.70 h). The price is the angle there:
+// a kept tip's triangles share its 90-94 deg of total angle (38.8 -> 29.4 deg when measured).
 TEST(RealMeshTips, KeptWhereAsked) {
   const std::string bytes = read_real_mesh("spot-decimated");
   ASSERT_FALSE(bytes.empty());

@@ -1,0 +1,110 @@
+#include "core/quality/mesh_distance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace remesh::quality {
+namespace {
+
+long long key(const std::array<long, 3>& c) {
+  return (static_cast<long long>(c[0]) * 73856093LL) ^ (static_cast<long long>(c[1]) * 19349663LL) ^
+         (static_cast<long long>(c[2]) * 83492791LL);
+}
+
+}  // namespace
+
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+MeshDistance::MeshDistance(const TriMesh& mesh, double radius) : radius_(radius) {
+  tris_.reserve(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    if (mesh.status(f).deleted()) continue;
+    std::array<Vec3, 3> t;
+    size_t k = 0;
+    for (auto v : mesh.fv_range(f)) t[k++] = mesh.point(v);
+    const int id = static_cast<int>(tris_.size());
+    tris_.push_back(t);
+    const Vec3 lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]), hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
+    const auto a = cell(lo), b = cell(hi);
+    for (long x = a[0]; x <= b[0]; ++x)
+      for (long y = a[1]; y <= b[1]; ++y)
+        for (long z = a[2]; z <= b[2]; ++z) grid_[key({x, y, z})].push_back(id);
+  }
+}
+
+double MeshDistance::operator()(const Vec3& p) const {
+  const auto a = cell(p - Vec3::Constant(radius_)), b = cell(p + Vec3::Constant(radius_));
+  double best = std::numeric_limits<double>::infinity();
+  for (long x = a[0]; x <= b[0]; ++x)
+    for (long y = a[1]; y <= b[1]; ++y)
+      for (long z = a[2]; z <= b[2]; ++z) {
+        const auto it = grid_.find(key({x, y, z}));
+        if (it == grid_.end()) continue;
+        for (int id : it->second) {
+          const auto& t = tris_[static_cast<size_t>(id)];
+          best = std::min(best, (p - closest_on_triangle(p, t[0], t[1], t[2])).norm());
+        }
+      }
+  return best <= radius_ ? best : std::numeric_limits<double>::infinity();
+}
+
+double MeshDistance::max_from_vertices(const TriMesh& other) const {
+  double worst = 0;
+  for (auto v : other.vertices())
+    if (!other.status(v).deleted() && !other.is_isolated(v)) worst = std::max(worst, (*this)(other.point(v)));
+  return worst;
+}
+
+bool MeshDistance::within(const Vec3& p) const {
+  const double r2 = radius_ * radius_;
+  auto hit = [&](const std::array<long, 3>& c) {
+    const auto it = grid_.find(key(c));
+    if (it == grid_.end()) return false;
+    for (int id : it->second) {
+      const auto& t = tris_[static_cast<size_t>(id)];
+      if ((p - closest_on_triangle(p, t[0], t[1], t[2])).squaredNorm() <= r2) return true;
+    }
+    return false;
+  };
+  const auto c = cell(p);
+  if (hit(c)) return true;
+  const auto a = cell(p - Vec3::Constant(radius_)), b = cell(p + Vec3::Constant(radius_));
+  for (long x = a[0]; x <= b[0]; ++x)
+    for (long y = a[1]; y <= b[1]; ++y)
+      for (long z = a[2]; z <= b[2]; ++z)
+        if (std::array<long, 3>{x, y, z} != c && hit({x, y, z})) return true;
+  return false;
+}
+
+bool MeshDistance::covers(const TriMesh& other) const {
+  for (auto v : other.vertices())
+    if (!other.status(v).deleted() && !other.is_isolated(v) && !within(other.point(v))) return false;
+  return true;
+}
+
+std::array<long, 3> MeshDistance::cell(const Vec3& p) const {
+  return {static_cast<long>(std::floor(p[0] / radius_)), static_cast<long>(std::floor(p[1] / radius_)),
+          static_cast<long>(std::floor(p[2] / radius_))};
+}
+
+}  // namespace remesh::quality
