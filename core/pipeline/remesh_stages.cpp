@@ -277,12 +277,13 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   auto covers_input = [&](const TriMesh& state) {
     return quality::MeshDistance(state, dist_cap).covers(input);
   };
+  bool covered_now = false;  // the mesh as it is has passed covers_input (a pass just kept)
   // The best adapted state without new folds, whatever its angle and distance: when no state
   // passes the floor, it is kept if it beats the optimized input on both (below).
   BestState unfloored;
   auto offer = [&](const IterationMetrics& m, int iteration) {
     const bool would_keep = !best.has() || BestState::score(m) >= BestState::score(best.metrics);
-    if (eligible(m) && (!would_keep || covers_input(mesh))) best.offer(mesh, m, iteration);
+    if (eligible(m) && (!would_keep || covered_now || covers_input(mesh))) best.offer(mesh, m, iteration);
     else if (m.folded <= entry.folded) unfloored.offer(mesh, m, iteration);
   };
   // One adaptation and one optimization iteration per outer iteration.
@@ -329,12 +330,15 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
           adapt_and_optimize(mesh, ctx.options, pass);
           folds = quality::count_folded(mesh);
           if (folds <= folds_before)
-            ctx.result.warnings.push_back("adapt: pass " + std::to_string(it) + " redone without splits or contractions near " +
-                                          std::to_string(pass.frozen_at.size()) + " folded triangles");
+            ctx.result.warnings.push_back("adapt: pass " + std::to_string(it) +
+                                          " redone without splits or contractions near " +
+                                          std::to_string(pass.frozen_at.size()) +
+                                          " folded triangles");
         }
         pass.frozen_at.clear();
         const bool too_many = static_cast<double>(mesh.n_vertices()) > max_vertices;
         const bool uncovered = folds <= folds_before && !too_many && !covers_input(mesh);
+        covered_now = folds <= folds_before && !too_many && !uncovered;
         if (folds > folds_before || too_many || uncovered) {
           ctx.result.warnings.push_back(
               "adapt: pass " + std::to_string(it) + " undone (" + std::to_string(folds_before) +
@@ -350,6 +354,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
         optimize::optimize_iteration(mesh, oo);
       }
       offer(ctx.report(mesh, "adapt", it), it);
+      covered_now = false;
     }
   };
   attempt();

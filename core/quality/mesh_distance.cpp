@@ -35,8 +35,11 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-MeshDistance::MeshDistance(const TriMesh& mesh, double radius) : radius_(radius) {
+MeshDistance::MeshDistance(const TriMesh& mesh, double radius)
+    : radius_(radius), cell_(kCellRadii * radius) {
   tris_.reserve(mesh.n_faces());
+  std::vector<std::pair<long long, int>> entries;
+  entries.reserve(4 * mesh.n_faces());
   for (auto f : mesh.faces()) {
     if (mesh.status(f).deleted()) continue;
     std::array<Vec3, 3> t;
@@ -48,8 +51,26 @@ MeshDistance::MeshDistance(const TriMesh& mesh, double radius) : radius_(radius)
     const auto a = cell(lo), b = cell(hi);
     for (long x = a[0]; x <= b[0]; ++x)
       for (long y = a[1]; y <= b[1]; ++y)
-        for (long z = a[2]; z <= b[2]; ++z) grid_[key({x, y, z})].push_back(id);
+        for (long z = a[2]; z <= b[2]; ++z) entries.emplace_back(key({x, y, z}), id);
   }
+  std::sort(entries.begin(), entries.end());
+  ids_.reserve(entries.size());
+  for (size_t i = 0; i < entries.size(); ++i) {
+    if (i == 0 || entries[i].first != entries[i - 1].first) {
+      keys_.push_back(entries[i].first);
+      start_.push_back(static_cast<int>(i));
+    }
+    ids_.push_back(entries[i].second);
+  }
+  start_.push_back(static_cast<int>(ids_.size()));
+}
+
+std::span<const int> MeshDistance::faces_in(const std::array<long, 3>& c) const {
+  const long long k = key(c);
+  const auto it = std::lower_bound(keys_.begin(), keys_.end(), k);
+  if (it == keys_.end() || *it != k) return {};
+  const auto i = static_cast<size_t>(it - keys_.begin());
+  return {ids_.data() + start_[i], static_cast<size_t>(start_[i + 1] - start_[i])};
 }
 
 double MeshDistance::operator()(const Vec3& p) const {
@@ -57,14 +78,11 @@ double MeshDistance::operator()(const Vec3& p) const {
   double best = std::numeric_limits<double>::infinity();
   for (long x = a[0]; x <= b[0]; ++x)
     for (long y = a[1]; y <= b[1]; ++y)
-      for (long z = a[2]; z <= b[2]; ++z) {
-        const auto it = grid_.find(key({x, y, z}));
-        if (it == grid_.end()) continue;
-        for (int id : it->second) {
+      for (long z = a[2]; z <= b[2]; ++z)
+        for (int id : faces_in({x, y, z})) {
           const auto& t = tris_[static_cast<size_t>(id)];
           best = std::min(best, (p - closest_on_triangle(p, t[0], t[1], t[2])).norm());
         }
-      }
   return best <= radius_ ? best : std::numeric_limits<double>::infinity();
 }
 
@@ -78,9 +96,7 @@ double MeshDistance::max_from_vertices(const TriMesh& other) const {
 bool MeshDistance::within(const Vec3& p) const {
   const double r2 = radius_ * radius_;
   auto hit = [&](const std::array<long, 3>& c) {
-    const auto it = grid_.find(key(c));
-    if (it == grid_.end()) return false;
-    for (int id : it->second) {
+    for (int id : faces_in(c)) {
       const auto& t = tris_[static_cast<size_t>(id)];
       if ((p - closest_on_triangle(p, t[0], t[1], t[2])).squaredNorm() <= r2) return true;
     }
@@ -103,8 +119,8 @@ bool MeshDistance::covers(const TriMesh& other) const {
 }
 
 std::array<long, 3> MeshDistance::cell(const Vec3& p) const {
-  return {static_cast<long>(std::floor(p[0] / radius_)), static_cast<long>(std::floor(p[1] / radius_)),
-          static_cast<long>(std::floor(p[2] / radius_))};
+  return {static_cast<long>(std::floor(p[0] / cell_)), static_cast<long>(std::floor(p[1] / cell_)),
+          static_cast<long>(std::floor(p[2] / cell_))};
 }
 
 }  // namespace remesh::quality

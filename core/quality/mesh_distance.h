@@ -1,12 +1,12 @@
 #pragma once
 /// @file mesh_distance.h
 /// Distances from points to a triangle mesh: exact point-triangle distances, the triangles
-/// bucketed in a uniform grid of cells as large as the search radius. The adapt stage uses it
+/// bucketed in a uniform grid of cells twice the search radius. The adapt stage uses it
 /// to check that an adapted state still covers the input (a cut tip or a lost part is not
 /// seen from the output's side); the real-mesh tests measure both directions with it.
 
 #include <array>
-#include <unordered_map>
+#include <span>
 #include <vector>
 
 #include "core/mesh/tri_mesh.h"
@@ -34,9 +34,18 @@ class MeshDistance {
 
  private:
   std::array<long, 3> cell(const Vec3& p) const;
-  double radius_;
+  /// The faces listed in the cell c (those whose bounding box meets it).
+  std::span<const int> faces_in(const std::array<long, 3>& c) const;
+  /// Cells of kCellRadii radii: a triangle about as large as the radius (the adapt stage's
+  /// case) meets 1-2 cells instead of 4-8, and a query's 8 cells are few faces each.
+  static constexpr double kCellRadii = 2;
+  double radius_, cell_;
   std::vector<std::array<Vec3, 3>> tris_;
-  std::unordered_map<long long, std::vector<int>> grid_;
+  /// The grid, compressed: the sorted keys of the cells that hold faces, and for key i the
+  /// faces ids_[start_[i] .. start_[i + 1]) (one sort instead of a hash map of vectors: the
+  /// adapt stage builds one per pass).
+  std::vector<long long> keys_;
+  std::vector<int> start_, ids_;
 };
 
 }  // namespace remesh::quality
