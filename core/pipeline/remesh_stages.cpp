@@ -304,6 +304,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   // coarsened until input vertices were 1.7 edges from it) and 18 % more time.
   constexpr int kRedos = 3;
   constexpr double kFrozenEdges = 2;
+  constexpr size_t kMaxSpots = 64;  // uncovered input vertices taken per redo (frozen() scans them)
   auto attempt = [&] {
     for (it = 1; it <= n; ++it) {
       ctx.begin_iteration("adapt");
@@ -313,31 +314,41 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
         adapt_and_optimize(mesh, ctx.options, pass);
         int64_t folds = quality::count_folded(mesh);
         // One bad spot does not cost the whole pass [ours]: the pass is redone from its start
-        // with no split or contraction within kFrozenEdges h of the folded triangles (up to
-        // kRedos times, the places adding up) before it is undone.
-        for (int redo = 1; redo <= kRedos && folds > folds_before &&
-                           static_cast<double>(mesh.n_vertices()) <= max_vertices;
-             ++redo) {
-          const auto folded = quality::folded_faces(mesh);
-          for (FaceHandle f : mesh.faces())
-            if (folded[static_cast<size_t>(f.idx())]) {
-              Vec3 c = Vec3::Zero();
-              for (VertexHandle v : mesh.fv_range(f)) c += mesh.point(v) / 3;
-              pass.frozen_at.push_back(c);
-            }
+        // with no split or contraction within kFrozenEdges h of its folded triangles, or else
+        // of the input vertices it left over dist_cap away (up to kRedos times, the places
+        // adding up) before it is undone.
+        bool uncovered = false;
+        size_t n_folded = 0, n_uncovered = 0;  // the places frozen, for the warning
+        for (int redo = 0;; ++redo) {
+          if (static_cast<double>(mesh.n_vertices()) > max_vertices) break;
+          std::vector<Vec3> spots;
+          if (folds > folds_before) {
+            const auto folded = quality::folded_faces(mesh);
+            for (FaceHandle f : mesh.faces())
+              if (folded[static_cast<size_t>(f.idx())]) {
+                Vec3 c = Vec3::Zero();
+                for (VertexHandle v : mesh.fv_range(f)) c += mesh.point(v) / 3;
+                spots.push_back(c);
+              }
+          } else {
+            spots = quality::MeshDistance(mesh, dist_cap).uncovered(input, kMaxSpots);
+          }
+          uncovered = folds <= folds_before && !spots.empty();
+          if (spots.empty() || redo == kRedos) break;
+          (folds > folds_before ? n_folded : n_uncovered) += spots.size();
+          pass.frozen_at.insert(pass.frozen_at.end(), spots.begin(), spots.end());
           pass.frozen_radius = kFrozenEdges * h;
           mesh = before;
           adapt_and_optimize(mesh, ctx.options, pass);
           folds = quality::count_folded(mesh);
-          if (folds <= folds_before)
-            ctx.result.warnings.push_back("adapt: pass " + std::to_string(it) +
-                                          " redone without splits or contractions near " +
-                                          std::to_string(pass.frozen_at.size()) +
-                                          " folded triangles");
         }
+        if (!pass.frozen_at.empty() && folds <= folds_before && !uncovered)
+          ctx.result.warnings.push_back(
+              "adapt: pass " + std::to_string(it) + " redone without splits or contractions near " +
+              std::to_string(n_folded) + " folded triangles and " + std::to_string(n_uncovered) +
+              " input vertices it had left over " + num(dist_cap) + " away");
         pass.frozen_at.clear();
         const bool too_many = static_cast<double>(mesh.n_vertices()) > max_vertices;
-        const bool uncovered = folds <= folds_before && !too_many && !covers_input(mesh);
         covered_now = folds <= folds_before && !too_many && !uncovered;
         if (folds > folds_before || too_many || uncovered) {
           ctx.result.warnings.push_back(

@@ -112,10 +112,16 @@ bool MeshDistance::within(const Vec3& p) const {
   return false;
 }
 
-bool MeshDistance::covers(const TriMesh& other) const {
-  for (auto v : other.vertices())
-    if (!other.status(v).deleted() && !other.is_isolated(v) && !within(other.point(v))) return false;
-  return true;
+bool MeshDistance::covers(const TriMesh& other) const { return uncovered(other, 1).empty(); }
+
+std::vector<Vec3> MeshDistance::uncovered(const TriMesh& other, size_t limit) const {
+  std::vector<Vec3> out;
+  for (auto v : other.vertices()) {
+    if (out.size() >= limit) break;
+    if (!other.status(v).deleted() && !other.is_isolated(v) && !within(other.point(v)))
+      out.push_back(other.point(v));
+  }
+  return out;
 }
 
 std::array<long, 3> MeshDistance::cell(const Vec3& p) const {

@@ -31,6 +31,8 @@ class MeshDistance {
   bool within(const Vec3& p) const;
   /// Whether every vertex of `other` (on a face) is within the radius of this mesh.
   bool covers(const TriMesh& other) const;
+  /// The vertices of `other` (on a face) beyond the radius of this mesh, at most `limit`.
+  std::vector<Vec3> uncovered(const TriMesh& other, size_t limit) const;
 
  private:
   std::array<long, 3> cell(const Vec3& p) const;

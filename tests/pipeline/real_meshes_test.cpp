@@ -43,9 +43,13 @@
 // An adaptation pass that folds is redone around its folds (no split or contraction within
 // 2 h of them, up to 3 times) before it is undone: the teapot's first pass folded 6 triangles
 // and was undone, so its adapt job stayed at the optimized input (16.5 deg); now it adapts,
-// 24.5 deg (floor 23.5), its input vertices 0.53 h from the output (CGAL's 0.67 h). A pass
-// is undone when its state leaves an input vertex over a mean edge from it: bunny-decimated's
-// second pass (after its redo) cut the ears, input vertices 1.42 h from the output.
+// 24.5 deg (floor 23.5), its input vertices 0.53 h from the output (CGAL's 0.67 h). A pass that
+// leaves an input vertex over a mean edge from its faces is redone the same way around those
+// vertices: bunny-decimated's second pass folded 2 triangles, and redone around them it cut
+// the ears (input vertices 1.42 h from it); redone around those too it is kept, and the job
+// ends at 22.3 deg (floor 21.5; 17.1 when that pass was undone), input vertices 0.98 h from
+// the output (CGAL's 1.12 h). Its third pass still uncovers the input after 3 redos and is
+// undone.
 // The self-intersecting pairs of CGAL's outputs: teapot 131 (input 179), suzanne 47
 // (146), beetle-alt 6 (5); the others 0 (input 0). TetGen tetrahedralizes CGAL's outputs
 // where the input has no intersection.
@@ -198,7 +202,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"stanford-bunny", 21.60, false, false, false, 15.5},
                       Case{"stanford-bunny", 21.60, true, true},
                       Case{"beetle-alt", 11.15, false, true}, Case{"beetle-alt", 11.15, true, true},
-                      Case{"bunny-decimated", 16.10, true, true},
+                      Case{"bunny-decimated", 16.10, true, true, false, 21.5},
                       Case{"spot-decimated", 32.92, true, true}, Case{"thin-box", 34.44, true, true}),
     [](const auto& info) {
       std::string s = info.param.name;
