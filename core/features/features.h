@@ -36,8 +36,9 @@ struct FeatureOptions {
   /// Tips: a vertex on no feature edge whose angle defect (2 pi minus its angles), summed over
   /// the vertices within half the mesh's mean edge of it (at most 6: a dense pole is not a
   /// tip), is over this many degrees is a corner; of such vertices within a mean edge of each
-  /// other, the one of the largest sum. 0 = none (the default). A kept tip bounds the angles around it: its triangles share the
-  /// 360 deg minus the defect, so a 270 deg tip of valence 3 has angles of 30 deg at most.
+  /// other, the one of the largest sum. 0 = none (the default). A kept tip bounds the angles
+  /// around it: its triangles share the 360 deg minus the defect, so a 270 deg tip of
+  /// valence 3 has angles of 30 deg at most.
   double tip_defect_deg = 0;
   /// Connected pieces of detected creases (touching no explicit feature) with fewer edges than
   /// this, or that kink (turn by more than corner_angle_deg) at more than
@@ -92,7 +93,9 @@ int64_t count_feature_edges(const TriMesh& m);
 /// Whether any interior edge carries a feature bit.
 bool has_interior_features(const TriMesh& m);
 /// A tip: a corner on no feature edge (FeatureOptions::tip_defect_deg).
-inline bool is_tip(const TriMesh& m, VertexHandle v) { return is_corner(m, v) && feature_degree(m, v) == 0; }
+inline bool is_tip(const TriMesh& m, VertexHandle v) {
+  return is_corner(m, v) && feature_degree(m, v) == 0;
+}
 /// Whether any vertex is a tip.
 bool has_tips(const TriMesh& m);
 

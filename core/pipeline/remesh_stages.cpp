@@ -283,7 +283,8 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   BestState unfloored;
   auto offer = [&](const IterationMetrics& m, int iteration) {
     const bool would_keep = !best.has() || BestState::score(m) >= BestState::score(best.metrics);
-    if (eligible(m) && (!would_keep || covered_now || covers_input(mesh))) best.offer(mesh, m, iteration);
+    if (eligible(m) && (!would_keep || covered_now || covers_input(mesh)))
+      best.offer(mesh, m, iteration);
     else if (m.folded <= entry.folded) unfloored.offer(mesh, m, iteration);
   };
   // One adaptation and one optimization iteration per outer iteration.

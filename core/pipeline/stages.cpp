@@ -155,10 +155,12 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   // Feature vertices (creases, corners) do not move while untangling.
   std::vector<char> locked;
   // Tips (on no feature edge) alone lock only themselves.
-  if (const bool interior = features::has_interior_features(mesh); interior || features::has_tips(mesh)) {
+  const bool interior = features::has_interior_features(mesh);
+  if (interior || features::has_tips(mesh)) {
     locked.assign(mesh.n_vertices(), 0);
     for (VertexHandle v : mesh.vertices())
-      locked[static_cast<size_t>(v.idx())] = interior ? features::on_feature(mesh, v) : features::is_tip(mesh, v);
+      locked[static_cast<size_t>(v.idx())] =
+          interior ? features::on_feature(mesh, v) : features::is_tip(mesh, v);
     uo.locked = &locked;
   }
   // The stage never returns a mesh worse than the best state it has seen (fewest folds, then

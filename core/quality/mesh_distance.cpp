@@ -89,7 +89,8 @@ double MeshDistance::operator()(const Vec3& p) const {
 double MeshDistance::max_from_vertices(const TriMesh& other) const {
   double worst = 0;
   for (auto v : other.vertices())
-    if (!other.status(v).deleted() && !other.is_isolated(v)) worst = std::max(worst, (*this)(other.point(v)));
+    if (!other.status(v).deleted() && !other.is_isolated(v))
+      worst = std::max(worst, (*this)(other.point(v)));
   return worst;
 }
 
