@@ -44,18 +44,15 @@ constexpr size_t kTipCluster = 6;
 
 int64_t mark_tips(TriMesh& m, double tip_defect_deg) {
   if (!(tip_defect_deg > 0) || m.n_edges() == 0) return 0;
-  double mean = 0;
-  for (EdgeHandle e : m.edges()) mean += m.calc_edge_length(e);
-  const double r = 0.5 * mean / static_cast<double>(m.n_edges());
+  const double r = 0.5 * quality::mean_edge_length(m);
   std::vector<double> defect(m.n_vertices(), 0);
   for (VertexHandle v : m.vertices()) {
     if (m.is_isolated(v) || m.is_boundary(v)) continue;
     double sum = 0;
     for (HalfedgeHandle h : m.voh_range(v)) {
       if (m.is_boundary(h)) continue;
-      const Vec3 a = m.point(m.to_vertex_handle(h)) - m.point(v);
-      const Vec3 b = m.point(m.to_vertex_handle(m.next_halfedge_handle(h))) - m.point(v);
-      sum += std::atan2(a.cross(b).norm(), a.dot(b));
+      sum += geometry::corner_angle(m.point(v), m.point(m.to_vertex_handle(h)),
+                                    m.point(m.to_vertex_handle(m.next_halfedge_handle(h))));
     }
     defect[static_cast<size_t>(v.idx())] = 2 * M_PI - sum;
   }
