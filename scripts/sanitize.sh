@@ -89,7 +89,14 @@ run_tsan() {
   local supp=tests/fuzz/tsan.supp
   # history_size=7: the deepest history, so that the earlier access's stack is restored and
   # matched against the suppressions (gRPC threads).
-  TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:history_size=7:second_deadlock_stack=1${supp:+:suppressions=$PWD/$supp}} \
+  # ignore_noninstrumented_modules=1: memcpy/memmove/recv... called from a library that is not
+  # built with TSan (libstdc++, protobuf, gRPC) touch no shadow memory. Without it, the copy of
+  # each 64 KB mesh_chunk out of gRPC's buffers (protobuf's parse, through libstdc++) is a race
+  # on every word that TSan sees, and each one, even suppressed, is looked up in a list that
+  # grows for the life of the server: the 7 MB upload of HostileServer's million-corner face
+  # then took over 120 s in a CI run (and in every run here without the suppressions; with
+  # the flag and no suppressions: 0.07 s, no report). Races in our own code are still found.
+  TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:history_size=7:second_deadlock_stack=1:ignore_noninstrumented_modules=1${supp:+:suppressions=$PWD/$supp}} \
     ctest --test-dir build-tsan --output-on-failure -j"$JOBS" \
       -R "${TSAN_TESTS:-^(service_test\.|cli_test\$|reliability_test\.|load_soak_short\$|util_test\.)}" \
       -E "${TSAN_EXCLUDE-MeshOver100MBEndToEnd}" || status=1

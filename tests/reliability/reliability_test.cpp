@@ -352,7 +352,7 @@ TEST(HostileServer, AllHostileInputsOnOneServerThenValidJobsSucceed) {
     ASSERT_TRUE(server.running()) << "after " << c.name << ":\n" << server.log();
   }
   expect_server_still_serving(server);
-  ASSERT_TRUE(server.wait_job_lines(statuses.size() + 4));
+  ASSERT_TRUE(server.wait_job_lines(statuses.size() + 4)) << server.log();
   // A job's line is written when it ends, which can be after its client has its answer and
   // has sent the next job (a refusal at upload ends sooner than one by a worker): the lines
   // are put in the order of the jobs' ids, which the server gives in order of arrival.
