@@ -324,6 +324,15 @@ bool has_interior_features(const TriMesh& m) {
   return false;
 }
 
+std::vector<char> locked_vertices(const TriMesh& m) {
+  const bool interior = has_interior_features(m);
+  if (!interior && !has_tips(m)) return {};
+  std::vector<char> locked(m.n_vertices(), 0);
+  for (VertexHandle v : m.vertices())
+    locked[static_cast<size_t>(v.idx())] = interior ? on_feature(m, v) : is_tip(m, v);
+  return locked;
+}
+
 TriMesh cut_along_features(const TriMesh& mesh, std::vector<int>* source) {
   const int nv = static_cast<int>(mesh.n_vertices());
   // corner_vertex[f][i]: the copy used by face f's i-th corner (fv_range order).

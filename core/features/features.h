@@ -98,6 +98,10 @@ inline bool is_tip(const TriMesh& m, VertexHandle v) {
 }
 /// Whether any vertex is a tip.
 bool has_tips(const TriMesh& m);
+/// The vertices that smoothing and untangling keep in place, a flag per vertex (empty when
+/// none): every vertex on a feature (on_feature, the boundary included) when the mesh has
+/// interior features; else its tips alone (the rule shared by optimize and untangle).
+std::vector<char> locked_vertices(const TriMesh& m);
 
 /// A copy of `mesh` cut open along its interior feature edges: a vertex on features gets one
 /// copy per fan sector between feature edges, so that each side of a crease is a separate

@@ -161,18 +161,14 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
   auto intersecting_now = intersecting_before;  // at the current positions (when guarded)
   // Feature vertices do not take the surface step: they slide along their curves below.
   const bool features = features::count_feature_edges(mesh) > 0;
-  std::vector<char> locked;
+  std::vector<char> locked = features::locked_vertices(mesh);
   std::optional<features::FeatureCurves> own_curves;
   const features::FeatureCurves* curves = options.curves;
   StepOptions step_options = options.step;
-  const bool interior = features && features::has_interior_features(mesh);
-  if (interior || features::has_tips(mesh)) {
-    locked.assign(mesh.n_vertices(), 0);
-    for (auto v : mesh.vertices()) {
-      const auto i = static_cast<size_t>(v.idx());
-      locked[i] = (interior ? features::on_feature(mesh, v) : features::is_tip(mesh, v)) ||
-                  (options.step.locked && i < options.step.locked->size() && (*options.step.locked)[i]);
-    }
+  if (!locked.empty()) {  // and the caller's own locks
+    if (options.step.locked)
+      for (size_t i = 0; i < std::min(locked.size(), options.step.locked->size()); ++i)
+        locked[i] = locked[i] || (*options.step.locked)[i];
     step_options.locked = &locked;
   }
   if (features && !curves) curves = &own_curves.emplace(mesh, options.fit.degree);

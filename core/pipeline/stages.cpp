@@ -152,17 +152,9 @@ void run_untangle_stage(TriMesh& mesh, StageContext& ctx) {
   std::unique_ptr<fitting::SurfaceFitter> own;
   uo.reconstruction =
       step_reconstruction(ctx.options, stage_reference(mesh, ctx, /*same_vertices=*/true, own));
-  // Feature vertices (creases, corners) do not move while untangling.
-  std::vector<char> locked;
-  // Tips (on no feature edge) alone lock only themselves.
-  const bool interior = features::has_interior_features(mesh);
-  if (interior || features::has_tips(mesh)) {
-    locked.assign(mesh.n_vertices(), 0);
-    for (VertexHandle v : mesh.vertices())
-      locked[static_cast<size_t>(v.idx())] =
-          interior ? features::on_feature(mesh, v) : features::is_tip(mesh, v);
-    uo.locked = &locked;
-  }
+  // Feature vertices (creases, corners, tips) do not move while untangling.
+  const std::vector<char> locked = features::locked_vertices(mesh);
+  if (!locked.empty()) uo.locked = &locked;
   // The stage never returns a mesh worse than the best state it has seen (fewest folds, then
   // largest minimum angle), the input included, and gives up after kNoProgress iterations
   // without a new best: on coarse meshes with high-degree fits the iteration can diverge
