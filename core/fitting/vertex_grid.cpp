@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace remesh::fitting {
@@ -46,10 +47,23 @@ void VertexGrid::nearest(const Vec3& p, int k, std::vector<int>& out) const {
   thread_local std::vector<std::pair<double, int>> best;
   best.clear();
   int c[3];
+  double x[3];  // p in cell units
   for (int a = 0; a < 3; ++a) {
-    const double x = (p[a] - origin_[a]) / cell_;
-    c[a] = x < 0 ? 0 : (x >= dims_[a] ? dims_[a] - 1 : static_cast<int>(x));
+    x[a] = (p[a] - origin_[a]) / cell_;
+    c[a] = x[a] < 0 ? 0 : (x[a] >= dims_[a] ? dims_[a] - 1 : static_cast<int>(x[a]));
   }
+  // After shell s (the block of cells c - s .. c + s), no point left is nearer to p than the
+  // block's nearest side beyond which the grid has cells: at least s cells, and up to s + 1
+  // (a point found near the middle of p's cell ends the search there instead of after 27
+  // cells). Infinite once the block holds the whole grid.
+  auto margin = [&](int s) {
+    double m = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (c[a] - s > 0) m = std::min(m, x[a] - (c[a] - s));
+      if (c[a] + s < dims_[a] - 1) m = std::min(m, (c[a] + s + 1) - x[a]);
+    }
+    return m * cell_;
+  };
   const int max_shell = std::max({dims_[0], dims_[1], dims_[2]});
   auto visit = [&](int x, int y, int z) {
     const int ci = cell_index(x, y, z);
@@ -78,8 +92,8 @@ void VertexGrid::nearest(const Vec3& p, int k, std::vector<int>& out) const {
       }
     }
     if (static_cast<int>(best.size()) == k) {
-      const double bound = s * cell_;
-      if (best.back().first <= bound * bound) break;
+      const double bound = margin(s);
+      if (best.back().first < bound * bound) break;
     }
   }
   for (const auto& b : best) out.push_back(b.second);
