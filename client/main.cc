@@ -32,6 +32,7 @@
 #include "core/shapes/feature_shapes.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
+#include "core/util/parallel.h"
 #include "core/util/errors.h"
 #if REMESH_WITH_SERVICE
 #include "client/batch.h"
@@ -124,10 +125,12 @@ remesh::io::EncodeOptions encode_options(const JobArgs& a) {
   return e;
 }
 
-int cmd_run(const std::string& in, const std::string& out, const JobArgs& a) {
+int cmd_run(const std::string& in, const std::string& out, const JobArgs& a, int threads) {
   auto options = job_options(a);
+  options.threads = threads;
   const auto target = cli::output_target(out, options);  // checks OUT before the work
   pipeline::validate_options(options);
+  const remesh::DefaultThreads threads_scope(threads);  // reading and writing too
   cli::MetricsWriter metrics(a.metrics_file);
   cli::Progress progress(a.quiet);
   remesh::io::DecodeReport decoded;
@@ -334,6 +337,10 @@ int main(int argc, char** argv) {
   run->add_option("OUT", run_out, "output mesh (.obj .drc .ply .off .stl .glb; .msh .vtu refined)")
       ->required();
   add_job_options(run, run_args);
+  int run_threads = 0;
+  run->add_option("--threads", run_threads,
+                  "threads to run on (0 = the hardware's; the output is the same for any)")
+      ->capture_default_str();
 
   std::string server = "127.0.0.1:50051", token_file, tls_ca;
   int retries = 3;
@@ -402,7 +409,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
-    if (*run) return cmd_run(run_in, run_out, run_args);
+    if (*run) return cmd_run(run_in, run_out, run_args, run_threads);
     if (*gen) return cmd_generate(shape, gen_out, gen_n, gen_eps);
     if (*options) return cmd_options(options_json, options_markdown);
 #if REMESH_WITH_SERVICE

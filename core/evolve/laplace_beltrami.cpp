@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -156,9 +155,7 @@ LaplaceBeltramiResult laplace_beltrami(const fitting::SurfaceFitter& fitter,
   }
   const bool interp = fo.mode == fitting::FitMode::interpolatory;
   const double centre_weight = 1.0 / std::pow(1e-2, 0.5 * fo.degree);  // §1.6 at distance 0
-  int threads = options.threads > 0 ? options.threads : fo.threads;
-  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(threads, 1);
+  const int threads = resolve_threads(options.threads > 0 ? options.threads : fo.threads);
 
   std::vector<Row> rows(n);
   std::vector<int> degree(n, 0);

@@ -38,7 +38,7 @@ struct EvolveOptions {
   double dt_factor = 0.1;   ///< c in the automatic dt = c h_min^2 (§11.3)
   /// The geometric fits of every step: degree 2..6 (the operator needs second derivatives),
   /// mode, normal refinements (§1.1), the §1.7 safeguard (never used for L, §11.2); its
-  /// `threads` (0 = hardware threads) also run the operator's assembly.
+  /// `threads` (0 = the default, resolve_threads) also run the operator's assembly.
   fitting::FitOptions fit;
   bool graph_correction = true;  ///< §11.2 step 2 (false: phi_uu + phi_vv)
 

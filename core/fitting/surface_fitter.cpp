@@ -5,7 +5,6 @@
 #include <limits>
 #include <mutex>
 #include <string>
-#include <thread>
 
 #include "core/features/features.h"
 #include "core/fitting/curvature.h"
@@ -88,10 +87,7 @@ struct SurfaceFitter::Impl {
   /// locate_impl from `near` and from the other copies of its input vertex (cut mesh).
   Location locate_copies(int near, const Vec3& p) const;
   Vec3 blend(const Location& loc) const;
-  int threads() const {
-    int t = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
-    return std::max(t, 1);
-  }
+  int threads() const { return resolve_threads(opt.threads); }
 };
 
 void SurfaceFitter::Impl::build() {

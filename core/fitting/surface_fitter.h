@@ -21,7 +21,7 @@ struct FitOptions {
   int normal_refinements = 1;           ///< passes of fitted-normal refinement (§1.1)
   bool safeguard = true;                ///< oscillation guard of §1.7
   bool noisy = false;                   ///< use the larger (d/2+1)-ring stencils
-  int threads = 0;                      ///< 0 = hardware threads
+  int threads = 0;                      ///< 0 = the default, resolve_threads
   /// One-sided fits [ours]: the mesh is cut open along its feature edges (features.h) before
   /// fitting, so no stencil and no WALF blend reaches across a crease; a vertex on a crease
   /// gets one fit per side (mesh() is then the cut mesh: its first n vertices are the input's,

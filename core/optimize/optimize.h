@@ -32,7 +32,7 @@ struct OptimizeOptions {
   /// where it is under this, are put back [ours]; 0: off (the adapt stage's guarded attempt
   /// sets 20).
   double guard_angles_below_deg = 0;
-  int threads = 0;                  ///< 0 = hardware threads (fits, step, projection)
+  int threads = 0;                  ///< 0 = the default, resolve_threads (fits, step, projection)
   ops::FlipPolicy flip_policy;      ///< which edges may flip (boundary never)
   /// Builds the reconstruction of each iteration on the mesh after the valence flips (the
   /// tangent planes and the projection of the step): e.g. fitting::reconstruction_factory, or

@@ -20,7 +20,7 @@ struct ScalingOptions {
   double length_cap = 0.5;  ///< alpha_v <= length_cap * (shortest incident edge) / |d_v|
   int max_rounds = 10;      ///< fold-test rounds before the whole step is voided
   double safety = 0.5;      ///< alpha_t = safety * s_t for a triangle with s_t < 1 [ours]
-  int threads = 0;          ///< 0 = hardware threads
+  int threads = 0;          ///< 0 = the default, resolve_threads
 };
 
 struct ScalingResult {

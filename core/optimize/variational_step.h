@@ -22,7 +22,7 @@ struct StepOptions {
   ScalingOptions scaling;         ///< length cap and fold test (§4.6 steps 1-2)
   int max_backtrack_rounds = 4;   ///< post-check rounds after projection (§4.6 step 4)
   double min_area_ratio = 0.1;    ///< a moved triangle keeps >= this x its old area
-  int threads = 0;                ///< 0 = hardware threads
+  int threads = 0;                ///< 0 = the default, resolve_threads
   const std::vector<char>* locked = nullptr;  ///< extra fixed vertices (by index), optional
 };
 

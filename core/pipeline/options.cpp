@@ -454,6 +454,7 @@ void validate_options(const JobOptions& o) {
   for (const auto& s : kTable) (void)checked(s, get_option(o, s));
   auto fail = [](const std::string& m) { throw InvalidInput(m); };
   if (o.max_iterations < 1) fail("max_iterations: must be at least 1");
+  if (o.threads < 0 || o.threads > 256) fail("threads: must be 0 (the hardware's) to 256");
   if (o.optimize_iterations > o.max_iterations)
     fail("optimize_iterations (--optimize): " + std::to_string(o.optimize_iterations) +
          " iterations exceed the limit of " + std::to_string(o.max_iterations));

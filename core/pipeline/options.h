@@ -50,6 +50,9 @@ struct JobOptions {
   /// Not a job option: the cap on the total iterations of all stages, set by whoever runs the
   /// job (the server's limit; the CLI's `run` keeps this default).
   int max_iterations = 1000;
+  /// Not a job option: the threads the job runs on (0 = the hardware's), set by whoever runs
+  /// it (the CLI's `run --threads`). The output does not depend on it.
+  int threads = 0;
   bool repair = true;
   double feature_angle_deg = 60;
   std::vector<std::pair<int, int>> feature_edges;

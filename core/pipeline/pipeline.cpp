@@ -13,6 +13,7 @@
 #include "core/pipeline/stages.h"
 #include "core/shapes/implicit_surface.h"
 #include "core/util/errors.h"
+#include "core/util/parallel.h"
 
 namespace remesh::pipeline {
 namespace {
@@ -41,6 +42,7 @@ void check_input(const TriMesh& mesh, std::vector<std::string>& warnings) {
 JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decoded,
               const ProgressCallback& progress, const CancelToken* cancel) {
   validate_options(options);
+  const DefaultThreads threads_scope(options.threads);  // every loop of the job, 0 or not given
   JobResult result;
   StageContext ctx{.options = options, .measure = {}, .progress = progress, .cancel = cancel,
                    .result = result};

@@ -76,7 +76,7 @@ class SelfIntersectionIndex {
   /// Whether some face of `faces` intersects another face of the mesh (one of `faces` or not).
   bool faces_intersect_any(std::span<const FaceHandle> faces) const;
 
-  /// Every intersecting pair; the same for every thread count (0 = hardware threads).
+  /// Every intersecting pair; the same for every thread count (0 = the default, resolve_threads).
   FacePairs pairs(int threads = 0) const;
   /// The number of intersecting pairs.
   int64_t count(int threads = 0) const;

@@ -26,7 +26,7 @@ struct UntangleOptions {
   fitting::FitOptions fit;  ///< the default WALF (built on the mesh at each iteration's start)
   int max_iterations = 50;       ///< §7.3 cap [ours]
   double min_angle_deg = 5;      ///< done when no fold and min angle above this
-  int threads = 0;               ///< 0 = hardware threads
+  int threads = 0;               ///< 0 = the default, resolve_threads
   ops::FlipPolicy flip_policy;   ///< which edges may flip (boundary never)
   const std::vector<char>* locked = nullptr;  ///< extra fixed vertices, optional
   /// Builds the reconstruction of each iteration on the mesh after the valence flips (as

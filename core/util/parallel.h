@@ -4,23 +4,63 @@
 /// out dynamically to a few threads; the first exception a chunk throws is rethrown on the
 /// calling thread after every thread has stopped (an exception escaping a std::thread would
 /// terminate the process).
+///
+/// The threads are not started per loop: a process-wide set of helper threads, started on
+/// first use and grown to the largest count asked for, waits for loops to offer work. A loop
+/// runs on its calling thread and on as many free helpers as it asks for; it never waits for a
+/// helper that has not started, so loops called from inside a loop, or from several threads
+/// at once, cannot deadlock (they run on fewer threads when the helpers are busy).
 
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 namespace remesh {
 
-/// Worker threads for a requested count: 0 = the hardware's threads (at least 1).
+namespace detail {
+/// Runs work(0) on the calling thread and work(1) ... work(k) on k <= helpers of the
+/// process's helper threads that are free meanwhile; returns once every copy started has
+/// returned. `work` must not throw. Helper threads are started when first needed (at most
+/// kMaxHelpers) and live until the process exits.
+void run_on_helpers(int helpers, const std::function<void(int)>& work);
+inline constexpr int kMaxHelpers = 63;
+}  // namespace detail
+
+namespace detail {
+/// What a thread count of 0 means on this thread (0: the hardware's threads); DefaultThreads
+/// sets it.
+inline thread_local int default_threads = 0;
+}  // namespace detail
+
+/// Worker threads for a requested count: 0 = the default (DefaultThreads' count where one is
+/// in scope, else the hardware's threads, at least 1).
 inline int resolve_threads(int requested) {
   if (requested > 0) return requested;
+  if (detail::default_threads > 0) return detail::default_threads;
   const unsigned h = std::thread::hardware_concurrency();
   return h ? static_cast<int>(h) : 1;
 }
+
+/// While it lives, a thread count of 0 means `threads` (when > 0) on this thread and in the
+/// chunks of the loops it runs, on whichever thread they run: a job's thread count reaches
+/// every loop of the library without each options struct carrying it.
+class DefaultThreads {
+ public:
+  explicit DefaultThreads(int threads) : saved_(detail::default_threads) {
+    if (threads > 0) detail::default_threads = threads;
+  }
+  ~DefaultThreads() { detail::default_threads = saved_; }
+  DefaultThreads(const DefaultThreads&) = delete;
+  DefaultThreads& operator=(const DefaultThreads&) = delete;
+
+ private:
+  int saved_;
+};
 
 /// Calls fn(begin, end, thread_id) on the chunks [c * chunk, min(n, (c + 1) * chunk)) of
 /// [0, n), with thread_id < resolve_threads(threads); inline when one thread or one chunk
@@ -37,7 +77,9 @@ void parallel_chunks(int64_t n, int threads, int64_t chunk, Fn&& fn) {
   std::atomic<int64_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
+  const int inherited = detail::default_threads;
   auto worker = [&](int tid) {
+    const DefaultThreads scope(inherited);  // loops inside a chunk count as the caller's do
     try {
       for (;;) {
         const int64_t c = next.fetch_add(1, std::memory_order_relaxed);
@@ -50,11 +92,7 @@ void parallel_chunks(int64_t n, int threads, int64_t chunk, Fn&& fn) {
       next.store(nchunks);
     }
   };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<size_t>(t - 1));
-  for (int i = 1; i < t; ++i) pool.emplace_back(worker, i);
-  worker(0);
-  for (auto& th : pool) th.join();
+  detail::run_on_helpers(std::min(t - 1, detail::kMaxHelpers), worker);
   if (error) std::rethrow_exception(error);
 }
 

@@ -60,6 +60,12 @@ two_out=$(tail -n1 two.jsonl | self_int)
 [[ -n $two_out && $two_out -gt 0 ]] || fail "run_two: summary without self_intersections > 0: $(tail -n1 two.jsonl)"
 [[ $(sed '1d;$d' two.jsonl | grep -c self_intersections) -eq 0 ]] || fail "run_two: an iteration record has self_intersections"
 expect_ok run_quiet "$CLIENT" run in.obj out_q.obj --quiet
+# --threads: the same output bytes on 1 and 2 threads (an adapt job: splits, contractions,
+# flips); a count out of range is refused with its name.
+expect_ok run_threads1 "$CLIENT" run two.obj t1.obj --quiet --optimize 2 --adapt --target-edge-rel 0.7 --threads 1
+expect_ok run_threads2 "$CLIENT" run two.obj t2.obj --quiet --optimize 2 --adapt --target-edge-rel 0.7 --threads 2
+cmp -s t1.obj t2.obj && pass "run --threads 1 and 2: same output" || fail "run --threads 1 and 2: outputs differ"
+expect_error run_threads_bad 1 "threads: must be 0" "$CLIENT" run in.obj x.obj --quiet --threads -2
 [[ -s run_quiet.err ]] && fail "run --quiet printed: $(cat run_quiet.err)"
 expect_ok run_draco "$CLIENT" run in.obj out.drc --quiet --draco-bits 0
 expect_ok run_glb "$CLIENT" run in.obj out.glb --quiet --report run_report.html

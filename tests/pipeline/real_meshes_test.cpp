@@ -216,6 +216,43 @@ INSTANTIATE_TEST_SUITE_P(
 // within half a mean edge) are kept, and its input vertices come within half a mean edge of the
 // output, where the default cuts the tips (0.85 h; CGAL 0.70 h). The price is the angle there:
 // a kept tip's triangles share its 90-94 deg of total angle (38.8 -> 29.4 deg when measured).
+// The job's thread count changes nothing but time: the CLI's defaults with --adapt on 1, 2 and
+// 3 threads give the same output bytes and the same metrics (elapsed times aside) on meshes
+// that exercise every stage: repair, features and intersections (teapot), a coarse decimated
+// mesh (bunny-decimated), and texture seams (spot).
+TEST(RealMeshThreads, SameOutputAndMetricsOnOneTwoAndThreeThreads) {
+  auto metrics_text = [](const JobResult& r) {
+    std::string s;
+    for (IterationMetrics m : r.history) {
+      m.elapsed_s = 0;
+      s += to_json(m) + "\n";
+    }
+    IterationMetrics m = r.summary;
+    m.elapsed_s = 0;
+    return s + to_json(m);
+  };
+  for (const char* name : {"teapot", "bunny-decimated", "spot"}) {
+    const std::string bytes = read_real_mesh(name);
+    ASSERT_FALSE(bytes.empty()) << name;
+    std::string first_mesh, first_metrics;
+    for (int threads : {1, 2, 3}) {
+      JobOptions o = cli_defaults(/*adapt=*/true);
+      o.threads = threads;
+      const Outcome out = run_user_path(bytes, o);
+      const std::string mesh = io::encode_mesh(out.output, io::MeshFormat::obj);
+      const std::string metrics = metrics_text(out.result);
+      if (threads == 1) {
+        first_mesh = mesh, first_metrics = metrics;
+        EXPECT_GT(out.result.history.size(), 3u) << name;
+        continue;
+      }
+      EXPECT_TRUE(mesh == first_mesh) << name << ": the output on " << threads
+                                      << " threads differs from the one on 1";
+      EXPECT_EQ(metrics, first_metrics) << name << ", " << threads << " threads";
+    }
+  }
+}
+
 TEST(RealMeshTips, KeptWhereAsked) {
   const std::string bytes = read_real_mesh("spot-decimated");
   ASSERT_FALSE(bytes.empty());
