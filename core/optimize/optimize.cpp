@@ -10,6 +10,7 @@
 #include "core/quality/quality.h"
 #include "core/quality/self_intersection.h"
 #include "core/optimize/smoothing.h"
+#include "core/util/parallel.h"
 
 namespace remesh::optimize {
 namespace {
@@ -21,11 +22,11 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 /// only restore old positions, so this terminates). The α rule bounds each vertex's move but
 /// does not see folds against the neighbourhood: pipeline_fuzz found a coarse 30-vertex
 /// ellipsoid (valence-14 poles) that one step folded. @return vertices put back.
-int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
+int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old, int threads) {
   // Fold flags at the old positions, computed in place (no copy of the mesh).
   std::vector<Vec3> moved(mesh.n_vertices());
   for (auto v : mesh.vertices()) moved[v.idx()] = mesh.point(v), mesh.set_point(v, old[v.idx()]);
-  const auto folded_before = quality::folded_faces(mesh);
+  const auto folded_before = quality::folded_faces(mesh, threads);
   for (auto v : mesh.vertices()) mesh.set_point(v, moved[v.idx()]);
   int64_t resets = 0;
   auto reset = [&](VertexHandle v) {
@@ -36,7 +37,7 @@ int64_t put_back_new_folds(TriMesh& mesh, const std::vector<Vec3>& old) {
   };
   for (bool changed = true; changed;) {
     changed = false;
-    const auto folded_after = quality::folded_faces(mesh);
+    const auto folded_after = quality::folded_faces(mesh, threads);
     for (auto f : mesh.faces()) {
       if (!folded_after[f.idx()] || folded_before[f.idx()]) continue;
       bool moved = false;
@@ -56,7 +57,12 @@ std::vector<double> face_min_angles_deg_at(TriMesh& mesh, const std::vector<Vec3
   std::vector<Vec3> now(mesh.n_vertices());
   for (auto v : mesh.vertices()) now[v.idx()] = mesh.point(v), mesh.set_point(v, at[v.idx()]);
   std::vector<double> r(mesh.n_faces());
-  for (auto f : mesh.faces()) r[f.idx()] = quality::face_min_angle(mesh, f) * kRadToDeg;
+  parallel_for(static_cast<int64_t>(mesh.n_faces()), 0, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) {
+      const FaceHandle f(static_cast<int>(i));
+      if (!mesh.status(f).deleted()) r[static_cast<size_t>(i)] = quality::face_min_angle(mesh, f) * kRadToDeg;
+    }
+  });
   for (auto v : mesh.vertices()) mesh.set_point(v, now[v.idx()]);
   return r;
 }
@@ -187,7 +193,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
       step.threads = options.threads;
       r.step = variational_step(mesh, surface.get(), step);
       r.max_displacement = r.step.max_displacement;
-      put_back_new_folds(mesh, old);
+      put_back_new_folds(mesh, old, options.threads);
       // The intersection guard's half-way moves can make a triangle worse again: the two
       // alternate (a few rounds), and the intersection guard has the last word.
       const bool guard_angles = options.guard_angles_below_deg > 0;
@@ -217,7 +223,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
     for (auto v : mesh.vertices()) before_slide[v.idx()] = mesh.point(v);
     const auto slid = features::slide_features(mesh, *curves, quality::mean_edge_length(mesh));
     // Slides are guarded as the surface step is: no new fold, no new intersection [ours].
-    put_back_new_folds(mesh, before_slide);
+    put_back_new_folds(mesh, before_slide, options.threads);
     if (options.guard_intersections && slid.moved > 0)
       put_back_new_intersections(mesh, before_slide, intersecting_now, *index);
     r.feature_moves = slid.moved;

@@ -52,7 +52,7 @@ SmoothingResult smoothing_step(TriMesh& mesh, const fitting::Reconstruction* sur
     // in the sense of quality::folded_faces (normal against its neighbours'), puts its
     // vertices back [ours]. Repeated until no new fold is left; resets only restore old
     // positions, so this terminates.
-    const auto folded_before = quality::folded_faces(mesh);
+    const auto folded_before = quality::folded_faces(mesh, threads);
     auto reset_face = [&](FaceHandle f) {
       bool any = false;
       for (auto v : mesh.fv_range(f))
@@ -75,7 +75,7 @@ SmoothingResult smoothing_step(TriMesh& mesh, const fitting::Reconstruction* sur
       if (changed) continue;
       TriMesh moved = mesh;
       for (auto v : moved.vertices()) moved.set_point(v, y[v.idx()]);
-      const auto folded_after = quality::folded_faces(moved);
+      const auto folded_after = quality::folded_faces(moved, threads);
       for (auto f : mesh.faces()) {
         if (!folded_after[f.idx()] || folded_before[f.idx()]) continue;
         if (reset_face(f)) {

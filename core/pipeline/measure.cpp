@@ -83,7 +83,7 @@ ReferenceMetrics reference_metrics(const TriMesh& mesh, const shapes::ImplicitSu
 IterationMetrics measure(const TriMesh& mesh, const MeasureContext& context,
                          const std::string& stage, int iteration, double elapsed_s,
                          double max_displacement, const fitting::SurfaceFitter* current_fitter) {
-  const auto q = quality::quality_report(mesh);
+  const auto q = quality::quality_report(mesh, context.fit.threads);
   IterationMetrics m;
   m.stage = stage;
   m.iteration = iteration;

@@ -15,9 +15,10 @@ namespace remesh::quality {
 double triangle_energy(const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// Per-face folded flags (docs/ALGORITHMS.md §7.1): n_t . nbar_t < 0, nbar_t the normalized
-/// area-weighted average normal of the faces sharing a vertex with t (t excluded).
-std::vector<bool> folded_faces(const TriMesh& mesh);
-int64_t count_folded(const TriMesh& mesh);
+/// area-weighted average normal of the faces sharing a vertex with t (t excluded). The same
+/// for every thread count (0 = the default, resolve_threads), as is every measure below.
+std::vector<bool> folded_faces(const TriMesh& mesh, int threads = 0);
+int64_t count_folded(const TriMesh& mesh, int threads = 0);
 
 struct QualityReport {
   int64_t vertices = 0, faces = 0, edges = 0;
@@ -29,10 +30,10 @@ struct QualityReport {
   double edge_min = 0, edge_max = 0, edge_mean = 0;
 };
 /// @pre triangle mesh without deleted elements
-QualityReport quality_report(const TriMesh& mesh);
+QualityReport quality_report(const TriMesh& mesh, int threads = 0);
 
 /// Smallest interior angle of the mesh, in radians.
-double min_angle(const TriMesh& mesh);
+double min_angle(const TriMesh& mesh, int threads = 0);
 /// Smallest interior angle of face f at the mesh's positions, in radians.
 double face_min_angle(const TriMesh& mesh, FaceHandle f);
 double mean_edge_length(const TriMesh& mesh);
