@@ -132,9 +132,9 @@ bool segments_meet(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
   return coplanar_hulls_meet(Tri{p, q, q}, Tri{r, s, s});
 }
 
-// Whether the closed segment [p, q] (p == q: a point) meets the convex hull of t.
-bool segment_meets_hull(const Vec3& p, const Vec3& q, const Tri& t) {
-  const int sp = orient3d(t[0], t[1], t[2], p), sq = orient3d(t[0], t[1], t[2], q);
+// Whether the closed segment [p, q] (p == q: a point) meets the convex hull of t, given the
+// sides of t's plane that p and q lie on (sp, sq: orient3d(t[0], t[1], t[2], p or q)).
+bool segment_meets_hull(const Vec3& p, const Vec3& q, const Tri& t, int sp, int sq) {
   if (sp * sq > 0) return false;
   if (sp != 0 || sq != 0) {
     // t is a proper triangle and the segment meets its plane in one point: that point lies
@@ -147,6 +147,11 @@ bool segment_meets_hull(const Vec3& p, const Vec3& q, const Tri& t) {
   for (int i = 0; i < 3; ++i)  // a flat t is the union of its edges
     if (segments_meet(p, q, t[i], t[(i + 1) % 3])) return true;
   return false;
+}
+
+// Whether the closed segment [p, q] (p == q: a point) meets the convex hull of t.
+bool segment_meets_hull(const Vec3& p, const Vec3& q, const Tri& t) {
+  return segment_meets_hull(p, q, t, orient3d(t[0], t[1], t[2], p), orient3d(t[0], t[1], t[2], q));
 }
 
 bool all_same_strict_sign(const int s[3]) {
@@ -183,9 +188,11 @@ bool hulls_meet(const Tri& a, const Tri& b) {
 // (v, x, y) is the union of the segments from v to [x, y]; so two hulls holding v share a
 // point other than v exactly when the far side of one shares such a point with the other
 // (of two points on one ray from v, the nearer lies in both hulls).
-bool segment_meets_beyond(const Vec3& a, const Vec3& b, const Tri& f) {
+// `sides`, when given: orient3d(f[0], f[1], f[2], a and b), already known.
+bool segment_meets_beyond(const Vec3& a, const Vec3& b, const Tri& f, const int* sides = nullptr) {
   const Vec3& v = f[0];
-  if (!on_segment(v, a, b)) return segment_meets_hull(a, b, f);
+  if (!on_segment(v, a, b))
+    return sides ? segment_meets_hull(a, b, f, sides[0], sides[1]) : segment_meets_hull(a, b, f);
   // v on [a, b] (a degenerate face): split [a, b] at v into [v, a] and [v, b].
   for (const Vec3* x : {&a, &b}) {
     if (*x == v) continue;
@@ -195,9 +202,17 @@ bool segment_meets_beyond(const Vec3& a, const Vec3& b, const Tri& f) {
   return false;
 }
 
-// a = (v, a1, a2), b = (v, b1, b2): a common point other than v.
+// a = (v, a1, a2), b = (v, b1, b2): a common point other than v. Every point of a but v is
+// v + s (a1 - v) + t (a2 - v) with s, t >= 0 and s + t > 0, so when a1 and a2 lie strictly on
+// one side of b's plane (which holds v) so does all of a but v, and the two meet only at v:
+// the common case of two faces around a vertex, settled with two orientations (which the
+// full test below reuses, so faces in one plane cost no more).
 bool meet_beyond_vertex(const Tri& a, const Tri& b) {
-  return segment_meets_beyond(a[1], a[2], b) || segment_meets_beyond(b[1], b[2], a);
+  const int sa[2] = {orient3d(b[0], b[1], b[2], a[1]), orient3d(b[0], b[1], b[2], a[2])};
+  if (sa[0] * sa[1] > 0) return false;
+  const int sb[2] = {orient3d(a[0], a[1], a[2], b[1]), orient3d(a[0], a[1], a[2], b[2])};
+  if (sb[0] * sb[1] > 0) return false;
+  return segment_meets_beyond(a[1], a[2], b, sa) || segment_meets_beyond(b[1], b[2], a, sb);
 }
 
 // a = (u, w, x), b = (u, w, y): a common point off the segment [u, w].
