@@ -18,18 +18,26 @@
 #include "core/quality/self_intersection.h"
 
 #include "core/util/errors.h"
+#include "core/util/parallel.h"
 
 namespace remesh::adapt {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-/// Lengths and angles of the (one or two) triangles incident to an edge.
+/// Lengths and angles of the (one or two) triangles incident to an edge. The angles are
+/// computed when asked for (two arctangents an edge, where most edges are settled by their
+/// lengths).
 struct EdgeStats {
   double len = 0;
   double lmax = 0, lmin = 0;          // over all edges of the incident triangles
-  double opp_angle[2] = {-1, -1};     // angle opposite the edge in each triangle (-1: none)
   double face_lmax[2] = {0, 0};       // longest edge of each triangle
+  bool has_face[2] = {false, false};
+  Vec3 apex[2], from[2], to[2];       // each triangle's corner opposite the edge, and the edge
+  /// The angle opposite the edge in the triangle on `side` (-1: no triangle there).
+  double opp_angle(int side) const {
+    return has_face[side] ? geometry::corner_angle(apex[side], from[side], to[side]) : -1;
+  }
 };
 
 EdgeStats edge_stats(const TriMesh& mesh, EdgeHandle e) {
@@ -45,23 +53,23 @@ EdgeStats edge_stats(const TriMesh& mesh, EdgeHandle e) {
     s.face_lmax[side] = std::max({s.len, l1, l2});
     s.lmax = std::max({s.lmax, l1, l2});
     s.lmin = std::min({s.lmin, l1, l2});
-    s.opp_angle[side] = geometry::corner_angle(mesh.point(mesh.to_vertex_handle(hn)),
-                                               mesh.point(mesh.from_vertex_handle(h)),
-                                               mesh.point(mesh.to_vertex_handle(h)));
+    s.has_face[side] = true;
+    s.apex[side] = mesh.point(mesh.to_vertex_handle(hn));
+    s.from[side] = mesh.point(mesh.from_vertex_handle(h));
+    s.to[side] = mesh.point(mesh.to_vertex_handle(h));
   }
   return s;
 }
 
 bool wants_split(const EdgeStats& s, const AdaptThresholds& t) {
   if (s.len >= s.lmax && s.len > t.L) return true;  // absolute longness
-  const double big = std::max(s.opp_angle[0], s.opp_angle[1]);
-  return s.len > t.l && big > t.theta_l && s.lmin >= t.s;  // relative longness
+  if (!(s.len > t.l && s.lmin >= t.s)) return false;
+  return std::max(s.opp_angle(0), s.opp_angle(1)) > t.theta_l;  // relative longness
 }
 
 bool wants_contract(const EdgeStats& s, const AdaptThresholds& t, double l_mesh) {
   for (int side = 0; side < 2; ++side)  // absolute small angle
-    if (s.opp_angle[side] >= 0 && s.opp_angle[side] < t.theta_s && s.face_lmax[side] < t.l)
-      return true;
+    if (s.has_face[side] && s.face_lmax[side] < t.l && s.opp_angle(side) < t.theta_s) return true;
   if (s.len < t.short_abs) return true;                  // absolute shortness [ours]
   if (s.len < t.r * s.lmax) return true;                 // relative shortness
   if (s.len <= s.lmin && s.lmax < t.S) return true;      // absolute small triangle
@@ -182,13 +190,34 @@ int64_t split_candidates(TriMesh& mesh, std::vector<std::pair<double, EdgeHandle
   return n;
 }
 
+/// The live edges that `select` picks, with the length it gives, in edge order: chosen on the
+/// job's threads in fixed chunks, so the list is the same for every thread count. `select`
+/// only reads the mesh (std::nullopt: not picked).
+template <class Select>
+std::vector<std::pair<double, EdgeHandle>> select_edges(const TriMesh& mesh, const Select& select) {
+  constexpr int64_t kChunk = 2048;
+  const auto ne = static_cast<int64_t>(mesh.n_edges());
+  std::vector<std::vector<std::pair<double, EdgeHandle>>> parts(static_cast<size_t>((ne + kChunk - 1) / kChunk));
+  parallel_chunks(ne, 0, kChunk, [&](int64_t b, int64_t e, int) {
+    auto& part = parts[static_cast<size_t>(b / kChunk)];
+    for (int64_t i = b; i < e; ++i) {
+      const EdgeHandle edge(static_cast<int>(i));
+      if (mesh.status(edge).deleted()) continue;
+      if (const std::optional<double> len = select(edge)) part.emplace_back(*len, edge);
+    }
+  });
+  std::vector<std::pair<double, EdgeHandle>> out;
+  for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+  return out;
+}
+
 int64_t split_pass_impl(TriMesh& mesh, const AdaptThresholds& t, const LazySurface& lazy_surface) {
-  std::vector<std::pair<double, EdgeHandle>> cand;
-  for (EdgeHandle e : mesh.edges()) {
-    if (frozen(mesh, e, t)) continue;
+  auto cand = select_edges(mesh, [&](EdgeHandle e) -> std::optional<double> {
+    if (frozen(mesh, e, t)) return std::nullopt;
     const EdgeStats s = edge_stats(mesh, e);
-    if (wants_split(s, local(mesh, e, t))) cand.emplace_back(s.len, e);
-  }
+    if (wants_split(s, local(mesh, e, t))) return s.len;
+    return std::nullopt;
+  });
   if (cand.empty()) return 0;
   return split_candidates(mesh, std::move(cand), lazy_surface(), t.boundary, t.guarded);
 }
@@ -223,13 +252,13 @@ std::pair<int64_t, int64_t> contract_pass_impl(TriMesh& mesh, const AdaptThresho
                                                const LazySurface& lazy_surface,
                                                const std::function<bool(VertexHandle)>& fixed) {
   double l_mesh = 0;
-  std::vector<std::pair<double, EdgeHandle>> cand;
   for (EdgeHandle e : mesh.edges()) l_mesh = std::max(l_mesh, mesh.calc_edge_length(e));
-  for (EdgeHandle e : mesh.edges()) {
-    if ((mesh.is_boundary(e) && !t.boundary) || frozen(mesh, e, t)) continue;
+  auto cand = select_edges(mesh, [&](EdgeHandle e) -> std::optional<double> {
+    if ((mesh.is_boundary(e) && !t.boundary) || frozen(mesh, e, t)) return std::nullopt;
     const EdgeStats s = edge_stats(mesh, e);
-    if (wants_contract(s, local(mesh, e, t), l_mesh)) cand.emplace_back(s.len, e);
-  }
+    if (wants_contract(s, local(mesh, e, t), l_mesh)) return s.len;
+    return std::nullopt;
+  });
   if (cand.empty()) return {0, 0};
   std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
     return x.first < y.first || (x.first == y.first && x.second.idx() < y.second.idx());

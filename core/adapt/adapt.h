@@ -58,9 +58,11 @@ struct AdaptOptions {
   bool guarded = false;
   /// Places left as they are [ours]: no edge with an end where frozen(x) holds is split or
   /// contracted (the pipeline's redo of a pass that folded, around its folds). Empty: none.
+  /// Called from several threads at once (the passes choose their edges in parallel).
   std::function<bool(const Vec3&)> frozen;
   /// Local target edge length at a point (error-driven sizing, sizing.h); empty: h everywhere.
-  /// Every length threshold of an edge is scaled by sizing(midpoint) / h.
+  /// Every length threshold of an edge is scaled by sizing(midpoint) / h. Called from several
+  /// threads at once, as frozen.
   std::function<double(const Vec3&)> sizing;
 };
 
