@@ -95,6 +95,9 @@ bool IntersectionGuard::intersects(std::span<const TriangleRef> proposed,
 
 bool IntersectionGuard::adds_intersections(std::span<const TriangleRef> proposed,
                                            std::span<const FaceHandle> replaced) const {
+  // Most changes make no intersecting pair at all, and then add none, whatever the replaced
+  // faces made: count theirs only when the proposed triangles hit something.
+  if (hits(proposed, replaced, 0) == 0) return false;
   std::vector<TriangleRef> old;
   for (const FaceHandle f : replaced) old.push_back(face_triangle(*mesh_, f));
   const int64_t before = hits(old, replaced, std::numeric_limits<int64_t>::max() - 1);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <vector>
 
 #include "core/quality/quality.h"
@@ -53,6 +54,49 @@ TEST(IntersectionGuard, AgreesWithTheWholeMeshCount) {
   EXPECT_EQ(moves, 8);
   EXPECT_GE(through, 2);       // pushed through the far side
   EXPECT_LT(through, moves);   // and not for small moves
+}
+
+TEST(IntersectionGuard, WhereTheMeshIntersectsAMoveMayKeepItsPairsButNotAddOne) {
+  // Two icospheres, the second shifted by 0.8 radius: they cross along a circle. Vertex moves
+  // all over both (on the circle's faces and far from it, out, in and through): the guard
+  // says a move adds pairs exactly when the whole-mesh count grows.
+  const TriMesh a = shapes::icosphere(2);
+  std::vector<Vec3> pts;
+  std::vector<std::array<int, 3>> tris;
+  for (int copy = 0; copy < 2; ++copy) {
+    const int base = static_cast<int>(pts.size());
+    for (VertexHandle v : a.vertices()) pts.push_back(a.point(v) + Vec3(0.8 * copy, 0, 0));
+    for (FaceHandle f : a.faces()) {
+      std::array<int, 3> t;
+      int k = 0;
+      for (VertexHandle v : a.fv_range(f)) t[k++] = base + v.idx();
+      tris.push_back(t);
+    }
+  }
+  const TriMesh m = mesh_from_arrays(pts, tris);
+  const int64_t before = count_self_intersections(m);
+  ASSERT_GT(before, 0);
+  const IntersectionGuard guard(m);
+  std::vector<TriangleRef> made;
+  std::vector<FaceHandle> replaced;
+  int kept = 0, added = 0;
+  for (VertexHandle v : m.vertices()) {
+    if (v.idx() % 3 != 0) continue;
+    const Vec3 centre = v.idx() < static_cast<int>(a.n_vertices()) ? Vec3(0, 0, 0) : Vec3(0.8, 0, 0);
+    for (double s : {1.03, 0.97, 0.7, -0.5}) {
+      const Vec3 p = centre + s * (m.point(v) - centre);
+      fan_at(m, v, p, made, replaced);
+      TriMesh moved = m;
+      moved.set_point(v, p);
+      const int64_t after = count_self_intersections(moved);
+      EXPECT_EQ(guard.adds_intersections(made, replaced), after > before)
+          << "vertex " << v.idx() << ", scale " << s << ": " << before << " -> " << after;
+      added += after > before;
+      kept += after <= before && guard.intersects(made, replaced);
+    }
+  }
+  EXPECT_GT(added, 0);
+  EXPECT_GT(kept, 0);  // moves whose fan still crosses the other sphere, with no pair added
 }
 
 TEST(IntersectionGuard, FollowsUpdatedFaces) {
