@@ -73,9 +73,12 @@ SmoothingResult smoothing_step(TriMesh& mesh, const fitting::Reconstruction* sur
         changed |= reset_face(f);
       }
       if (changed) continue;
-      TriMesh moved = mesh;
-      for (auto v : moved.vertices()) moved.set_point(v, y[v.idx()]);
-      const auto folded_after = quality::folded_faces(moved, threads);
+      // Fold flags at the new positions, computed in place (a copy of the mesh cost more
+      // than the flags on a large one); the old positions go back right after.
+      std::vector<Vec3> old(static_cast<size_t>(nv));
+      for (auto v : mesh.vertices()) old[v.idx()] = mesh.point(v), mesh.set_point(v, y[v.idx()]);
+      const auto folded_after = quality::folded_faces(mesh, threads);
+      for (auto v : mesh.vertices()) mesh.set_point(v, old[v.idx()]);
       for (auto f : mesh.faces()) {
         if (!folded_after[f.idx()] || folded_before[f.idx()]) continue;
         if (reset_face(f)) {
