@@ -29,9 +29,7 @@ namespace detail {
 /// kMaxHelpers) and live until the process exits.
 void run_on_helpers(int helpers, const std::function<void(int)>& work);
 inline constexpr int kMaxHelpers = 63;
-}  // namespace detail
 
-namespace detail {
 /// What a thread count of 0 means on this thread (0: the hardware's threads); DefaultThreads
 /// sets it.
 inline thread_local int default_threads = 0;
