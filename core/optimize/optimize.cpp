@@ -96,11 +96,11 @@ int64_t put_back_worse_angles(TriMesh& mesh, const std::vector<Vec3>& old,
 }
 
 /// Face pairs of the mesh that intersect (self_intersection.h), as face-index pairs, at the
-/// mesh's current positions: `index` (built on this connectivity) is refitted to them.
+/// mesh's current positions: `index` (built on this connectivity) is refitted to them, and
+/// tests again only the faces of the vertices that moved since its previous count.
 std::vector<std::pair<int, int>> intersecting(const TriMesh& mesh, quality::SelfIntersectionIndex& index) {
-  index.refit(mesh);
   std::vector<std::pair<int, int>> r;
-  for (const auto& [f, g] : index.pairs()) r.emplace_back(f.idx(), g.idx());
+  for (const auto& [f, g] : index.refit_pairs(mesh)) r.emplace_back(f.idx(), g.idx());
   return r;
 }
 

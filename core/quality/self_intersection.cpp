@@ -515,6 +515,54 @@ int64_t SelfIntersectionIndex::count(int threads) const {
   return static_cast<int64_t>(pairs(threads).size());
 }
 
+const FacePairs& SelfIntersectionIndex::refit_pairs(const TriMesh& mesh, int threads) {
+  std::vector<char> moved(points_.size(), 0);
+  bool any_moved = false;
+  for (auto v : mesh.vertices())
+    if (points_[static_cast<size_t>(v.idx())] != mesh.point(v)) {
+      moved[static_cast<size_t>(v.idx())] = 1;
+      any_moved = true;
+    }
+  if (have_pairs_ && !any_moved) return pairs_;
+  refit(mesh);
+  std::vector<char> dirty(faces_.size(), 0);
+  std::vector<int> dirty_faces;
+  for (const int f : order_) {
+    const auto& c = faces_[static_cast<size_t>(f)];
+    if (moved[static_cast<size_t>(c[0])] || moved[static_cast<size_t>(c[1])] || moved[static_cast<size_t>(c[2])]) {
+      dirty[static_cast<size_t>(f)] = 1;
+      dirty_faces.push_back(f);
+    }
+  }
+  if (!have_pairs_ || 4 * dirty_faces.size() > order_.size()) {
+    pairs_ = pairs(threads);
+    have_pairs_ = true;
+    return pairs_;
+  }
+  // A pair with a moved face is found from that face (from the lower one when both moved).
+  constexpr int64_t kChunk = 256;  // fixed chunks joined in order: the same for any threads
+  const auto n = static_cast<int64_t>(dirty_faces.size());
+  std::vector<FacePairs> parts(static_cast<size_t>((n + kChunk - 1) / kChunk));
+  parallel_chunks(n, threads, kChunk, [&](int64_t b, int64_t e, int) {
+    FacePairs& part = parts[static_cast<size_t>(b / kChunk)];
+    for (int64_t i = b; i < e; ++i) {
+      const int f = dirty_faces[static_cast<size_t>(i)];
+      const TriangleRef t = triangle(FaceHandle(f));
+      visit_overlapping(boxes_[static_cast<size_t>(f)], [&](int g) {
+        if (g != f && (!dirty[static_cast<size_t>(g)] || f < g) && triangles_intersect(t, triangle(FaceHandle(g))))
+          part.emplace_back(FaceHandle(std::min(f, g)), FaceHandle(std::max(f, g)));
+        return false;
+      });
+    }
+  });
+  std::erase_if(pairs_, [&](const auto& p) {
+    return dirty[static_cast<size_t>(p.first.idx())] || dirty[static_cast<size_t>(p.second.idx())];
+  });
+  for (auto& p : parts) pairs_.insert(pairs_.end(), p.begin(), p.end());
+  std::sort(pairs_.begin(), pairs_.end());
+  return pairs_;
+}
+
 FacePairs self_intersecting_pairs(const TriMesh& mesh, int threads) {
   return SelfIntersectionIndex(mesh).pairs(threads);
 }

@@ -80,6 +80,13 @@ class SelfIntersectionIndex {
   FacePairs pairs(int threads = 0) const;
   /// The number of intersecting pairs.
   int64_t count(int threads = 0) const;
+  /// refit(mesh), then pairs(threads) at the new positions: the same pairs, found with less
+  /// work when few vertices moved since the previous call. Pairs of two faces whose vertices
+  /// all kept their positions are kept from that call; each face with a moved vertex is tested
+  /// against the faces its box meets. The first call, and any where more than a quarter of
+  /// the faces have a moved vertex, join the whole hierarchy.
+  /// @pre as for refit.
+  const FacePairs& refit_pairs(const TriMesh& mesh, int threads = 0);
 
   /// The triangle of face f as the index holds it. @pre f a face of the mesh, not deleted.
   TriangleRef triangle(FaceHandle f) const;
@@ -108,6 +115,8 @@ class SelfIntersectionIndex {
   std::vector<Box> boxes_;                  ///< face boxes by face index
   std::vector<int> order_;                  ///< live face indices, in leaf order
   std::vector<Node> nodes_;                 ///< nodes_[0] the root (when there are faces)
+  FacePairs pairs_;                         ///< refit_pairs' result at points_
+  bool have_pairs_ = false;                 ///< whether pairs_ was computed
 };
 
 /// Every intersecting face pair of the mesh (through a SelfIntersectionIndex).

@@ -486,6 +486,42 @@ TEST(SelfIntersection, RefittedIndexMatchesBruteForce) {
   EXPECT_TRUE(index.pairs().empty());  // back at the clean sphere
 }
 
+// refit_pairs keeps the pairs of faces that did not move and tests only the moved ones again:
+// after each of 60 rounds that move a vertex and its ring neighbours (far enough to fold,
+// sometimes onto the 1/8 grid, sometimes back), it agrees with brute force on 1 and 3
+// threads, pairs between two moved faces included; a whole-mesh move takes the full join.
+TEST(SelfIntersection, RefitPairsAfterLocalMovesMatchBruteForce) {
+  TriMesh m = jittered(shapes::icosphere(2), 0.1, 0.0, 3);
+  quality::SelfIntersectionIndex one(m), three(m);
+  EXPECT_EQ(one.refit_pairs(m, 1), brute_force_pairs(m));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(m.n_vertices()) - 1);
+  const TriMesh start = m;
+  int64_t changed = 0;
+  quality::FacePairs last = brute_force_pairs(m);
+  for (int round = 0; round < 60; ++round) {
+    const VertexHandle v(pick(rng));
+    std::vector<VertexHandle> moved{v};
+    if (round % 2 == 0)
+      for (auto w : m.vv_range(v)) moved.push_back(w);
+    for (auto w : moved) {
+      Vec3 p = round % 10 == 9 ? start.point(w) : m.point(w) + 0.25 * Vec3(u(rng), u(rng), u(rng));
+      if (round % 3 == 0)
+        for (int k = 0; k < 3; ++k) p[k] = 0.125 * std::round(p[k] / 0.125);
+      m.point(w) = p;
+    }
+    const auto expected = brute_force_pairs(m);
+    ASSERT_EQ(one.refit_pairs(m, 1), expected) << "round " << round;
+    ASSERT_EQ(three.refit_pairs(m, 3), expected) << "round " << round;
+    changed += expected != last;
+    last = expected;
+  }
+  EXPECT_GT(changed, 30) << "the moves no longer change the pairs";
+  m = jittered(m, 0.2, 0.0, 9);
+  EXPECT_EQ(one.refit_pairs(m), brute_force_pairs(m));
+}
+
 // Power-of-two scalings are exact, and so are the predicates: the same pairs at every scale,
 // on a mesh full of coplanar, collinear and touching faces (an absolute epsilon would not be).
 TEST(SelfIntersection, PairsAreScaleInvariant) {
