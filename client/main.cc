@@ -28,6 +28,7 @@
 #include "client/cli_support.h"
 #include "core/io/mesh_io.h"
 #include "core/pipeline/pipeline.h"
+#include "core/util/allocator.h"
 #include "core/report/report.h"
 #include "core/shapes/feature_shapes.h"
 #include "core/shapes/generators.h"
@@ -324,6 +325,7 @@ int hand_to_service(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  remesh::keep_freed_memory_for_reuse();  // run and batch execute jobs in this process
 #if REMESH_SERVICE_BESIDE
   if (const int rc = hand_to_service(argc, argv)) return rc;
 #endif

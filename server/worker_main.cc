@@ -7,7 +7,6 @@
 // --enable-test-faults): a JobSpec.client_tag of "fault:segv" dies of SIGSEGV, "fault:abort"
 // aborts, "fault:hang" sleeps without end, "fault:alloc" allocates until the memory limit
 // stops it.
-#include <malloc.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -25,6 +24,7 @@
 
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include "core/util/allocator.h"
 #include "core/util/errors.h"
 #include "server/job_exec.h"
 #include "server/proto_convert.h"
@@ -121,12 +121,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  // A fresh process would otherwise mmap and page-fault every large block anew on each use
-  // (glibc raises its mmap threshold only as blocks are freed), which made a small job about
-  // 25 % slower than on a long-running server's thread: keep blocks up to 64 MiB in the heap
-  // and the freed heap mapped.
-  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  ::mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // Without it a small job was about 25 % slower here than on a long-running server's thread.
+  remesh::keep_freed_memory_for_reuse();
   omlog().disable();
   omout().disable();
   omerr().disable();
