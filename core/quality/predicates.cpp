@@ -164,8 +164,8 @@ int orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
   return orient2d_exact(ax, ay, bx, by, cx, cy);
 }
 
-int orient3d(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-             const Eigen::Vector3d& d) {
+int orient3d_filtered(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                      const Eigen::Vector3d& d) {
   const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
   const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
   const double wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
@@ -179,6 +179,17 @@ int orient3d(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Ve
   const double bound = kOrient3dBound * permanent;
   if (det > bound) return 1;
   if (-det > bound) return -1;
+  return kUnsettled;
+}
+
+int orient3d(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+             const Eigen::Vector3d& d) {
+  const int s = orient3d_filtered(a, b, c, d);
+  if (s != kUnsettled) return s;
+  // Four points with one coordinate equal lie in an axis-aligned plane: exactly 0 (the flat
+  // faces of CAD parts, the polar ring of a lat-long sphere), without the expansions.
+  for (int k = 0; k < 3; ++k)
+    if (a[k] == b[k] && a[k] == c[k] && a[k] == d[k]) return 0;
   return orient3d_exact(a, b, c, d);
 }
 

@@ -26,6 +26,14 @@ int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 int orient3d(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
              const Eigen::Vector3d& d);
 
+/// What orient3d_filtered returns when the double evaluation does not settle the sign.
+inline constexpr int kUnsettled = 2;
+
+/// orient3d's sign when its double evaluation settles it (the filter above), else kUnsettled:
+/// for callers that have a cheaper way to their answer than the exact sign. Never wrong.
+int orient3d_filtered(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                      const Eigen::Vector3d& d);
+
 /// orient2d of the projections of a, b, c that drop coordinate `axis` (0, 1 or 2), keeping the
 /// coordinates (axis+1)%3 and (axis+2)%3 in that order: the sign of component `axis` of
 /// (b - a) x (c - a). All three are 0 exactly when a, b, c are collinear.

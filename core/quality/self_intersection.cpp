@@ -10,7 +10,9 @@ namespace {
 
 using predicates::orient2d;
 using predicates::orient2d_projected;
+using predicates::kUnsettled;
 using predicates::orient3d;
+using predicates::orient3d_filtered;
 using Tri = std::array<Vec3, 3>;
 
 // ---- In a coordinate plane (a projection dropping one axis) ----
@@ -202,16 +204,73 @@ bool segment_meets_beyond(const Vec3& a, const Vec3& b, const Tri& f, const int*
   return false;
 }
 
+// Whether a plane through v settles, from double evaluations alone, that a = (v, a1, a2) and
+// b = (v, b1, b2) meet at most at v: one triangle on a closed side of it and the other, but
+// v, strictly on the other side. The planes tried hold v, one of a1, a2, b1, b2 and the point
+// z a face size from v along the faces' mean unit normal. Around a vertex whose faces are
+// nearly coplanar (a lat-long pole: hundreds of slivers), the faces' own planes leave their
+// orientations to exact arithmetic; these planes cross the fan steeply. Only signs that
+// orient3d_filtered settles are used (z is just some point: any plane through v would do),
+// so true is exact; false says nothing.
+bool apart_through_vertex(const Vec3& v, const Vec3& a1, const Vec3& a2, const Vec3& b1, const Vec3& b2) {
+  const Vec3 na = (a1 - v).cross(a2 - v), nb = (b1 - v).cross(b2 - v);
+  const double la = na.norm(), lb = nb.norm();
+  if (!(la > 0) || !(lb > 0)) return false;
+  const double size = std::max({(a1 - v).norm(), (a2 - v).norm(), (b1 - v).norm(), (b2 - v).norm()});
+  const Vec3 z = v + size * (na / la + nb / lb);
+  if (!z.allFinite()) return false;
+  const Vec3* p[4] = {&a1, &a2, &b1, &b2};
+  for (int k = 0; k < 4; ++k) {
+    int side[4];
+    bool settled = true;
+    for (int i = 0; i < 4 && settled; ++i) {
+      side[i] = i == k ? 0 : orient3d_filtered(v, *p[k], z, *p[i]);
+      settled = side[i] != kUnsettled;
+    }
+    if (!settled) continue;
+    // p[k]'s triangle on the closed side (p[k] on the plane), the other one strictly beyond.
+    const int own = k < 2 ? 0 : 2, other = 2 - own;
+    const int beyond = side[other], rest = side[k == own ? own + 1 : own];
+    if (beyond != 0 && side[other + 1] == beyond && rest != beyond) return true;
+  }
+  return false;
+}
+
+// The same across a shared edge: a = (u, w, x), b = (u, w, y), u != w. A plane through u, w
+// and a point off both faces along the difference of their unit normals (as given, an unfolded
+// pair's normals point apart), with x and y settled strictly on opposite sides, leaves them
+// only the segment [u, w] in common.
+bool apart_across_edge(const Vec3& u, const Vec3& w, const Vec3& x, const Vec3& y) {
+  const Vec3 na = (w - u).cross(x - u), nb = (w - u).cross(y - u);
+  const double la = na.norm(), lb = nb.norm();
+  if (!(la > 0) || !(lb > 0)) return false;
+  const Vec3 z = u + (w - u).norm() * (na / la - nb / lb);
+  if (!z.allFinite()) return false;
+  const int sx = orient3d_filtered(u, w, z, x), sy = orient3d_filtered(u, w, z, y);
+  return sx != kUnsettled && sy != kUnsettled && sx == -sy;
+}
+
+bool same_strict_sign(const int s[2]) { return s[0] * s[1] > 0; }
+
 // a = (v, a1, a2), b = (v, b1, b2): a common point other than v. Every point of a but v is
 // v + s (a1 - v) + t (a2 - v) with s, t >= 0 and s + t > 0, so when a1 and a2 lie strictly on
 // one side of b's plane (which holds v) so does all of a but v, and the two meet only at v:
 // the common case of two faces around a vertex, settled with two orientations (which the
-// full test below reuses, so faces in one plane cost no more).
+// full test below reuses, so faces in one plane cost no more). Where the double evaluations
+// of those orientations do not settle them, apart_through_vertex may, before exact arithmetic.
 bool meet_beyond_vertex(const Tri& a, const Tri& b) {
-  const int sa[2] = {orient3d(b[0], b[1], b[2], a[1]), orient3d(b[0], b[1], b[2], a[2])};
-  if (sa[0] * sa[1] > 0) return false;
-  const int sb[2] = {orient3d(a[0], a[1], a[2], b[1]), orient3d(a[0], a[1], a[2], b[2])};
-  if (sb[0] * sb[1] > 0) return false;
+  int sa[2] = {orient3d_filtered(b[0], b[1], b[2], a[1]), orient3d_filtered(b[0], b[1], b[2], a[2])};
+  const bool sa_settled = sa[0] != kUnsettled && sa[1] != kUnsettled;
+  if (sa_settled && same_strict_sign(sa)) return false;
+  int sb[2] = {orient3d_filtered(a[0], a[1], a[2], b[1]), orient3d_filtered(a[0], a[1], a[2], b[2])};
+  const bool sb_settled = sb[0] != kUnsettled && sb[1] != kUnsettled;
+  if (sb_settled && same_strict_sign(sb)) return false;
+  if ((!sa_settled || !sb_settled) && apart_through_vertex(a[0], a[1], a[2], b[1], b[2])) return false;
+  for (int i = 0; i < 2; ++i) {
+    if (sa[i] == kUnsettled) sa[i] = orient3d(b[0], b[1], b[2], a[i + 1]);
+    if (sb[i] == kUnsettled) sb[i] = orient3d(a[0], a[1], a[2], b[i + 1]);
+  }
+  if (same_strict_sign(sa) || same_strict_sign(sb)) return false;
   return segment_meets_beyond(a[1], a[2], b, sa) || segment_meets_beyond(b[1], b[2], a, sb);
 }
 
@@ -219,7 +278,9 @@ bool meet_beyond_vertex(const Tri& a, const Tri& b) {
 bool meet_beyond_edge(const Tri& a, const Tri& b) {
   const Vec3 &u = a[0], &w = a[1], &x = a[2], &y = b[2];
   if (u == w) return meet_beyond_vertex(a, b);
-  // Faces that are not coplanar meet on the line uw only, in [u, w].
+  // Faces that are not coplanar meet on the line uw only, in [u, w]; nor do faces that a
+  // plane through uw separates (the usual case of nearly coplanar neighbours).
+  if (orient3d_filtered(u, w, x, y) != kUnsettled || apart_across_edge(u, w, x, y)) return false;
   if (orient3d(u, w, x, y) != 0) return false;
   for (int axis = 0; axis < 3; ++axis) {
     const int sx = orient2d_projected(u, w, x, axis);

@@ -160,6 +160,46 @@ TEST(Predicates, Orient3dMatchesIntegerArithmetic) {
   EXPECT_GT(naive_wrong, 100);
 }
 
+// Points in an axis-aligned plane (one coordinate shared by all four) are coplanar, which
+// orient3d settles without its expansions; one point an ulp or an integer off that plane is
+// not, whatever the other coordinates (nearly collinear, 2^30 apart): against 128-bit integers.
+TEST(Predicates, Orient3dInAxisAlignedPlanesMatchesIntegerArithmetic) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int64_t> coord(-(int64_t{1} << 30), int64_t{1} << 30);
+  std::uniform_int_distribution<int> pick(0, 2), off(-2, 2);
+  int zeros = 0, off_plane = 0;
+  for (int n = 0; n < 20000; ++n) {
+    std::array<Vec3, 4> p;
+    for (auto& x : p)
+      for (int k = 0; k < 3; ++k) x[k] = static_cast<double>(coord(rng) / 4);
+    if (n % 3 == 0) p[2] = Vec3(std::round((p[0][0] + p[1][0]) / 2), std::round((p[0][1] + p[1][1]) / 2),
+                                std::round((p[0][2] + p[1][2]) / 2));  // nearly collinear
+    const int k = pick(rng);
+    for (auto& x : p) x[k] = p[0][k];
+    const int moved = n % 5;  // 4: none
+    if (moved < 4) p[static_cast<size_t>(moved)][k] += off(rng);
+    const int expected = orient3d_int(p[0], p[1], p[2], p[3]);
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), expected) << n;
+    ASSERT_EQ(orient3d(p[3], p[1], p[0], p[2]), expected) << n;
+    zeros += expected == 0;
+    off_plane += expected != 0;
+  }
+  EXPECT_GT(zeros, 5000);
+  EXPECT_GT(off_plane, 5000);
+  // a, b, c in the plane z = 0 and collinear to 2^-52 (their cross product is 1, against
+  // terms of 2^52): the double evaluation cannot settle d = (5, 3, +-1), which is off it.
+  const Vec3 p0(0, 0, 0), p1(0x1p26, 0x1p26 + 1, 0), p2(0x1p26 - 1, 0x1p26, 0);
+  EXPECT_EQ(orient3d(p0, p1, p2, Vec3(5, 3, 1)), 1);
+  EXPECT_EQ(orient3d(p0, p1, p2, Vec3(5, 3, -1)), -1);
+  EXPECT_EQ(orient3d(p0, p1, p2, Vec3(5, 3, 0)), 0);
+  EXPECT_EQ(predicates::orient3d_filtered(p0, p1, p2, Vec3(5, 3, 1)), predicates::kUnsettled);
+  // An ulp off the plane z = 0.1 at a far point: not coplanar.
+  const Vec3 a(0, 0, 0.1), b(1e6, 1, 0.1), c(1, 1e6, 0.1);
+  EXPECT_EQ(orient3d(a, b, c, Vec3(3, 7, 0.1)), 0);
+  EXPECT_EQ(orient3d(a, b, c, Vec3(3, 7, std::nextafter(0.1, 1.0))), orient3d(a, b, c, Vec3(3, 7, 1)));
+  EXPECT_EQ(orient3d(a, b, c, Vec3(3, 7, std::nextafter(0.1, 0.0))), orient3d(a, b, c, Vec3(3, 7, -1)));
+}
+
 // ---- Pair test: constructed cases ----
 
 const Vec3 kO(0, 0, 0), kX(1, 0, 0), kY(0, 1, 0);
@@ -400,6 +440,62 @@ TEST(TrianglePair, MatchesMinkowskiOracleOnIntegerGrid) {
   }
   EXPECT_GT(std::min(met[0], met[1]), 500);
   EXPECT_GT(std::min(beyond[0], beyond[1]), 500);
+}
+
+// Flat and nearly flat fans, as around a lat-long pole or on a CAD part's flat side: faces
+// around a shared vertex (and across a shared edge) at most a unit in a few thousand out of
+// one plane, often exactly in it, where the faces' own planes are left to exact arithmetic and
+// separating planes through the shared vertex or edge settle most pairs first. Against the
+// integer oracles (coordinates small enough for their 64-bit products): the cones at v share
+// a direction (vertex), or the faces are coplanar with their far vertices on one side of the
+// edge (edge).
+TEST(TrianglePair, NearlyFlatFansMatchIntegerOracles) {
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> wide(-3000, 3000), low(-1, 1);
+  auto point = [&] { return I3{wide(rng), wide(rng), low(rng)}; };
+  int beyond[2] = {0, 0};
+  for (int n = 0; n < 6000; ++n) {
+    const I3 v = n % 2 ? I3{0, 0, 0} : point();
+    const std::array<I3, 2> a{point(), point()}, b{point(), point()};
+    std::vector<I3> dirs;
+    bool degenerate = false;
+    for (const auto* side : {&a, &b}) {
+      const I3 g0 = sub((*side)[0], v), g1 = sub((*side)[1], v);
+      degenerate |= cross(g0, g1) == I3{0, 0, 0};
+      dirs.push_back(side == &a ? g0 : sub(I3{0, 0, 0}, g0));
+      dirs.push_back(side == &a ? g1 : sub(I3{0, 0, 0}, g1));
+    }
+    if (degenerate) continue;
+    const bool expected = origin_in_hull(dirs);
+    ++beyond[expected];
+    ASSERT_EQ(intersect_checked(tri(to_vec(v), to_vec(a[0]), to_vec(a[1]), {0, 1, 2}),
+                                tri(to_vec(v), to_vec(b[0]), to_vec(b[1]), {0, 3, 4})),
+              expected)
+        << n;
+  }
+  EXPECT_GT(std::min(beyond[0], beyond[1]), 1000);
+  int folded[2] = {0, 0};
+  for (int n = 0; n < 6000; ++n) {
+    I3 u = point(), w = point(), x = point(), y = point();
+    if (n % 3 == 0) x[2] = y[2] = u[2] = w[2] = 1;  // exactly coplanar, an axis plane
+    if (n % 3 == 1) {  // exactly coplanar, a tilted plane: i e1 + j e2 for integers i, j
+      std::uniform_int_distribution<int> small(-20, 20), step(-100, 100);
+      const I3 e1{small(rng), small(rng), small(rng)}, e2{small(rng), small(rng), small(rng)};
+      for (I3* p : {&u, &w, &x, &y}) {
+        const int64_t i = step(rng), j = step(rng);
+        *p = {i * e1[0] + j * e2[0], i * e1[1] + j * e2[1], i * e1[2] + j * e2[2]};
+      }
+    }
+    const I3 e = sub(w, u), nx = cross(e, sub(x, u)), ny = cross(e, sub(y, u));
+    if (nx == I3{0, 0, 0} || ny == I3{0, 0, 0}) continue;
+    const bool expected = orient(u, w, x, y) == 0 && dot(nx, ny) > 0;
+    ++folded[expected];
+    ASSERT_EQ(intersect_checked(tri(to_vec(u), to_vec(w), to_vec(x), {0, 1, 2}),
+                                tri(to_vec(w), to_vec(u), to_vec(y), {1, 0, 3})),
+              expected)
+        << n;
+  }
+  EXPECT_GT(std::min(folded[0], folded[1]), 1000);
 }
 
 // ---- Meshes ----
