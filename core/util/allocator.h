@@ -11,7 +11,7 @@ namespace remesh {
 /// process would otherwise mmap and page-fault every large block anew on each use (glibc
 /// raises its mmap threshold only as blocks are freed, and returns the top of the heap past
 /// 128 KiB): a job's per-iteration arrays, mesh copies and hierarchies are that. Measured on
-/// the 100k sphere adapt job through the CLI: 4.55 -> 4.0 s, 102k -> 38k page faults, peak
+/// the 100k sphere adapt job through the CLI: 4.55 -> 4.0 s, 101k -> 38k page faults, peak
 /// RSS 156 -> 160 MB. Call it once, first thing in main.
 inline void keep_freed_memory_for_reuse() {
   ::mallopt(M_MMAP_THRESHOLD, 64 << 20);

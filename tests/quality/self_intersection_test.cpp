@@ -1,56 +1,21 @@
+// The triangle pair test (core/quality/self_intersection.h: triangles_intersect): constructed
+// cases and independent integer oracles.
 #include "core/quality/self_intersection.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
+#include <array>
 #include <random>
-#include <string>
-
-#include "core/io/mesh_io.h"
-#include "core/quality/predicates.h"
-#include "core/shapes/generators.h"
-#include "core/shapes/reference_surfaces.h"
+#include <vector>
 
 namespace remesh {
 namespace {
 
-using predicates::orient2d;
-using predicates::orient3d;
 using quality::TriangleRef;
 using quality::triangles_intersect;
 
-__extension__ typedef __int128 Int128;
-
 constexpr double kU = 0x1p-53;  // ulp of 0.5
-
-int sign_of(Int128 v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
-
-// ((b - a) x (c - a)) . (d - a) in integer arithmetic (coordinates integers below 2^30).
-int orient3d_int(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  Int128 u[3], v[3], w[3];
-  for (int k = 0; k < 3; ++k) {
-    u[k] = static_cast<Int128>(b[k]) - static_cast<Int128>(a[k]);
-    v[k] = static_cast<Int128>(c[k]) - static_cast<Int128>(a[k]);
-    w[k] = static_cast<Int128>(d[k]) - static_cast<Int128>(a[k]);
-  }
-  const Int128 n0 = u[1] * v[2] - u[2] * v[1], n1 = u[2] * v[0] - u[0] * v[2],
-               n2 = u[0] * v[1] - u[1] * v[0];
-  return sign_of(n0 * w[0] + n1 * w[1] + n2 * w[2]);
-}
-
-// The same determinant in plain double arithmetic.
-int orient3d_naive(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const double det = ((b - a).cross(c - a)).dot(d - a);
-  return det > 0 ? 1 : (det < 0 ? -1 : 0);
-}
-
-int orient2d_naive(double ax, double ay, double bx, double by, double cx, double cy) {
-  const double det = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-  return det > 0 ? 1 : (det < 0 ? -1 : 0);
-}
 
 TriangleRef tri(const Vec3& a, const Vec3& b, const Vec3& c, std::array<int, 3> ids = {-1, -1, -1}) {
   return TriangleRef{{a, b, c}, ids};
@@ -71,133 +36,6 @@ bool intersect_checked(const TriangleRef& a, const TriangleRef& b) {
     EXPECT_EQ(triangles_intersect(rb, ra), r) << "swapped, rotation " << s;
   }
   return r;
-}
-
-// ---- Predicates ----
-
-TEST(Predicates, BasicSigns) {
-  EXPECT_EQ(orient2d(0, 0, 1, 0, 0, 1), 1);
-  EXPECT_EQ(orient2d(0, 0, 0, 1, 1, 0), -1);
-  EXPECT_EQ(orient2d(0, 0, 1, 1, 3, 3), 0);
-  EXPECT_EQ(orient2d(1, 1, 1, 1, 1, 1), 0);
-  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-  EXPECT_EQ(orient3d(a, b, c, Vec3(0.2, 0.3, 1)), 1);
-  EXPECT_EQ(orient3d(a, b, c, Vec3(0.2, 0.3, -1)), -1);
-  EXPECT_EQ(orient3d(a, b, c, Vec3(5, -7, 0)), 0);
-  EXPECT_EQ(orient3d(a, b, Vec3(2, 0, 0), Vec3(0, 0, 1)), 0);  // collinear a, b, c
-  // orient2d_projected(axis) is the sign of component axis of (b - a) x (c - a).
-  const Vec3 p(0.1, 0.7, -0.4), q(1.3, -0.2, 0.5), r(-0.6, 0.9, 1.1);
-  const Vec3 n = (q - p).cross(r - p);
-  for (int axis = 0; axis < 3; ++axis)
-    EXPECT_EQ(predicates::orient2d_projected(p, q, r, axis), n[axis] > 0 ? 1 : -1);
-}
-
-// The classroom example of Kettner et al. (2008): points 0.5 + i ulp near the line y = x,
-// against (12, 12) and (24, 24); the exact sign is sign(j - i).
-TEST(Predicates, Orient2dNearCollinearGridIsExact) {
-  int naive_wrong = 0;
-  for (int i = 0; i < 64; ++i)
-    for (int j = 0; j < 64; ++j) {
-      const double px = 0.5 + i * kU, py = 0.5 + j * kU;
-      const int expected = (j > i) - (j < i);
-      EXPECT_EQ(orient2d(px, py, 12, 12, 24, 24), expected) << i << " " << j;
-      EXPECT_EQ(orient2d(12, 12, 24, 24, px, py), expected) << i << " " << j;
-      naive_wrong += orient2d_naive(px, py, 12, 12, 24, 24) != expected;
-    }
-  EXPECT_GT(naive_wrong, 0) << "the grid no longer defeats plain double evaluation";
-}
-
-// The plane x = y through a, b, c; d = (0.5 + i u, 0.5 + j u, 0.3) lies on the normal's side
-// exactly when i > j. Also with d near (1e8, 1e8) (ulp 2^-26 there) and a plane spanning
-// 2e8, where d - a rounds.
-TEST(Predicates, Orient3dNearCoplanarIsExact) {
-  for (const double shift : {0.0, 1e8}) {
-    const double u = shift == 0 ? kU : 0x1p-26;
-    const Vec3 a = shift == 0 ? Vec3(12, 12, -1) : Vec3(-shift, -shift, -1);
-    const Vec3 b = shift == 0 ? Vec3(24, 24, 0) : Vec3(shift + 24, shift + 24, 0);
-    const Vec3 c = shift == 0 ? Vec3(0, 0, 2) : Vec3(3, 3, 2);
-    int naive_wrong = 0;
-    for (int i = -20; i <= 20; ++i)
-      for (int j = -20; j <= 20; ++j) {
-        const Vec3 d(shift + 0.5 + i * u, shift + 0.5 + j * u, 0.3);
-        const int expected = (i > j) - (i < j);
-        EXPECT_EQ(orient3d(a, b, c, d), expected) << shift << " " << i << " " << j;
-        EXPECT_EQ(orient3d(d, a, b, c), -expected) << shift << " " << i << " " << j;
-        naive_wrong += orient3d_naive(a, b, c, d) != expected;
-      }
-    EXPECT_GT(naive_wrong, 0) << "shift " << shift << ": plain double evaluation is right everywhere";
-  }
-}
-
-// Large integer coordinates (exact doubles): nearly coplanar quadruples, checked against
-// 128-bit integer arithmetic. Products reach 2^93, far beyond double precision.
-TEST(Predicates, Orient3dMatchesIntegerArithmetic) {
-  std::mt19937_64 rng(7);
-  std::uniform_int_distribution<int64_t> coord(-(int64_t{1} << 30), int64_t{1} << 30);
-  std::uniform_real_distribution<double> t(-1.5, 1.5);
-  std::uniform_int_distribution<int> offset(-1, 1);
-  int zeros = 0, naive_wrong = 0;
-  for (int n = 0; n < 20000; ++n) {
-    Vec3 a, b, c, d;
-    for (int k = 0; k < 3; ++k) {
-      a[k] = static_cast<double>(coord(rng) / 2);
-      b[k] = static_cast<double>(coord(rng) / 2);
-      c[k] = static_cast<double>(coord(rng) / 2);
-    }
-    const double s = t(rng), r = t(rng);
-    for (int k = 0; k < 3; ++k)
-      d[k] = std::round(a[k] + s * (b[k] - a[k]) + r * (c[k] - a[k])) + offset(rng);
-    if (n % 4 == 0) d = Vec3(std::round((a[0] + b[0]) / 2), std::round((a[1] + b[1]) / 2), std::round((a[2] + b[2]) / 2));
-    if (n % 8 == 0) c = 2 * b - a;  // collinear a, b, c
-    const int expected = orient3d_int(a, b, c, d);
-    ASSERT_EQ(orient3d(a, b, c, d), expected) << n;
-    ASSERT_EQ(orient3d(b, c, a, d), expected) << n;
-    ASSERT_EQ(orient3d(b, a, c, d), -expected) << n;
-    zeros += expected == 0;
-    naive_wrong += orient3d_naive(a, b, c, d) != expected;
-  }
-  EXPECT_GT(zeros, 1000);
-  EXPECT_GT(naive_wrong, 100);
-}
-
-// Points in an axis-aligned plane (one coordinate shared by all four) are coplanar, which
-// orient3d settles without its expansions; one point an ulp or an integer off that plane is
-// not, whatever the other coordinates (nearly collinear, 2^30 apart): against 128-bit integers.
-TEST(Predicates, Orient3dInAxisAlignedPlanesMatchesIntegerArithmetic) {
-  std::mt19937_64 rng(5);
-  std::uniform_int_distribution<int64_t> coord(-(int64_t{1} << 30), int64_t{1} << 30);
-  std::uniform_int_distribution<int> pick(0, 2), off(-2, 2);
-  int zeros = 0, off_plane = 0;
-  for (int n = 0; n < 20000; ++n) {
-    std::array<Vec3, 4> p;
-    for (auto& x : p)
-      for (int k = 0; k < 3; ++k) x[k] = static_cast<double>(coord(rng) / 4);
-    if (n % 3 == 0) p[2] = Vec3(std::round((p[0][0] + p[1][0]) / 2), std::round((p[0][1] + p[1][1]) / 2),
-                                std::round((p[0][2] + p[1][2]) / 2));  // nearly collinear
-    const int k = pick(rng);
-    for (auto& x : p) x[k] = p[0][k];
-    const int moved = n % 5;  // 4: none
-    if (moved < 4) p[static_cast<size_t>(moved)][k] += off(rng);
-    const int expected = orient3d_int(p[0], p[1], p[2], p[3]);
-    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), expected) << n;
-    ASSERT_EQ(orient3d(p[3], p[1], p[0], p[2]), expected) << n;
-    zeros += expected == 0;
-    off_plane += expected != 0;
-  }
-  EXPECT_GT(zeros, 5000);
-  EXPECT_GT(off_plane, 5000);
-  // a, b, c in the plane z = 0 and collinear to 2^-52 (their cross product is 1, against
-  // terms of 2^52): the double evaluation cannot settle d = (5, 3, +-1), which is off it.
-  const Vec3 p0(0, 0, 0), p1(0x1p26, 0x1p26 + 1, 0), p2(0x1p26 - 1, 0x1p26, 0);
-  EXPECT_EQ(orient3d(p0, p1, p2, Vec3(5, 3, 1)), 1);
-  EXPECT_EQ(orient3d(p0, p1, p2, Vec3(5, 3, -1)), -1);
-  EXPECT_EQ(orient3d(p0, p1, p2, Vec3(5, 3, 0)), 0);
-  EXPECT_EQ(predicates::orient3d_filtered(p0, p1, p2, Vec3(5, 3, 1)), predicates::kUnsettled);
-  // An ulp off the plane z = 0.1 at a far point: not coplanar.
-  const Vec3 a(0, 0, 0.1), b(1e6, 1, 0.1), c(1, 1e6, 0.1);
-  EXPECT_EQ(orient3d(a, b, c, Vec3(3, 7, 0.1)), 0);
-  EXPECT_EQ(orient3d(a, b, c, Vec3(3, 7, std::nextafter(0.1, 1.0))), orient3d(a, b, c, Vec3(3, 7, 1)));
-  EXPECT_EQ(orient3d(a, b, c, Vec3(3, 7, std::nextafter(0.1, 0.0))), orient3d(a, b, c, Vec3(3, 7, -1)));
 }
 
 // ---- Pair test: constructed cases ----
@@ -391,6 +229,22 @@ bool origin_in_hull(const std::vector<I3>& p) {
   return false;
 }
 
+// The directions at v of the cone of (v, a0, a1) and, negated, of (v, b0, b1), zero ones left
+// out: the origin lies in their hull exactly when the two cones share a direction.
+std::vector<I3> opposed_cone_directions(const I3& v, const std::array<I3, 2>& a, const std::array<I3, 2>& b) {
+  std::vector<I3> dirs;
+  for (const I3& x : a)
+    if (x != v) dirs.push_back(sub(x, v));
+  for (const I3& x : b)
+    if (x != v) dirs.push_back(sub(v, x));
+  return dirs;
+}
+
+// Whether the directions from v to s[0] and s[1] are parallel (or one is zero).
+bool parallel_at(const I3& v, const std::array<I3, 2>& s) {
+  return cross(sub(s[0], v), sub(s[1], v)) == I3{0, 0, 0};
+}
+
 Vec3 to_vec(const I3& a) {
   return Vec3(static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2]));
 }
@@ -420,15 +274,11 @@ TEST(TrianglePair, MatchesMinkowskiOracleOnIntegerGrid) {
   for (int n = 0; n < 4000; ++n) {
     const I3 v = point();
     const std::array<I3, 2> a{point(), point()}, b{point(), point()};
-    std::vector<I3> dirs;
-    bool line = false;
-    for (const auto* side : {&a, &b}) {
-      const I3 g0 = sub((*side)[0], v), g1 = sub((*side)[1], v);
-      line |= cross(g0, g1) == I3{0, 0, 0} && dot(g0, g1) < 0;
-      for (const I3& g : {g0, g1})
-        if (g != I3{0, 0, 0}) dirs.push_back(side == &a ? g : sub(I3{0, 0, 0}, g));
-    }
-    if (line) continue;
+    const auto line = [&](const std::array<I3, 2>& s) {
+      return parallel_at(v, s) && dot(sub(s[0], v), sub(s[1], v)) < 0;
+    };
+    if (line(a) || line(b)) continue;
+    const std::vector<I3> dirs = opposed_cone_directions(v, a, b);
     const bool has_a = std::any_of(a.begin(), a.end(), [&](const I3& x) { return x != v; });
     const bool has_b = std::any_of(b.begin(), b.end(), [&](const I3& x) { return x != v; });
     const bool expected = has_a && has_b && origin_in_hull(dirs);
@@ -457,16 +307,8 @@ TEST(TrianglePair, NearlyFlatFansMatchIntegerOracles) {
   for (int n = 0; n < 6000; ++n) {
     const I3 v = n % 2 ? I3{0, 0, 0} : point();
     const std::array<I3, 2> a{point(), point()}, b{point(), point()};
-    std::vector<I3> dirs;
-    bool degenerate = false;
-    for (const auto* side : {&a, &b}) {
-      const I3 g0 = sub((*side)[0], v), g1 = sub((*side)[1], v);
-      degenerate |= cross(g0, g1) == I3{0, 0, 0};
-      dirs.push_back(side == &a ? g0 : sub(I3{0, 0, 0}, g0));
-      dirs.push_back(side == &a ? g1 : sub(I3{0, 0, 0}, g1));
-    }
-    if (degenerate) continue;
-    const bool expected = origin_in_hull(dirs);
+    if (parallel_at(v, a) || parallel_at(v, b)) continue;
+    const bool expected = origin_in_hull(opposed_cone_directions(v, a, b));
     ++beyond[expected];
     ASSERT_EQ(intersect_checked(tri(to_vec(v), to_vec(a[0]), to_vec(a[1]), {0, 1, 2}),
                                 tri(to_vec(v), to_vec(b[0]), to_vec(b[1]), {0, 3, 4})),
@@ -496,204 +338,6 @@ TEST(TrianglePair, NearlyFlatFansMatchIntegerOracles) {
         << n;
   }
   EXPECT_GT(std::min(folded[0], folded[1]), 1000);
-}
-
-// ---- Meshes ----
-
-quality::FacePairs brute_force_pairs(const TriMesh& mesh) {
-  quality::FacePairs out;
-  std::vector<TriangleRef> tris;
-  for (auto f : mesh.faces()) tris.push_back(quality::face_triangle(mesh, f));
-  for (size_t i = 0; i < tris.size(); ++i)
-    for (size_t j = i + 1; j < tris.size(); ++j)
-      if (triangles_intersect(tris[i], tris[j]))
-        out.emplace_back(FaceHandle(static_cast<int>(i)), FaceHandle(static_cast<int>(j)));
-  return out;
-}
-
-// Every vertex moved by up to `amplitude` in a random direction, then (grid > 0) rounded to
-// multiples of `grid`, which makes many exactly coplanar, collinear and touching faces.
-TriMesh jittered(TriMesh mesh, double amplitude, double grid, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (auto v : mesh.vertices()) {
-    Vec3 p = mesh.point(v) + amplitude * Vec3(u(rng), u(rng), u(rng));
-    if (grid > 0)
-      for (int k = 0; k < 3; ++k) p[k] = grid * std::round(p[k] / grid);
-    mesh.point(v) = p;
-  }
-  return mesh;
-}
-
-TEST(SelfIntersection, CleanClosedMeshesHaveNone) {
-  EXPECT_EQ(quality::count_self_intersections(shapes::icosphere(3)), 0);
-  EXPECT_EQ(quality::count_self_intersections(shapes::latlong_mesh(shapes::Sphere(1.0), 40, 40)), 0);
-  EXPECT_EQ(quality::count_self_intersections(shapes::latlong_mesh(shapes::Ellipsoid(1, 2, 3), 30, 50)), 0);
-  const TriMesh torus = shapes::marching_mesh(shapes::Torus(1.0, 0.3), 0.1);
-  ASSERT_GT(torus.n_faces(), 1000u);
-  EXPECT_EQ(quality::count_self_intersections(torus), 0);
-}
-
-TEST(SelfIntersection, MatchesBruteForceOnFoldedMeshes) {
-  const TriMesh base = shapes::icosphere(2);  // 320 faces, edges about 0.3
-  int64_t total = 0;
-  for (uint32_t seed = 1; seed <= 12; ++seed) {
-    const double amplitude = 0.05 * seed;
-    const double grid = seed % 3 == 0 ? 0.125 : (seed % 3 == 1 ? 0.0 : 0.0625);
-    const TriMesh m = jittered(base, amplitude, grid, seed);
-    const auto expected = brute_force_pairs(m);
-    EXPECT_EQ(quality::self_intersecting_pairs(m, 1), expected) << "seed " << seed;
-    EXPECT_EQ(quality::self_intersecting_pairs(m, 3), expected) << "seed " << seed;
-    EXPECT_EQ(quality::count_self_intersections(m), static_cast<int64_t>(expected.size()));
-    total += static_cast<int64_t>(expected.size());
-    // Per-face queries agree with the pair list.
-    const quality::SelfIntersectionIndex index(m);
-    std::vector<bool> involved(m.n_faces(), false);
-    for (const auto& [f, g] : expected) involved[f.idx()] = involved[g.idx()] = true;
-    for (auto f : m.faces()) {
-      ASSERT_EQ(index.face_intersects_any(f), involved[f.idx()]) << "seed " << seed;
-      const auto hits = index.intersecting_faces(index.triangle(f), std::vector<FaceHandle>{f});
-      ASSERT_EQ(hits.empty(), !involved[f.idx()]);
-    }
-  }
-  EXPECT_GT(total, 200) << "the perturbations no longer fold the sphere";
-}
-
-// An index refitted to moved vertices answers as one built on them: from a clean sphere to
-// folded ones and back, each time against brute force.
-TEST(SelfIntersection, RefittedIndexMatchesBruteForce) {
-  const TriMesh base = shapes::icosphere(2);
-  quality::SelfIntersectionIndex index(base);
-  int64_t total = 0;
-  for (uint32_t seed = 1; seed <= 8; ++seed) {
-    const TriMesh m = seed == 8 ? base : jittered(base, 0.06 * seed, seed % 2 ? 0.0 : 0.125, seed);
-    index.refit(m);
-    const auto expected = brute_force_pairs(m);
-    EXPECT_EQ(index.pairs(1), expected) << "seed " << seed;
-    EXPECT_EQ(index.pairs(2), expected) << "seed " << seed;
-    for (auto f : m.faces())
-      ASSERT_EQ(index.face_intersects_any(f),
-                std::any_of(expected.begin(), expected.end(),
-                            [&](const auto& p) { return p.first == f || p.second == f; }))
-          << "seed " << seed;
-    total += static_cast<int64_t>(expected.size());
-  }
-  EXPECT_GT(total, 100) << "the perturbations no longer fold the sphere";
-  EXPECT_TRUE(index.pairs().empty());  // back at the clean sphere
-}
-
-// refit_pairs keeps the pairs of faces that did not move and tests only the moved ones again:
-// after each of 60 rounds that move a vertex and its ring neighbours (far enough to fold,
-// sometimes onto the 1/8 grid, sometimes back), it agrees with brute force on 1 and 3
-// threads, pairs between two moved faces included; a whole-mesh move takes the full join.
-TEST(SelfIntersection, RefitPairsAfterLocalMovesMatchBruteForce) {
-  TriMesh m = jittered(shapes::icosphere(2), 0.1, 0.0, 3);
-  quality::SelfIntersectionIndex one(m), three(m);
-  EXPECT_EQ(one.refit_pairs(m, 1), brute_force_pairs(m));
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::uniform_int_distribution<int> pick(0, static_cast<int>(m.n_vertices()) - 1);
-  const TriMesh start = m;
-  int64_t changed = 0;
-  quality::FacePairs last = brute_force_pairs(m);
-  for (int round = 0; round < 60; ++round) {
-    const VertexHandle v(pick(rng));
-    std::vector<VertexHandle> moved{v};
-    if (round % 2 == 0)
-      for (auto w : m.vv_range(v)) moved.push_back(w);
-    for (auto w : moved) {
-      Vec3 p = round % 10 == 9 ? start.point(w) : m.point(w) + 0.25 * Vec3(u(rng), u(rng), u(rng));
-      if (round % 3 == 0)
-        for (int k = 0; k < 3; ++k) p[k] = 0.125 * std::round(p[k] / 0.125);
-      m.point(w) = p;
-    }
-    const auto expected = brute_force_pairs(m);
-    ASSERT_EQ(one.refit_pairs(m, 1), expected) << "round " << round;
-    ASSERT_EQ(three.refit_pairs(m, 3), expected) << "round " << round;
-    changed += expected != last;
-    last = expected;
-  }
-  EXPECT_GT(changed, 30) << "the moves no longer change the pairs";
-  m = jittered(m, 0.2, 0.0, 9);
-  EXPECT_EQ(one.refit_pairs(m), brute_force_pairs(m));
-}
-
-// Power-of-two scalings are exact, and so are the predicates: the same pairs at every scale,
-// on a mesh full of coplanar, collinear and touching faces (an absolute epsilon would not be).
-TEST(SelfIntersection, PairsAreScaleInvariant) {
-  const TriMesh base = jittered(shapes::icosphere(2), 0.3, 0.125, 5);
-  const auto expected = quality::self_intersecting_pairs(base);
-  ASSERT_GT(expected.size(), 20u);
-  for (const double s : {0x1p-150, 0x1p-30, 0x1p30, 0x1p150}) {
-    TriMesh m = base;
-    for (auto v : m.vertices()) m.point(v) *= s;
-    EXPECT_EQ(quality::self_intersecting_pairs(m), expected) << "scale " << s;
-  }
-}
-
-TriMesh merged(const TriMesh& a, const TriMesh& b) {
-  MeshArrays x = mesh_to_arrays(a);
-  const MeshArrays y = mesh_to_arrays(b);
-  const int offset = static_cast<int>(x.points.size());
-  x.points.insert(x.points.end(), y.points.begin(), y.points.end());
-  for (auto f : y.faces) x.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
-  return mesh_from_arrays(x.points, x.faces);
-}
-
-TEST(SelfIntersection, InterpenetratingSpheres) {
-  TriMesh b = shapes::icosphere(3, 0.8);
-  for (auto v : b.vertices()) b.point(v) += Vec3(1.1, 0.2, 0.1);
-  const TriMesh m = merged(shapes::icosphere(3), b);
-  const auto expected = brute_force_pairs(m);
-  const int64_t count = quality::count_self_intersections(m);
-  EXPECT_GT(count, 50);
-  EXPECT_EQ(count, static_cast<int64_t>(expected.size()));
-  EXPECT_EQ(quality::self_intersecting_pairs(m, 2), expected);
-  // Every pair joins the two spheres.
-  const int first_b = static_cast<int>(shapes::icosphere(3).n_faces());
-  for (const auto& [f, g] : expected) EXPECT_TRUE(f.idx() < first_b && g.idx() >= first_b);
-  // Deleted faces are left out: without the second sphere's faces nothing intersects.
-  TriMesh d = m;
-  for (auto f : d.faces())
-    if (f.idx() >= first_b) d.delete_face(f, false);
-  EXPECT_EQ(quality::count_self_intersections(d), 0);
-  EXPECT_FALSE(quality::SelfIntersectionIndex(d).face_intersects_any(FaceHandle(first_b)));
-  // Moved apart they touch nowhere.
-  TriMesh c = b;
-  for (auto v : c.vertices()) c.point(v) += Vec3(3, 0, 0);
-  EXPECT_EQ(quality::count_self_intersections(merged(shapes::icosphere(3), c)), 0);
-}
-
-TEST(SelfIntersection, IndexQueriesWithForeignTriangles) {
-  const TriMesh m = shapes::icosphere(2);
-  const quality::SelfIntersectionIndex index(m);
-  // A triangle through the sphere's centre cuts it; a small one inside touches nothing.
-  const auto cut = tri(Vec3(-2, -0.1, 0), Vec3(2, -0.1, 0), Vec3(0, 2, 0.05));
-  EXPECT_TRUE(index.intersects_any(cut));
-  EXPECT_GT(index.intersecting_faces(cut).size(), 4u);
-  EXPECT_FALSE(index.intersects_any(tri(Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(0, 0.1, 0))));
-  // Ignoring every face it cuts leaves none.
-  const auto hits = index.intersecting_faces(cut);
-  EXPECT_FALSE(index.intersects_any(cut, hits));
-  // A face's own triangle with its vertex indices meets only itself (same three vertices).
-  const FaceHandle f(17);
-  EXPECT_EQ(index.intersecting_faces(index.triangle(f)), std::vector<FaceHandle>{f});
-  EXPECT_FALSE(index.faces_intersect_any(std::vector<FaceHandle>{FaceHandle(0), FaceHandle(5)}));
-}
-
-// Timing and counts for the record (not asserted: they depend on the machine and build).
-TEST(SelfIntersection, RecordTimesAndCounts) {
-  auto timed = [](const std::string& name, const TriMesh& m) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const int64_t n = quality::count_self_intersections(m);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("[ record ] self-intersections %s: %zu faces, %lld pairs, %.3f s\n", name.c_str(),
-                m.n_faces(), static_cast<long long>(n), s);
-    return n;
-  };
-  EXPECT_EQ(timed("latlong sphere 225x224", shapes::latlong_mesh(shapes::Sphere(1.0), 225, 224)), 0);
-  for (const char* name : {"spot", "stanford-bunny", "fandisk", "teapot", "suzanne", "beetle-alt"})
-    timed(name, io::read_mesh_file(std::string(REMESH_REAL_DATA) + "/" + name + ".obj"));
 }
 
 }  // namespace
