@@ -7,7 +7,7 @@ function(remesh_add_bench name)
 endfunction()
 
 # Each area lists its benchmarks in bench/<area>.cmake.
-foreach(area mesh io fitting optimize adapt evolve features job service)
+foreach(area mesh quality io fitting optimize adapt evolve features job service)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
   endif()

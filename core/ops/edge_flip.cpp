@@ -207,26 +207,33 @@ bool try_flip_if(TriMesh& mesh, EdgeHandle e, const Improves& improves, const Fl
   thread_local FoldCounter folds;
   const std::array<VertexHandle, 4> around{q.a, q.b, q.c, q.d};
   mesh.flip(e);
+  // Flipping back restores the edge but not the faces' sides: OpenMesh keeps each face on
+  // its halfedge of e, so after two flips the two faces have exchanged triangles. The guard
+  // learns the faces' triangles after every flip back, refused or not (it finds faces by the
+  // cells of their last insertion).
+  const std::array<FaceHandle, 2> faces{mesh.face_handle(mesh.halfedge_handle(e, 0)),
+                                        mesh.face_handle(mesh.halfedge_handle(e, 1))};
+  auto refuse = [&] {
+    if (guard) guard->update(faces);
+    return false;
+  };
   // No new intersection [ours]: the two new triangles make no more intersecting pairs than
   // the two old ones did (none, where the mesh has none).
   if (guard) {
-    const std::array<FaceHandle, 2> faces{mesh.face_handle(mesh.halfedge_handle(e, 0)),
-                                          mesh.face_handle(mesh.halfedge_handle(e, 1))};
     const std::array<quality::TriangleRef, 2> made{quality::face_triangle(mesh, faces[0]),
                                                    quality::face_triangle(mesh, faces[1])};
     mesh.flip(e);
+    guard->update(faces);
     if (guard->adds_intersections(made, faces)) return false;
     mesh.flip(e);
   }
   const int after = folds.folded_around(mesh, around);
   if (after > 0) {
     mesh.flip(e);
-    if (after > folds.folded_around(mesh, around)) return false;
+    if (after > folds.folded_around(mesh, around)) return refuse();
     mesh.flip(e);
   }
-  if (guard)
-    guard->update(std::array<FaceHandle, 2>{mesh.face_handle(mesh.halfedge_handle(e, 0)),
-                                            mesh.face_handle(mesh.halfedge_handle(e, 1))});
+  if (guard) guard->update(faces);
   return true;
 }
 

@@ -1,15 +1,14 @@
 #include "core/quality/intersection_guard.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
 namespace remesh::quality {
 namespace {
 
-struct Box {
-  Vec3 lo, hi;
-};
+using Box = IntersectionGuard::Box;
 
 Box box_of(const TriangleRef& t) {
   Box b{t.points[0], t.points[0]};
@@ -75,6 +74,8 @@ void IntersectionGuard::cells_of(const Vec3& lo, const Vec3& hi, std::vector<Key
 
 void IntersectionGuard::insert(FaceHandle f) {
   const Box b = box_of(face_triangle(*mesh_, f));
+  if (boxes_.size() <= static_cast<size_t>(f.idx())) boxes_.resize(mesh_->n_faces());
+  boxes_[static_cast<size_t>(f.idx())] = b;
   std::vector<Key> keys;
   cells_of(b.lo, b.hi, keys);
   for (const Key k : keys) {
@@ -125,8 +126,11 @@ int64_t IntersectionGuard::hits(std::span<const TriangleRef> proposed,
       const FaceHandle f(fi);
       if (mesh_->status(f).deleted()) return false;
       if (std::find(replaced.begin(), replaced.end(), f) != replaced.end()) return false;
+      const Box& fb = boxes_[static_cast<size_t>(fi)];
+      if (!overlap(b, fb)) return false;
       const TriangleRef other = face_triangle(*mesh_, f);
-      return overlap(b, box_of(other)) && triangles_intersect(t, other);
+      assert(box_of(other).lo == fb.lo && box_of(other).hi == fb.hi && "a changed face not updated");
+      return triangles_intersect(t, other);
     };
     cells_of(b.lo, b.hi, keys);
     if (keys.front() == kBigFaces) {  // a triangle over many cells: every face

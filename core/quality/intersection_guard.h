@@ -7,9 +7,9 @@
 /// they change the mesh, and tell it the faces they changed after.
 ///
 /// Faces are found by index: valid while the mesh is not garbage-collected (rebuild the guard
-/// after). A face moved since it was inserted keeps its old cells until update(); queries test
-/// the current positions, so an entry that is out of date costs time, never an answer, as long
-/// as every changed face is updated before the next query.
+/// after). A face moved since it was inserted keeps its old cells until update(), which costs
+/// time, never an answer; but every changed face must be updated before the next query, since
+/// a face's box, kept from its last insertion, decides whether the exact test runs.
 
 #include <cstdint>
 #include <span>
@@ -24,6 +24,9 @@ namespace remesh::quality {
 class IntersectionGuard {
  public:
   using Key = int64_t;  ///< a grid cell (hashed)
+  struct Box {  ///< an axis-aligned box
+    Vec3 lo, hi;
+  };
   /// Grid cells of `cell` (0 = twice the mean edge length) over every face of `mesh`.
   explicit IntersectionGuard(const TriMesh& mesh, double cell = 0);
 
@@ -53,6 +56,9 @@ class IntersectionGuard {
   const TriMesh* mesh_;
   double cell_ = 1;
   std::unordered_map<Key, std::vector<int>> grid_;
+  /// Per face: its box when last inserted (tested before the face's triangle is gathered from
+  /// the mesh, which most candidates never need).
+  std::vector<Box> boxes_;
   mutable std::vector<uint32_t> stamp_;  ///< per face: the query that saw it last
   mutable uint32_t query_ = 0;
 };
