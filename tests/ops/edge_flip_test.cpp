@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "core/quality/quality.h"
+#include "core/quality/self_intersection.h"
+#include "core/shapes/generators.h"
 #include "tests/optimize/planar_meshes.h"
 
 namespace remesh::ops {
@@ -152,5 +154,91 @@ TEST(EdgeFlip, PassesTerminateAndImprove) {
   EXPECT_EQ(m.n_faces(), static_cast<size_t>(2 * 12 * 12));
 }
 
+}  // namespace
+}  // namespace remesh::ops
+
+namespace remesh::ops {
+namespace {
+
+// The intersection guard of a pass [ours] against the exact whole-mesh count: two noisy
+// shells 1.5 % of a radius apart (an icosphere inside a scaled copy, vertices moved by up to
+// a third of an edge), flipped by each criterion, never gain an intersecting pair. A refused
+// flip is two flips, which leave the quad's two faces with each other's triangles (OpenMesh
+// keeps a face on its halfedge of the edge); a pass that did not re-insert them into its guard
+// missed them in later queries and made intersections here.
+TEST(EdgeFlip, GuardedPassesAddNoIntersectionBetweenCloseShells) {
+  int64_t refused_somewhere = 0;
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    TriMesh m = shapes::icosphere(3);
+    const auto nv = static_cast<int>(m.n_vertices());
+    std::vector<Vec3> p;
+    std::vector<std::array<int, 3>> f;
+    for (int shell = 0; shell < 2; ++shell) {
+      const double r = shell == 0 ? 1.0 : 1.005;
+      for (auto v : m.vertices()) p.push_back(r * m.point(v));
+      for (auto fh : m.faces()) {
+        std::array<int, 3> t{};
+        int k = 0;
+        for (auto v : m.fv_range(fh)) t[static_cast<size_t>(k++)] = v.idx() + shell * nv;
+        f.push_back(t);
+      }
+    }
+    // Tangential noise of up to a third of an edge (0.1 at level 3), fixed per seed.
+    uint32_t s = seed * 2654435761u;
+    auto rnd = [&] {
+      s = s * 1664525u + 1013904223u;
+      return (s >> 8) / double(1 << 24) - 0.5;
+    };
+    for (auto& x : p) {
+      const double r = x.norm();
+      x = r * (x + Vec3(rnd(), rnd(), rnd()) * 0.066).normalized();
+      x *= 1 + 0.002 * rnd();
+    }
+    TriMesh shells = mesh_from_arrays(p, f);
+    const int64_t before = quality::count_self_intersections(shells);
+    for (FlipCriterion c : {FlipCriterion::energy, FlipCriterion::angle, FlipCriterion::valence}) {
+      TriMesh q = shells;
+      const auto r = flip_pass(q, {.criterion = c});
+      TriMesh unguarded = shells;
+      flip_pass(unguarded, {.criterion = c, .guard_intersections = false});
+      const int64_t after = quality::count_self_intersections(q);
+      refused_somewhere += quality::count_self_intersections(unguarded) > before;
+      EXPECT_LE(after, before) << "seed " << seed << ", criterion " << static_cast<int>(c)
+                               << ", " << r.flips << " flips";
+    }
+  }
+  // The case is one where unguarded passes do make intersections.
+  EXPECT_GT(refused_somewhere, 0);
+}
+
+
+// A refused flip, then a query where it was. Quad A B C D (diagonal A-B, 4 long; C-D 1.2) is a
+// ridge whose flip would pierce a small upright triangle below C-D: refused. Quad E F G H
+// (diagonal E-F, 3 long) lies below the side A B D (y < 0), and its flip to G-H would make two
+// triangles through A B D where one of its old triangles crosses it: 1 pair -> 2, refused.
+// The first refusal leaves face A B D at the handle of A B C (two flips exchange the faces'
+// triangles): a guard that kept its old entry (the box of A B C, y >= 0) missed it and let
+// the second flip add a pair (5 -> 6 here).
+TEST(EdgeFlip, GuardedPassSeesTheFacesOfARefusedFlip) {
+  const std::vector<Vec3> p = {
+      {0, 0, 0}, {4, 0, 0}, {2, 0.6, 0.5}, {2, -0.6, 0.5},                    // 0-3: A B C D
+      {1.5, -0.02, 0.1}, {1.5, 0.02, 0.1}, {1.5, 0, 0.6},                     // 4-6: upright
+      {0.5, -0.3, 0.6}, {3.5, -0.3, 0.6}, {2, -0.4, 0.65}, {2, -0.2, -0.15},  // 7-10: E F G H
+      {-1, 0, 0}, {5, 0, 0}, {-0.5, -0.3, 0.6}, {4.5, -0.3, 0.6}};  // 11-14: valence 4 at A B E F
+  const std::vector<std::array<int, 3>> f = {
+      {0, 1, 2}, {1, 0, 3}, {0, 2, 11}, {3, 0, 11}, {2, 1, 12}, {1, 3, 12},  // around A-B
+      {4, 5, 6},
+      {7, 8, 9}, {8, 7, 10}, {7, 9, 13}, {10, 7, 13}, {9, 8, 14}, {8, 10, 14}};  // around E-F
+  const TriMesh input = mesh_from_arrays(p, f);
+  const int64_t before = quality::count_self_intersections(input);
+  for (FlipCriterion c : {FlipCriterion::energy, FlipCriterion::angle}) {
+    TriMesh unguarded = input;
+    flip_pass(unguarded, {.criterion = c, .guard_intersections = false});
+    EXPECT_GT(quality::count_self_intersections(unguarded), before) << "the flips must matter";
+    TriMesh m = input;
+    flip_pass(m, {.criterion = c});
+    EXPECT_LE(quality::count_self_intersections(m), before) << "criterion " << static_cast<int>(c);
+  }
+}
 }  // namespace
 }  // namespace remesh::ops
