@@ -40,6 +40,8 @@ IntersectionGuard::IntersectionGuard(const TriMesh& mesh, double cell) : mesh_(&
     cell = n > 0 ? 2 * sum / static_cast<double>(n) : 1;
   }
   cell_ = cell > 0 && std::isfinite(cell) ? cell : 1;
+  grid_.reserve(mesh.n_faces());
+  boxes_.resize(mesh.n_faces());
   for (FaceHandle f : mesh.faces()) insert(f);
 }
 
@@ -76,9 +78,8 @@ void IntersectionGuard::insert(FaceHandle f) {
   const Box b = box_of(face_triangle(*mesh_, f));
   if (boxes_.size() <= static_cast<size_t>(f.idx())) boxes_.resize(mesh_->n_faces());
   boxes_[static_cast<size_t>(f.idx())] = b;
-  std::vector<Key> keys;
-  cells_of(b.lo, b.hi, keys);
-  for (const Key k : keys) {
+  cells_of(b.lo, b.hi, insert_keys_);
+  for (const Key k : insert_keys_) {
     auto& bucket = grid_[k];
     if (bucket.empty() || bucket.back() != f.idx()) bucket.push_back(f.idx());
   }

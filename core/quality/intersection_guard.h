@@ -59,6 +59,7 @@ class IntersectionGuard {
   /// Per face: its box when last inserted (tested before the face's triangle is gathered from
   /// the mesh, which most candidates never need).
   std::vector<Box> boxes_;
+  std::vector<Key> insert_keys_;  ///< insert()'s cells (kept: one allocation, not one a face)
   mutable std::vector<uint32_t> stamp_;  ///< per face: the query that saw it last
   mutable uint32_t query_ = 0;
 };
