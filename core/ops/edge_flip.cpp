@@ -209,8 +209,8 @@ bool try_flip_if(TriMesh& mesh, EdgeHandle e, const Improves& improves, const Fl
   mesh.flip(e);
   // Flipping back restores the edge but not the faces' sides: OpenMesh keeps each face on
   // its halfedge of e, so after two flips the two faces have exchanged triangles. The guard
-  // learns the faces' triangles after every flip back, refused or not (it finds faces by the
-  // cells of their last insertion).
+  // finds faces by the cells and boxes of their last insertion, so it learns the two faces'
+  // triangles whatever the outcome: refused (refuse) or made (at the end).
   const std::array<FaceHandle, 2> faces{mesh.face_handle(mesh.halfedge_handle(e, 0)),
                                         mesh.face_handle(mesh.halfedge_handle(e, 1))};
   auto refuse = [&] {
@@ -223,8 +223,8 @@ bool try_flip_if(TriMesh& mesh, EdgeHandle e, const Improves& improves, const Fl
     const std::array<quality::TriangleRef, 2> made{quality::face_triangle(mesh, faces[0]),
                                                    quality::face_triangle(mesh, faces[1])};
     mesh.flip(e);
-    guard->update(faces);
-    if (guard->adds_intersections(made, faces)) return false;
+    // (The query itself skips the two faces: they are the ones replaced.)
+    if (guard->adds_intersections(made, faces)) return refuse();
     mesh.flip(e);
   }
   const int after = folds.folded_around(mesh, around);

@@ -154,20 +154,13 @@ TEST(EdgeFlip, PassesTerminateAndImprove) {
   EXPECT_EQ(m.n_faces(), static_cast<size_t>(2 * 12 * 12));
 }
 
-}  // namespace
-}  // namespace remesh::ops
-
-namespace remesh::ops {
-namespace {
-
 // The intersection guard of a pass [ours] against the exact whole-mesh count: two noisy
-// shells 1.5 % of a radius apart (an icosphere inside a scaled copy, vertices moved by up to
-// a third of an edge), flipped by each criterion, never gain an intersecting pair. A refused
-// flip is two flips, which leave the quad's two faces with each other's triangles (OpenMesh
-// keeps a face on its halfedge of the edge); a pass that did not re-insert them into its guard
-// missed them in later queries and made intersections here.
+// shells 0.5 % of a radius apart (an icosphere inside a copy scaled by 1.005, vertices moved
+// by up to 0.057 (0.38 of an edge of 0.15) before going back to their sphere, then radially by
+// up to 0.1 %), flipped by each criterion, never gain an intersecting pair, where unguarded
+// passes do. (The refused-flip case below is too rare to show here: 200 seeds did not.)
 TEST(EdgeFlip, GuardedPassesAddNoIntersectionBetweenCloseShells) {
-  int64_t refused_somewhere = 0;
+  int64_t unguarded_added = 0;
   for (uint32_t seed = 1; seed <= 6; ++seed) {
     TriMesh m = shapes::icosphere(3);
     const auto nv = static_cast<int>(m.n_vertices());
@@ -183,7 +176,7 @@ TEST(EdgeFlip, GuardedPassesAddNoIntersectionBetweenCloseShells) {
         f.push_back(t);
       }
     }
-    // Tangential noise of up to a third of an edge (0.1 at level 3), fixed per seed.
+    // Noise fixed per seed: up to 0.033 a coordinate, back onto the sphere.
     uint32_t s = seed * 2654435761u;
     auto rnd = [&] {
       s = s * 1664525u + 1013904223u;
@@ -202,13 +195,13 @@ TEST(EdgeFlip, GuardedPassesAddNoIntersectionBetweenCloseShells) {
       TriMesh unguarded = shells;
       flip_pass(unguarded, {.criterion = c, .guard_intersections = false});
       const int64_t after = quality::count_self_intersections(q);
-      refused_somewhere += quality::count_self_intersections(unguarded) > before;
+      unguarded_added += quality::count_self_intersections(unguarded) > before;
       EXPECT_LE(after, before) << "seed " << seed << ", criterion " << static_cast<int>(c)
                                << ", " << r.flips << " flips";
     }
   }
   // The case is one where unguarded passes do make intersections.
-  EXPECT_GT(refused_somewhere, 0);
+  EXPECT_GT(unguarded_added, 0);
 }
 
 
