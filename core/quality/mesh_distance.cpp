@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/util/parallel.h"
+
 namespace remesh::quality {
 namespace {
 
@@ -53,7 +55,7 @@ MeshDistance::MeshDistance(const TriMesh& mesh, double radius)
       for (long y = a[1]; y <= b[1]; ++y)
         for (long z = a[2]; z <= b[2]; ++z) entries.emplace_back(key({x, y, z}), id);
   }
-  std::sort(entries.begin(), entries.end());
+  parallel_sort(entries, 0);  // equivalent entries are equal: the same order on any threads
   ids_.reserve(entries.size());
   for (size_t i = 0; i < entries.size(); ++i) {
     if (i == 0 || entries[i].first != entries[i - 1].first) {

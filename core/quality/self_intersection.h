@@ -100,7 +100,9 @@ class SelfIntersectionIndex {
     int begin = 0, end = 0;    ///< the faces order_[begin, end) below the node
     int left = -1, right = -1;  ///< children (-1 for a leaf)
   };
-  int build(int begin, int end);
+  /// Builds node `id` over order_[begin, end) and its subtree (ids in preorder from id);
+  /// returns one past the subtree's last id.
+  int build(int id, int begin, int end, int depth);
   /// Calls visit(face index) for every face whose box meets `box` until visit returns true;
   /// returns whether one did.
   template <class Visit>

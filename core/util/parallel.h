@@ -103,4 +103,25 @@ void parallel_for(int64_t n, int threads, const Body& body) {
                   [&body](int64_t b, int64_t e, int) { body(b, e); });
 }
 
+/// Sorts v by `less` as std::sort does, on up to `threads` threads: equal parts sorted in
+/// parallel, then merged in place. Where no two elements are equivalent the result is the
+/// one sorted sequence, whatever the thread count (equivalent ones may come in any order).
+template <class T, class Less = std::less<>>
+void parallel_sort(std::vector<T>& v, int threads, Less less = {}) {
+  constexpr int64_t kMinPart = 1 << 16;  // smaller parts are not worth a thread
+  const auto n = static_cast<int64_t>(v.size());
+  const int64_t parts = std::min<int64_t>(resolve_threads(threads), std::max<int64_t>(1, n / kMinPart));
+  if (parts <= 1) {
+    std::sort(v.begin(), v.end(), less);
+    return;
+  }
+  const int64_t len = (n + parts - 1) / parts;
+  parallel_chunks(n, static_cast<int>(parts), len, [&](int64_t b, int64_t e, int) {
+    std::sort(v.begin() + b, v.begin() + e, less);
+  });
+  for (int64_t width = len; width < n; width *= 2)
+    for (int64_t b = 0; b + width < n; b += 2 * width)
+      std::inplace_merge(v.begin() + b, v.begin() + b + width, v.begin() + std::min(n, b + 2 * width), less);
+}
+
 }  // namespace remesh

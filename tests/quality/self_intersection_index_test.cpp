@@ -14,6 +14,7 @@
 #include "core/io/mesh_io.h"
 #include "core/shapes/generators.h"
 #include "core/shapes/reference_surfaces.h"
+#include "core/util/parallel.h"
 
 namespace remesh {
 namespace {
@@ -187,6 +188,41 @@ TEST(SelfIntersection, InterpenetratingSpheres) {
   TriMesh c = b;
   for (auto v : c.vertices()) c.point(v) += Vec3(3, 0, 0);
   EXPECT_EQ(quality::count_self_intersections(merged(shapes::icosphere(3), c)), 0);
+}
+
+// Over 16k faces the hierarchy's top levels are built as parallel tasks: the index built on 1,
+// 2 and 3 threads gives the same pairs as a box-filtered brute force (the pairs between two
+// interpenetrating spheres, 20,480 + 5,120 faces), and the same answers to face queries.
+TEST(SelfIntersection, LargeIndexIsTheSameOnEveryThreadCount) {
+  TriMesh b = shapes::icosphere(4, 0.8);
+  for (auto v : b.vertices()) b.point(v) += Vec3(1.1, 0.2, 0.1);
+  const TriMesh a = shapes::icosphere(5);
+  const TriMesh m = merged(a, b);
+  ASSERT_GT(m.n_faces(), 16384u);
+  const int first_b = static_cast<int>(a.n_faces());
+  // Each sphere alone is clean (CleanClosedMeshesHaveNone): only cross pairs, box-filtered.
+  quality::FacePairs expected;
+  std::vector<TriangleRef> tris;
+  for (auto f : m.faces()) tris.push_back(quality::face_triangle(m, f));
+  auto lo = [](const TriangleRef& t) { return t.points[0].cwiseMin(t.points[1]).cwiseMin(t.points[2]); };
+  auto hi = [](const TriangleRef& t) { return t.points[0].cwiseMax(t.points[1]).cwiseMax(t.points[2]); };
+  for (int i = 0; i < first_b; ++i)
+    for (int j = first_b; j < static_cast<int>(tris.size()); ++j) {
+      const auto& s = tris[static_cast<size_t>(i)];
+      const auto& t = tris[static_cast<size_t>(j)];
+      if ((hi(s).array() < lo(t).array()).any() || (hi(t).array() < lo(s).array()).any()) continue;
+      if (triangles_intersect(s, t)) expected.emplace_back(FaceHandle(i), FaceHandle(j));
+    }
+  ASSERT_GT(expected.size(), 200u);
+  for (const int threads : {1, 2, 3}) {
+    const DefaultThreads scope(threads);
+    const quality::SelfIntersectionIndex index(m);
+    EXPECT_EQ(index.pairs(threads), expected) << threads << " threads";
+    for (const auto& [f, g] : expected) {
+      ASSERT_TRUE(index.face_intersects_any(f)) << threads << " threads, face " << f.idx();
+      ASSERT_TRUE(index.face_intersects_any(g)) << threads << " threads, face " << g.idx();
+    }
+  }
 }
 
 TEST(SelfIntersection, IndexQueriesWithForeignTriangles) {

@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -125,6 +127,28 @@ TEST(Parallel, NestedAndConcurrentLoopsFinishWithTheirOwnThreadIds) {
   EXPECT_EQ(id_clashes.load(), 0);
   for (const auto& h : hits)
     for (const auto& x : h) ASSERT_EQ(x.load(), 1);
+}
+
+// parallel_sort: std::sort's sequence on every thread count, with one part (short vectors),
+// two, and an odd number of parts (merges of unequal runs), with a comparator of its own.
+TEST(Parallel, SortGivesStdSortsSequenceOnAnyThreadCount) {
+  std::mt19937_64 rng(7);
+  for (const size_t n : {size_t{0}, size_t{1}, size_t{1000}, size_t{3 * 65536 + 5}, size_t{300001}}) {
+    std::vector<std::pair<long long, int>> v(n);
+    for (size_t i = 0; i < n; ++i) v[i] = {static_cast<long long>(rng() % 5000), static_cast<int>(i)};
+    auto expected = v;
+    std::sort(expected.begin(), expected.end());
+    auto descending = v;
+    std::sort(descending.begin(), descending.end(), std::greater<>());
+    for (const int threads : {1, 2, 3, 5}) {
+      auto got = v;
+      parallel_sort(got, threads);
+      EXPECT_EQ(got, expected) << n << " items, " << threads << " threads";
+      got = v;
+      parallel_sort(got, threads, std::greater<>());
+      EXPECT_EQ(got, descending) << n << " items, " << threads << " threads, descending";
+    }
+  }
 }
 
 }  // namespace
