@@ -1,7 +1,9 @@
 // TriMesh move cost (core/mesh/tri_mesh.h): move construction and move assignment of
 // lat-long spheres of about 100k and 1M vertices, timed over many moves, with one copy of
-// each for scale. A plain program that prints figures (run: build/bin/mesh_bench [moves],
+// each for scale; and garbage collection after every 10th edge was collapsed, TriMesh's
+// against the packaged library's (the best of 3 each). A plain program that prints figures (run: build/bin/mesh_bench [moves],
 // default 100000).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -51,6 +53,27 @@ void measure(int n_theta, int moves) {
     if (c.n_vertices() != nv) std::abort();
   }
   if (a.n_vertices() != nv) std::abort();
+  {
+    TriMesh collapsed = a;
+    for (auto e : collapsed.edges()) {
+      const auto h = collapsed.halfedge_handle(e, 0);
+      if (e.idx() % 10 == 0 && !collapsed.status(e).deleted() && collapsed.is_collapse_ok(h))
+        collapsed.collapse(h);
+    }
+    double ours = 1e300, library = 1e300;
+    for (int round = 0; round < 3; ++round) {
+      TriMesh x = collapsed, y = collapsed;
+      auto t0 = Clock::now();
+      x.garbage_collection();
+      ours = std::min(ours, seconds_since(t0));
+      t0 = Clock::now();
+      static_cast<TriMesh::Base&>(y).garbage_collection();
+      library = std::min(library, seconds_since(t0));
+      if (x.n_vertices() != y.n_vertices()) std::abort();
+    }
+    report("garbage collection (ours)", nv, 1, ours);
+    report("garbage collection (library)", nv, 1, library);
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "core/mesh/tri_mesh.h"
 
+#include <array>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -163,6 +164,15 @@ MeshArrays mesh_to_arrays(const TriMesh& mesh) {
     a.faces.push_back(t);
   }
   return a;
+}
+
+void TriMesh::garbage_collection(bool vertices, bool edges, bool faces) {
+  // Handle lists of a type of our own (no handle to update): the kernel's template is
+  // instantiated in this file, not taken from the library.
+  std::array<VertexHandle*, 0> vh;
+  std::array<HalfedgeHandle*, 0> hh;
+  std::array<FaceHandle*, 0> fh;
+  Base::garbage_collection(vh, hh, fh, vertices, edges, faces);
 }
 
 }  // namespace remesh

@@ -52,6 +52,13 @@ class TriMesh : public OpenMesh::TriMesh_ArrayKernelT<MeshTraits> {
   ~TriMesh() = default;
   /// Exchanges the contents of two meshes in constant time.
   void swap(TriMesh& other) noexcept;
+  /// OpenMesh's garbage collection (the same element order), compiled here. The packaged
+  /// library is built with its assertions on, and its own copy checks the type name of the
+  /// status property (two std::strings) at every element it looks at: 128 of the 1,939
+  /// samples of the 100k sphere adapt job, all on one thread (3.5 -> 3.2 s). bench/mesh_bench,
+  /// after every 10th edge of a lat-long sphere collapsed: 100k vertices 22.6 -> 3.8 ms, 1M
+  /// 230 -> 117 ms. Hides the base class's.
+  void garbage_collection(bool vertices = true, bool edges = true, bool faces = true);
 };
 using Vec3 = Eigen::Vector3d;
 using VertexHandle = OpenMesh::VertexHandle;

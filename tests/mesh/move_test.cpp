@@ -1,7 +1,8 @@
 // TriMesh's constant-time move (tri_mesh.h): both meshes stay fully usable afterwards, with
 // their elements, custom and status properties, and garbage collection; the source of a move
-// construction is left empty (OpenMesh's own "move" copies and leaves it full). Its cost is
-// measured in bench/, not here.
+// construction is left empty (OpenMesh's own "move" copies and leaves it full); and its garbage
+// collection, the library's algorithm compiled in tri_mesh.cpp. Its cost is measured in bench/,
+// not here.
 #include <gtest/gtest.h>
 
 #include <type_traits>
@@ -97,6 +98,42 @@ TEST(MeshMove, SwapExchangesStandardPropertiesAndTheirHandles) {
   EXPECT_EQ(a.n_vertices(), nb);
   EXPECT_TRUE(validate(a).ok());
   EXPECT_TRUE(validate(b).ok());
+}
+
+// TriMesh::garbage_collection (OpenMesh's algorithm, instantiated in tri_mesh.cpp) leaves the
+// mesh exactly as the library's own does: the same elements in the same order, connectivity,
+// status bits and custom properties, after vertices, edges (collapses) and faces were deleted.
+TEST(MeshGarbage, SameResultAsTheLibrarysCollection) {
+  OpenMesh::VPropHandleT<int> tag;
+  TriMesh ours = marked_icosphere(3, tag);
+  ours.delete_vertex(VertexHandle(3), true);
+  ours.delete_face(FaceHandle(100), true);
+  int collapsed = 0;
+  for (auto h : ours.halfedges())
+    if (!ours.status(h).deleted() && h.idx() % 37 == 0 && ours.is_collapse_ok(h)) {
+      ours.collapse(h);
+      ++collapsed;
+    }
+  ASSERT_GT(collapsed, 5);
+  TriMesh library = ours;
+  ours.garbage_collection();
+  static_cast<TriMesh::Base&>(library).garbage_collection();
+  ASSERT_EQ(ours.n_vertices(), library.n_vertices());
+  ASSERT_EQ(ours.n_edges(), library.n_edges());
+  ASSERT_EQ(ours.n_faces(), library.n_faces());
+  EXPECT_TRUE(validate(ours).ok());
+  for (auto v : ours.vertices()) {
+    EXPECT_EQ(ours.point(v), library.point(v));
+    EXPECT_EQ(ours.property(tag, v), library.property(tag, v));
+    EXPECT_EQ(ours.halfedge_handle(v), library.halfedge_handle(v));
+  }
+  for (auto h : ours.halfedges()) {
+    EXPECT_EQ(ours.to_vertex_handle(h), library.to_vertex_handle(h));
+    EXPECT_EQ(ours.next_halfedge_handle(h), library.next_halfedge_handle(h));
+    EXPECT_EQ(ours.face_handle(h), library.face_handle(h));
+  }
+  for (auto e : ours.edges()) EXPECT_EQ(ours.status(e).bits(), library.status(e).bits());
+  for (auto f : ours.faces()) EXPECT_EQ(ours.halfedge_handle(f), library.halfedge_handle(f));
 }
 
 }  // namespace
