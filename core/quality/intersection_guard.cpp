@@ -25,7 +25,9 @@ bool overlap(const Box& a, const Box& b) {
 
 // A face spanning more cells than this goes into every query's candidates instead.
 constexpr int64_t kMaxCellsPerFace = 512;
-constexpr IntersectionGuard::Key kBigFaces = INT64_MIN;
+// The dense grid has at most this many cells a face (plus a few): its cells are made coarser
+// until it fits, which changes the candidates of a query, never an answer.
+constexpr double kCellsPerFace = 8;
 
 }  // namespace
 
@@ -40,9 +42,55 @@ IntersectionGuard::IntersectionGuard(const TriMesh& mesh, double cell) : mesh_(&
     cell = n > 0 ? 2 * sum / static_cast<double>(n) : 1;
   }
   cell_ = cell > 0 && std::isfinite(cell) ? cell : 1;
-  grid_.reserve(mesh.n_faces());
   boxes_.resize(mesh.n_faces());
-  for (FaceHandle f : mesh.faces()) insert(f);
+  std::vector<int> live;
+  live.reserve(mesh.n_faces());
+  Box all{Vec3::Constant(std::numeric_limits<double>::infinity()),
+          Vec3::Constant(-std::numeric_limits<double>::infinity())};
+  for (FaceHandle f : mesh.faces()) {
+    const Box b = box_of(face_triangle(mesh, f));
+    boxes_[static_cast<size_t>(f.idx())] = b;
+    live.push_back(f.idx());
+    if (b.lo.allFinite() && b.hi.allFinite()) all.lo = all.lo.cwiseMin(b.lo), all.hi = all.hi.cwiseMax(b.hi);
+  }
+  if (!(all.lo.array() <= all.hi.array()).all()) {  // no face with finite corners
+    big_ = std::move(live);
+    return;
+  }
+  // The dense grid spans the faces' cells: coarser cells until it has at most
+  // kCellsPerFace cells a face.
+  for (;;) {
+    double cells = 1;
+    for (int d = 0; d < 3; ++d) {
+      lo_[d] = static_cast<int64_t>(std::floor(all.lo[d] / cell_));
+      dims_[d] = static_cast<int64_t>(std::floor(all.hi[d] / cell_)) - lo_[d] + 1;
+      cells *= static_cast<double>(dims_[d]);
+    }
+    if (cells <= kCellsPerFace * static_cast<double>(live.size()) + 64) break;
+    cell_ *= 2;
+  }
+  // Counting sort of the (cell, face) entries: each cell's faces in face order.
+  start_.assign(static_cast<size_t>(dims_[0] * dims_[1] * dims_[2]) + 1, 0);
+  for (const int f : live) {
+    const Box& b = boxes_[static_cast<size_t>(f)];
+    const CellRange r = cells_of(b.lo, b.hi);
+    if (r.big) {
+      big_.push_back(f);
+      continue;
+    }
+    for_each_cell(r, [&](int64_t i, int64_t j, int64_t k) { ++start_[static_cast<size_t>(dense(i, j, k)) + 1]; });
+  }
+  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  ids_.resize(static_cast<size_t>(start_.back()));
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (const int f : live) {
+    const Box& b = boxes_[static_cast<size_t>(f)];
+    const CellRange r = cells_of(b.lo, b.hi);
+    if (r.big) continue;
+    for_each_cell(r, [&](int64_t i, int64_t j, int64_t k) {
+      ids_[static_cast<size_t>(fill[static_cast<size_t>(dense(i, j, k))]++)] = f;
+    });
+  }
 }
 
 IntersectionGuard::Key IntersectionGuard::key(int64_t i, int64_t j, int64_t k) const {
@@ -52,37 +100,42 @@ IntersectionGuard::Key IntersectionGuard::key(int64_t i, int64_t j, int64_t k) c
   return static_cast<Key>(h & 0x7fffffffffffffffull);
 }
 
-void IntersectionGuard::cells_of(const Vec3& lo, const Vec3& hi, std::vector<Key>& out) const {
-  out.clear();
-  int64_t a[3], b[3], cells = 1;
+int64_t IntersectionGuard::dense(int64_t i, int64_t j, int64_t k) const {
+  i -= lo_[0], j -= lo_[1], k -= lo_[2];
+  if (i < 0 || j < 0 || k < 0 || i >= dims_[0] || j >= dims_[1] || k >= dims_[2]) return -1;
+  return (i * dims_[1] + j) * dims_[2] + k;
+}
+
+IntersectionGuard::CellRange IntersectionGuard::cells_of(const Vec3& lo, const Vec3& hi) const {
+  CellRange r;
+  int64_t cells = 1;
   for (int d = 0; d < 3; ++d) {
     const double l = std::floor(lo[d] / cell_), h = std::floor(hi[d] / cell_);
     if (!std::isfinite(l) || !std::isfinite(h) || h - l >= static_cast<double>(kMaxCellsPerFace)) {
-      out.push_back(kBigFaces);
-      return;
+      r.big = true;
+      return r;
     }
-    a[d] = static_cast<int64_t>(l);
-    b[d] = static_cast<int64_t>(h);
-    cells *= b[d] - a[d] + 1;
+    r.a[d] = static_cast<int64_t>(l);
+    r.b[d] = static_cast<int64_t>(h);
+    cells *= r.b[d] - r.a[d] + 1;
   }
-  if (cells > kMaxCellsPerFace) {
-    out.push_back(kBigFaces);
-    return;
-  }
-  for (int64_t i = a[0]; i <= b[0]; ++i)
-    for (int64_t j = a[1]; j <= b[1]; ++j)
-      for (int64_t k = a[2]; k <= b[2]; ++k) out.push_back(key(i, j, k));
+  r.big = cells > kMaxCellsPerFace;
+  return r;
 }
 
 void IntersectionGuard::insert(FaceHandle f) {
   const Box b = box_of(face_triangle(*mesh_, f));
   if (boxes_.size() <= static_cast<size_t>(f.idx())) boxes_.resize(mesh_->n_faces());
   boxes_[static_cast<size_t>(f.idx())] = b;
-  cells_of(b.lo, b.hi, insert_keys_);
-  for (const Key k : insert_keys_) {
-    auto& bucket = grid_[k];
-    if (bucket.empty() || bucket.back() != f.idx()) bucket.push_back(f.idx());
+  const CellRange r = cells_of(b.lo, b.hi);
+  if (r.big) {
+    if (big_.empty() || big_.back() != f.idx()) big_.push_back(f.idx());
+    return;
   }
+  for_each_cell(r, [&](int64_t i, int64_t j, int64_t k) {
+    auto& bucket = inserted_[key(i, j, k)];
+    if (bucket.empty() || bucket.back() != f.idx()) bucket.push_back(f.idx());
+  });
 }
 
 void IntersectionGuard::update(std::span<const FaceHandle> faces) {
@@ -113,7 +166,6 @@ int64_t IntersectionGuard::hits(std::span<const TriangleRef> proposed,
     for (size_t j = i + 1; j < proposed.size(); ++j)
       if (triangles_intersect(proposed[i], proposed[j]) && ++n > limit) return n;
   if (stamp_.size() < mesh_->n_faces()) stamp_.resize(mesh_->n_faces(), 0);
-  std::vector<Key> keys;
   for (const TriangleRef& t : proposed) {
     if (++query_ == 0) {  // wrapped: forget every stamp
       std::fill(stamp_.begin(), stamp_.end(), 0);
@@ -133,19 +185,35 @@ int64_t IntersectionGuard::hits(std::span<const TriangleRef> proposed,
       assert(box_of(other).lo == fb.lo && box_of(other).hi == fb.hi && "a changed face not updated");
       return triangles_intersect(t, other);
     };
-    cells_of(b.lo, b.hi, keys);
-    if (keys.front() == kBigFaces) {  // a triangle over many cells: every face
+    const CellRange r = cells_of(b.lo, b.hi);
+    if (r.big) {  // a triangle over many cells: every face
       for (FaceHandle f : mesh_->faces())
         if (hit(f.idx()) && ++n > limit) return n;
       continue;
     }
-    keys.push_back(kBigFaces);
-    for (const Key k : keys) {
-      const auto it = grid_.find(k);
-      if (it == grid_.end()) continue;
+    for (const int fi : big_)
+      if (hit(fi) && ++n > limit) return n;
+    // Every face whose box meets b is listed in a cell of r: in the dense grid where its
+    // construction-time box put it, or among the cells of its last update.
+    bool over = false;
+    for_each_cell(r, [&](int64_t i, int64_t j, int64_t k) {
+      if (over) return;
+      if (const int64_t c = dense(i, j, k); c >= 0)
+        for (int x = start_[static_cast<size_t>(c)]; x < start_[static_cast<size_t>(c) + 1]; ++x)
+          if (hit(ids_[static_cast<size_t>(x)]) && ++n > limit) {
+            over = true;
+            return;
+          }
+      if (inserted_.empty()) return;
+      const auto it = inserted_.find(key(i, j, k));
+      if (it == inserted_.end()) return;
       for (const int fi : it->second)
-        if (hit(fi) && ++n > limit) return n;
-    }
+        if (hit(fi) && ++n > limit) {
+          over = true;
+          return;
+        }
+    });
+    if (over) return n;
   }
   return n;
 }

@@ -118,6 +118,64 @@ TEST(IntersectionGuard, FollowsUpdatedFaces) {
   EXPECT_EQ(guard.adds_intersections(made, replaced), with_v > without_v);
 }
 
+// The grid is a choice of speed, never of answer: from cells so small that the dense grid
+// is coarsened to fit and faces span over 512 cells, to one cell for everything, the guard
+// agrees with the whole-mesh count. Moves inside the grid, and moves of fans that lie wholly
+// outside the grid's box after a cap of the sphere was carried out of it (the cap's faces are
+// then found only among the updated ones).
+TEST(IntersectionGuard, SameAnswersForAnyCellAndFacesUpdatedOutsideTheGrid) {
+  const TriMesh base = shapes::icosphere(3);
+  const Vec3 shift(5, 0, 0);
+  auto in_cap = [&](VertexHandle v) { return base.point(v).x() > 0.3; };
+  for (const double cell : {1e-5, 0.01, 0.1, 0.5, 10.0}) {
+    TriMesh m = base;
+    IntersectionGuard guard(m, cell);
+    std::vector<FaceHandle> changed;
+    for (VertexHandle v : m.vertices())
+      if (in_cap(v)) m.set_point(v, base.point(v) + shift);
+    for (FaceHandle f : m.faces())
+      for (VertexHandle v : m.fv_range(f))
+        if (in_cap(v)) {
+          changed.push_back(f);
+          break;
+        }
+    guard.update(changed);
+    const int64_t before = count_self_intersections(m);
+    std::vector<TriangleRef> made;
+    std::vector<FaceHandle> replaced;
+    int added = 0, moves = 0, outside = 0;
+    for (VertexHandle v : m.vertices()) {
+      if (v.idx() % 11 != 0) continue;
+      bool fan_in_cap = in_cap(v);
+      for (VertexHandle u : m.vv_range(v)) fan_in_cap = fan_in_cap && in_cap(u);
+      const Vec3 centre = fan_in_cap ? shift : Vec3::Zero();
+      if (!fan_in_cap && in_cap(v)) continue;  // a stretched fan: neither inside nor outside
+      // A fan in the cap also goes across it, just outside the cap vertex farthest from v:
+      // its triangles, chords of the sphere, come out through the faces there.
+      Vec3 far = m.point(v);
+      for (VertexHandle u : m.vertices())
+        if (in_cap(u) && (m.point(u) - m.point(v)).norm() > (far - m.point(v)).norm()) far = m.point(u);
+      std::vector<Vec3> targets;
+      for (const double scale : {1.02, 0.6, -0.8}) targets.push_back(centre + scale * (m.point(v) - centre));
+      if (fan_in_cap) targets.push_back(centre + 1.05 * (far - centre));
+      for (const Vec3& p : targets) {
+        fan_at(m, v, p, made, replaced);
+        TriMesh moved = m;
+        moved.set_point(v, p);
+        const int64_t after = count_self_intersections(moved);
+        EXPECT_EQ(guard.adds_intersections(made, replaced), after > before)
+            << "cell " << cell << ", vertex " << v.idx() << " to " << p.transpose() << ": "
+            << before << " -> " << after;
+        added += after > before;
+        outside += fan_in_cap && after > before;
+        ++moves;
+      }
+    }
+    EXPECT_GT(outside, 0) << "cell " << cell;  // fans outside the grid that do add pairs
+    EXPECT_LT(added, moves) << "cell " << cell;
+  }
+}
+
 TEST(FoldChange, CountsTheFoldOfAVertexPushedIn) {
   TriMesh m = shapes::icosphere(2);
   ASSERT_EQ(count_folded(m), 0);
