@@ -28,6 +28,9 @@ constexpr int64_t kMaxCellsPerFace = 512;
 // The dense grid has at most this many cells a face (plus a few): its cells are made coarser
 // until it fits, which changes the candidates of a query, never an answer.
 constexpr double kCellsPerFace = 8;
+constexpr int64_t kMaxEntries = int64_t{1} << 30;
+// Cell indices stay well inside int64_t (a face whose cells are beyond is a big one).
+constexpr double kMaxCellIndex = 0x1p52;
 
 }  // namespace
 
@@ -59,15 +62,25 @@ IntersectionGuard::IntersectionGuard(const TriMesh& mesh, double cell) : mesh_(&
   }
   // The dense grid spans the faces' cells: coarser cells until it has at most
   // kCellsPerFace cells a face.
-  for (;;) {
+  // kCellsPerFace cells a face and at most kMaxEntries (cell, face) entries (int offsets).
+  for (;; cell_ *= 2) {
     double cells = 1;
     for (int d = 0; d < 3; ++d) {
-      lo_[d] = static_cast<int64_t>(std::floor(all.lo[d] / cell_));
-      dims_[d] = static_cast<int64_t>(std::floor(all.hi[d] / cell_)) - lo_[d] + 1;
-      cells *= static_cast<double>(dims_[d]);
+      const double l = std::floor(all.lo[d] / cell_), h = std::floor(all.hi[d] / cell_);
+      cells *= h - l + 1;
+      if (!(std::abs(l) < kMaxCellIndex && std::abs(h) < kMaxCellIndex)) cells = HUGE_VAL;
+      lo_[d] = cells < HUGE_VAL ? static_cast<int64_t>(l) : 0;
+      dims_[d] = cells < HUGE_VAL ? static_cast<int64_t>(h - l + 1) : 0;
     }
-    if (cells <= kCellsPerFace * static_cast<double>(live.size()) + 64) break;
-    cell_ *= 2;
+    if (!(cells <= kCellsPerFace * static_cast<double>(live.size()) + 64)) continue;
+    if (static_cast<int64_t>(live.size()) * kMaxCellsPerFace <= kMaxEntries) break;  // cannot exceed
+    int64_t entries = 0;
+    for (const int f : live) {
+      const Box& b = boxes_[static_cast<size_t>(f)];
+      const CellRange r = cells_of(b.lo, b.hi);
+      if (!r.big) entries += (r.b[0] - r.a[0] + 1) * (r.b[1] - r.a[1] + 1) * (r.b[2] - r.a[2] + 1);
+    }
+    if (entries <= kMaxEntries) break;
   }
   // Counting sort of the (cell, face) entries: each cell's faces in face order.
   start_.assign(static_cast<size_t>(dims_[0] * dims_[1] * dims_[2]) + 1, 0);
@@ -111,7 +124,8 @@ IntersectionGuard::CellRange IntersectionGuard::cells_of(const Vec3& lo, const V
   int64_t cells = 1;
   for (int d = 0; d < 3; ++d) {
     const double l = std::floor(lo[d] / cell_), h = std::floor(hi[d] / cell_);
-    if (!std::isfinite(l) || !std::isfinite(h) || h - l >= static_cast<double>(kMaxCellsPerFace)) {
+    if (!(std::abs(l) < kMaxCellIndex && std::abs(h) < kMaxCellIndex) ||
+        h - l >= static_cast<double>(kMaxCellsPerFace)) {
       r.big = true;
       return r;
     }

@@ -176,6 +176,32 @@ TEST(IntersectionGuard, SameAnswersForAnyCellAndFacesUpdatedOutsideTheGrid) {
   }
 }
 
+// Far from the origin in units of the cell (a sphere of radius 1e20 with cells of 1e-5: cell
+// indices near 1e25, beyond any integer) the grid is coarsened until its indices fit, with the
+// same answers.
+TEST(IntersectionGuard, CellIndicesBeyondIntegersAreCoarsened) {
+  TriMesh m = shapes::icosphere(2);
+  for (auto v : m.vertices()) m.set_point(v, 1e20 * m.point(v));
+  const VertexHandle v(0);
+  const Vec3 x = m.point(v);
+  std::vector<TriangleRef> made;
+  std::vector<FaceHandle> replaced;
+  for (const double cell : {1e-5, 0.0}) {
+    const IntersectionGuard guard(m, cell);
+    int through = 0;
+    for (const double s : {1.05, 0.5, -0.5, -2.0}) {
+      fan_at(m, v, s * x, made, replaced);
+      TriMesh moved = m;
+      moved.set_point(v, s * x);
+      const int64_t pairs = count_self_intersections(moved);
+      EXPECT_EQ(guard.adds_intersections(made, replaced), pairs > 0) << "cell " << cell << ", scale " << s;
+      through += pairs > 0;
+    }
+    EXPECT_GT(through, 0);
+    EXPECT_LT(through, 4);
+  }
+}
+
 TEST(FoldChange, CountsTheFoldOfAVertexPushedIn) {
   TriMesh m = shapes::icosphere(2);
   ASSERT_EQ(count_folded(m), 0);
