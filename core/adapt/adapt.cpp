@@ -199,12 +199,13 @@ std::vector<std::pair<double, EdgeHandle>> select_edges(const TriMesh& mesh, con
   const auto ne = static_cast<int64_t>(mesh.n_edges());
   std::vector<std::vector<std::pair<double, EdgeHandle>>> parts(static_cast<size_t>((ne + kChunk - 1) / kChunk));
   parallel_chunks(ne, 0, kChunk, [&](int64_t b, int64_t e, int) {
-    auto& part = parts[static_cast<size_t>(b / kChunk)];
+    std::vector<std::pair<double, EdgeHandle>> part;  // (a local: the parts' headers share cache lines)
     for (int64_t i = b; i < e; ++i) {
       const EdgeHandle edge(static_cast<int>(i));
       if (mesh.status(edge).deleted()) continue;
       if (const std::optional<double> len = select(edge)) part.emplace_back(*len, edge);
     }
+    parts[static_cast<size_t>(b / kChunk)] = std::move(part);
   });
   std::vector<std::pair<double, EdgeHandle>> out;
   for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/util/parallel.h"
+
 namespace remesh::quality {
 namespace {
 
@@ -35,34 +37,58 @@ constexpr double kMaxCellIndex = 0x1p52;
 }  // namespace
 
 IntersectionGuard::IntersectionGuard(const TriMesh& mesh, double cell) : mesh_(&mesh) {
+  // The mean edge and the faces' boxes in fixed chunks on the job's threads (the sum in chunk
+  // order: the same cell on any thread count).
+  constexpr int64_t kChunk = 8192;
   if (!(cell > 0)) {
+    const auto ne = static_cast<int64_t>(mesh.n_edges());
+    std::vector<double> sums(static_cast<size_t>((ne + kChunk - 1) / kChunk), 0.0);
+    std::vector<int64_t> counts(sums.size(), 0);
+    parallel_chunks(ne, 0, kChunk, [&](int64_t b, int64_t e, int) {
+      double part = 0;  // (locals: neighbouring chunks' totals share a cache line)
+      int64_t k = 0;
+      for (int64_t i = b; i < e; ++i) {
+        const EdgeHandle edge(static_cast<int>(i));
+        if (mesh.status(edge).deleted()) continue;
+        part += mesh.calc_edge_length(edge);
+        ++k;
+      }
+      sums[static_cast<size_t>(b / kChunk)] = part;
+      counts[static_cast<size_t>(b / kChunk)] = k;
+    });
     double sum = 0;
     int64_t n = 0;
-    for (EdgeHandle e : mesh.edges()) {
-      sum += mesh.calc_edge_length(e);
-      ++n;
-    }
+    for (size_t c = 0; c < sums.size(); ++c) sum += sums[c], n += counts[c];
     cell = n > 0 ? 2 * sum / static_cast<double>(n) : 1;
   }
   cell_ = cell > 0 && std::isfinite(cell) ? cell : 1;
   boxes_.resize(mesh.n_faces());
   std::vector<int> live;
   live.reserve(mesh.n_faces());
+  for (FaceHandle f : mesh.faces()) live.push_back(f.idx());
+  const auto nl = static_cast<int64_t>(live.size());
+  std::vector<Box> parts(static_cast<size_t>((nl + kChunk - 1) / kChunk),
+                         Box{Vec3::Constant(std::numeric_limits<double>::infinity()),
+                             Vec3::Constant(-std::numeric_limits<double>::infinity())});
+  parallel_chunks(nl, 0, kChunk, [&](int64_t b, int64_t e, int) {
+    Box all = parts[static_cast<size_t>(b / kChunk)];
+    for (int64_t i = b; i < e; ++i) {
+      const int f = live[static_cast<size_t>(i)];
+      const Box box = box_of(face_triangle(mesh, FaceHandle(f)));
+      boxes_[static_cast<size_t>(f)] = box;
+      if (box.lo.allFinite() && box.hi.allFinite()) all.lo = all.lo.cwiseMin(box.lo), all.hi = all.hi.cwiseMax(box.hi);
+    }
+    parts[static_cast<size_t>(b / kChunk)] = all;
+  });
   Box all{Vec3::Constant(std::numeric_limits<double>::infinity()),
           Vec3::Constant(-std::numeric_limits<double>::infinity())};
-  for (FaceHandle f : mesh.faces()) {
-    const Box b = box_of(face_triangle(mesh, f));
-    boxes_[static_cast<size_t>(f.idx())] = b;
-    live.push_back(f.idx());
-    if (b.lo.allFinite() && b.hi.allFinite()) all.lo = all.lo.cwiseMin(b.lo), all.hi = all.hi.cwiseMax(b.hi);
-  }
+  for (const Box& part : parts) all.lo = all.lo.cwiseMin(part.lo), all.hi = all.hi.cwiseMax(part.hi);
   if (!(all.lo.array() <= all.hi.array()).all()) {  // no face with finite corners
     big_ = std::move(live);
     return;
   }
-  // The dense grid spans the faces' cells: coarser cells until it has at most
-  // kCellsPerFace cells a face.
-  // kCellsPerFace cells a face and at most kMaxEntries (cell, face) entries (int offsets).
+  // The dense grid spans the faces' cells: coarser cells until it has at most kCellsPerFace
+  // cells a face and at most kMaxEntries (cell, face) entries (int offsets).
   for (;; cell_ *= 2) {
     double cells = 1;
     for (int d = 0; d < 3; ++d) {

@@ -109,7 +109,7 @@ QualityReport quality_report(const TriMesh& mesh, int threads) {
   std::vector<FacePart> face_parts(static_cast<size_t>(chunks(nf)));
   std::vector<double> energy(mesh.n_faces(), 0.0);
   parallel_chunks(nf, threads, kChunk, [&](int64_t b, int64_t e, int) {
-    FacePart& part = face_parts[static_cast<size_t>(b / kChunk)];
+    FacePart part;  // (a local: neighbouring parts share cache lines)
     for (int64_t i = b; i < e; ++i) {
       const FaceHandle f(static_cast<int>(i));
       if (mesh.status(f).deleted()) continue;
@@ -121,6 +121,7 @@ QualityReport quality_report(const TriMesh& mesh, int threads) {
       }
       energy[static_cast<size_t>(i)] = triangle_energy(p[0], p[1], p[2]);
     }
+    face_parts[static_cast<size_t>(b / kChunk)] = part;
   });
   double amin = std::numeric_limits<double>::infinity(), amax = 0;
   for (const FacePart& part : face_parts) {
