@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/quality/quality.h"
 #include "core/util/parallel.h"
 
 namespace remesh::quality {
@@ -37,30 +38,9 @@ constexpr double kMaxCellIndex = 0x1p52;
 }  // namespace
 
 IntersectionGuard::IntersectionGuard(const TriMesh& mesh, double cell) : mesh_(&mesh) {
-  // The mean edge and the faces' boxes in fixed chunks on the job's threads (the sum in chunk
-  // order: the same cell on any thread count).
+  if (!(cell > 0)) cell = 2 * mean_edge_length(mesh);  // (0 or not finite: 1, below)
+  // The faces' boxes in fixed chunks on the job's threads.
   constexpr int64_t kChunk = 8192;
-  if (!(cell > 0)) {
-    const auto ne = static_cast<int64_t>(mesh.n_edges());
-    std::vector<double> sums(static_cast<size_t>((ne + kChunk - 1) / kChunk), 0.0);
-    std::vector<int64_t> counts(sums.size(), 0);
-    parallel_chunks(ne, 0, kChunk, [&](int64_t b, int64_t e, int) {
-      double part = 0;  // (locals: neighbouring chunks' totals share a cache line)
-      int64_t k = 0;
-      for (int64_t i = b; i < e; ++i) {
-        const EdgeHandle edge(static_cast<int>(i));
-        if (mesh.status(edge).deleted()) continue;
-        part += mesh.calc_edge_length(edge);
-        ++k;
-      }
-      sums[static_cast<size_t>(b / kChunk)] = part;
-      counts[static_cast<size_t>(b / kChunk)] = k;
-    });
-    double sum = 0;
-    int64_t n = 0;
-    for (size_t c = 0; c < sums.size(); ++c) sum += sums[c], n += counts[c];
-    cell = n > 0 ? 2 * sum / static_cast<double>(n) : 1;
-  }
   cell_ = cell > 0 && std::isfinite(cell) ? cell : 1;
   boxes_.resize(mesh.n_faces());
   std::vector<int> live;
