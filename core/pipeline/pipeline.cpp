@@ -105,6 +105,7 @@ JobResult run(TriMesh mesh, const JobOptions& options, const RepairReport* decod
     run_adapt_stage(mesh, ctx, quality::mean_edge_length(mesh));  // interleaves optimization
   else
     run_optimize_stage(mesh, ctx);
+  if (adapts(options) || options.optimize_iterations > 0) cover_input(mesh, ctx);
   run_evolve_stage(mesh, ctx);
   run_refine_stage(mesh, ctx);
 

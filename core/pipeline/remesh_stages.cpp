@@ -39,13 +39,6 @@ fitting::FitOptions placement_fit(fitting::ReconstructionKind kind, int degree) 
 // Outer iterations of the adapt stage when the job gives no --optimize count.
 constexpr int kDefaultAdaptIterations = 5;
 
-/// "%.6g": 1e-09, 2.5e+17 (std::to_string prints 1e-9 as 0.000000 and 1e300 with 300 digits).
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
 }  // namespace
 
 double sizing_tolerance(const JobOptions& options, const TriMesh& mesh) {

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <memory>
 #include <string>
 #include <utility>
 
+#include "core/adapt/cover.h"
 #include "core/fitting/surface_fitter.h"
 #include "core/features/feature_curves.h"
 #include "core/features/features.h"
@@ -266,6 +268,43 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
     ctx.result.warnings.push_back("optimize: " + std::to_string(fallbacks) +
                                   " projections needed the locate fallback");
   ctx.time_stage("optimize", ctx.elapsed() - t0, done);
+}
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+void cover_input(TriMesh& mesh, StageContext& ctx) {
+  const auto* in = ctx.measure.input_fitter;
+  const JobOptions& o = ctx.options;
+  // Not where the job sizes its triangles by a distance to the surface (a tolerance, curved
+  // elements: the refine stage curves them) or moves the surface (evolve).
+  if (!in || ctx.result.history.empty() || ctx.measure.faceted || o.refine != RefineOrder::none ||
+      o.evolve_time > 0)
+    return;
+  const IterationMetrics last = ctx.result.history.back();
+  const TriMesh& input = in->mesh();
+  // Half an edge of the input, or of the target when it is coarser: a coarse mesh's chords
+  // are that far from the input's vertices by design.
+  const double h0 = quality::mean_edge_length(input);
+  const double h = adapts(o) ? std::max(h0, target_edge_length(o, h0)) : h0;
+  const std::vector<char> locked = features::locked_vertices(mesh);
+  adapt::CoverOptions co;
+  co.radius = 0.5 * h;
+  co.min_angle_deg = last.min_angle_deg;
+  co.guard_intersections = ctx.options.guard_intersections;
+  if (!locked.empty()) co.locked = &locked;
+  co.surface = in;
+  const auto r = adapt::cover(mesh, input, co);
+  if (r.moved == 0) return;
+  ctx.report(mesh, last.stage, last.iteration);
+  ctx.result.warnings.push_back(last.stage + ": " + std::to_string(r.moved) +
+                                " vertices moved onto (or towards) input vertices over " +
+                                num(co.radius) + " from the mesh (" +
+                                std::to_string(r.uncovered_before) + " were that far, " +
+                                std::to_string(r.uncovered_after) + " are left)");
 }
 
 }  // namespace remesh::pipeline

@@ -21,6 +21,10 @@
 
 namespace remesh::pipeline {
 
+/// "%.6g" for messages: 1e-09, 2.5e+17 (std::to_string prints 1e-9 as 0.000000 and 1e300
+/// with 300 digits).
+std::string num(double x);
+
 /// The stages run_pipeline can run, by the name their metrics records and timings carry
 /// (IterationMetrics::stage; the other names are "input" and "summary"), in the order of
 /// docs/ARCHITECTURE.md §3. The server's GetServerInfo lists these.
@@ -91,6 +95,15 @@ fitting::FitOptions job_fit_options(const JobOptions& options);
 void run_untangle_stage(TriMesh& mesh, StageContext& context);
 /// options.optimize_iterations outer iterations of §0 (stops early on rejection/convergence).
 void run_optimize_stage(TriMesh& mesh, StageContext& context);
+
+/// Takes back what the optimize or adapt stage cut off [ours]: output vertices move onto the
+/// input vertices over half an edge (the input's mean edge, or the adapt stage's target when
+/// coarser) from the mesh (adapt::cover, every move guarded; no angle below the mesh's
+/// smallest); not with a sizing tolerance, curved output or evolve. When any moved, the mesh is measured again as
+/// the last record's stage and iteration. Measured on stanford-bunny's rims (a hole's flat
+/// fill meets the scan at 85 deg, too short a piece to be a crease): an input vertex 0.65 mean
+/// edges from the output.
+void cover_input(TriMesh& mesh, StageContext& context);
 
 /// The target edge length h of an adapt job (absolute, or relative to the input's mean edge).
 /// @throws InvalidInput when it does not resolve to a positive length.

@@ -4,8 +4,9 @@
 // mean edge (`--optimize 5 --adapt --target-edge-rel 1`). Asserted: success, a manifold
 // output, no new folds, a minimum angle not lower than the input's nor than CGAL's
 // isotropic_remeshing on the same input where we reach it (the other rows are recorded gaps),
-// the output's vertices within half a mean edge of the input and the input's within one mean
-// edge of the output (no part lost), no more self-intersecting face pairs than the input
+// the output's vertices within half a mean edge of the input and the input's within half a
+// mean edge of the output or no farther from it than from CGAL's output (and within one mean
+// edge whatever CGAL does: no part lost), no more self-intersecting face pairs than the input
 // (exact, quality::count_self_intersections) and, where the input has none, an output that
 // Debian's TetGen tetrahedralizes (`tetgen -pYQ`: the hand-off to a volume mesher).
 //
@@ -14,17 +15,26 @@
 // creases (core/features, 60 deg): fandisk is compared with CGAL keeping its creases too
 // (detect_sharp_edges at 40 deg + protect constraints: min angle 18.45, 489 folded); without,
 // CGAL rounds the creases and reaches 27.60.
-//   mesh            CGAL min / max angle   CGAL folded (input)
-//   spot            31.97 / 101.36         4 (0)
-//   fandisk         27.60 / 114.49         133 (471, its 90-degree creases)
+//   mesh            CGAL min / max angle   CGAL folded (input)   input -> CGAL's output
+//   spot            31.97 / 101.36         4 (0)                 0.63 h
+//   fandisk         27.60 / 114.49         133 (471, its 90-degree creases)   0.60 h
 //   suzanne         19.76 / 122.48         50 (176)   (CGAL refuses the file as given; run
 //                                                      on a re-triangulated copy)
-//   teapot          14.52 / 146.49         56 (2)
-//   stanford-bunny  21.60 / 135.30         10 (36)
-//   beetle-alt      11.15 / 153.95         2 (10)
-//   bunny-decimated 16.10                  2 (6)      (self-intersections: input 0, CGAL 0)
-//   spot-decimated  32.92                  1 (3)      (0, 0)
-//   thin-box        34.44                  0 (0)      (0, 0)
+//   teapot          14.52 / 146.49         56 (2)                0.68 h
+//   stanford-bunny  21.60 / 135.30         10 (36)               0.49 h
+//   beetle-alt      11.15 / 153.95         2 (10)                0.72 h
+//   bunny-decimated 16.10                  2 (6)                 1.19 h (self-intersections:
+//                                                                input 0, CGAL 0)
+//   spot-decimated  32.92                  1 (3)                 0.70 h (0, 0)
+//   thin-box        34.44                  0 (0)                 (0, 0)
+// (input -> CGAL's output: the largest distance of an input vertex to CGAL's output in the
+// input's mean edges h, CGAL keeping fandisk's creases; none for suzanne and thin-box, whose
+// files CGAL's runner does not remesh as given.)
+// Input vertices the remeshed surface cut off are taken back at the end of the job
+// (pipeline::cover_input: guarded moves of output vertices onto them): stanford-bunny's were
+// 0.65 h from its output (optimize only 0.63 h; a hole's flat fill meets the scan at 85 deg
+// in pieces too short to be creases), now 0.44 h (0.47 h); spot-decimated 0.85 -> 0.63 h,
+// bunny-decimated 0.98 -> 0.76 h, suzanne 0.73 -> 0.47 h; no minimum angle changed.
 // spot's texture coordinates have seams (3225 `vt`): kept (the default), they are feature lines
 // of the job whose zigzag corners (turns along the input's edges) never move, and its minimum
 // angle is 24.2 deg after adapt (17.1 optimize only; 14.0 before the size near the short seam
@@ -83,6 +93,10 @@ struct Case {
   /// A floor: the angle reached when it was recorded, less a margin, so that a known gap does
   /// not widen, or a gain fall back, unseen (0: none).
   double gap_floor = 0;
+  /// The largest distance of an input vertex to CGAL's output, in input mean edges (see
+  /// above; 0: CGAL has none): the input's vertices are within half a mean edge of ours or no
+  /// farther than that.
+  double cgal_in_out = 0;
 };
 
 struct Outcome {
@@ -177,6 +191,8 @@ TEST_P(RealMeshPipeline, CliDefaults) {
   // noise of a scan, sharp tips, creases: up to 0.88 h on suzanne, 0.65 h on fandisk) input
   // vertices are over half an edge from the output; a lost part or a new hole is farther.
   EXPECT_LE(d_in, h) << "input vertices away from the output (a part lost)";
+  EXPECT_LE(d_in, std::max(0.5, c.cgal_in_out) * h)
+      << "input vertices farther from the output than half a mean edge and than from CGAL's";
   const int64_t si_in = o.result.history.front().self_intersections.value_or(-1);
   const int64_t si_out = o.result.summary.self_intersections.value_or(-1);
   std::printf("  self-intersecting face pairs: input %lld, output %lld\n",
@@ -191,19 +207,22 @@ TEST_P(RealMeshPipeline, CliDefaults) {
 
 INSTANTIATE_TEST_SUITE_P(
     Vendored, RealMeshPipeline,
-    ::testing::Values(Case{"spot", 31.97, false, false, false, 16.5},
-                      Case{"spot", 31.97, true, false, false, 23.5},
-                      Case{"spot", 31.97, true, true, true},
-                      Case{"fandisk", 18.45, false, true}, Case{"fandisk", 18.45, true, true},
+    ::testing::Values(Case{"spot", 31.97, false, false, false, 16.5, 0.63},
+                      Case{"spot", 31.97, true, false, false, 23.5, 0.63},
+                      Case{"spot", 31.97, true, true, true, 0, 0.63},
+                      Case{"fandisk", 18.45, false, true, false, 0, 0.60},
+                      Case{"fandisk", 18.45, true, true, false, 0, 0.60},
                       Case{"suzanne", 19.76, false, false, false, 8.5},
                       Case{"suzanne", 19.76, true, true},
-                      Case{"teapot", 14.52, false, true},
-                      Case{"teapot", 14.52, true, true, false, 23.5},
-                      Case{"stanford-bunny", 21.60, false, false, false, 15.5},
-                      Case{"stanford-bunny", 21.60, true, true},
-                      Case{"beetle-alt", 11.15, false, true}, Case{"beetle-alt", 11.15, true, true},
-                      Case{"bunny-decimated", 16.10, true, true, false, 21.5},
-                      Case{"spot-decimated", 32.92, true, true}, Case{"thin-box", 34.44, true, true}),
+                      Case{"teapot", 14.52, false, true, false, 0, 0.68},
+                      Case{"teapot", 14.52, true, true, false, 23.5, 0.68},
+                      Case{"stanford-bunny", 21.60, false, false, false, 15.5, 0.49},
+                      Case{"stanford-bunny", 21.60, true, true, false, 0, 0.49},
+                      Case{"beetle-alt", 11.15, false, true, false, 0, 0.72},
+                      Case{"beetle-alt", 11.15, true, true, false, 0, 0.72},
+                      Case{"bunny-decimated", 16.10, true, true, false, 21.5, 1.19},
+                      Case{"spot-decimated", 32.92, true, true, false, 0, 0.70},
+                      Case{"thin-box", 34.44, true, true}),
     [](const auto& info) {
       std::string s = info.param.name;
       for (char& ch : s)
