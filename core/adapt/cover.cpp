@@ -1,8 +1,10 @@
 #include "core/adapt/cover.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 
 #include "core/quality/intersection_guard.h"
@@ -13,6 +15,7 @@
 namespace remesh::adapt {
 namespace {
 
+constexpr int64_t kRings = 2;     ///< cells searched either way of a point's cell
 constexpr double kTurnCos = 0.5;  ///< a moved triangle turns by at most 60 deg (as a split's)
 
 /// Whether moving v to x passes the guards; the mesh is left unchanged.
@@ -54,6 +57,22 @@ CoverResult cover(TriMesh& mesh, const TriMesh& input, const CoverOptions& optio
              (*options.locked)[v.idx()]);
   };
   const double min_angle_rad = options.min_angle_deg * M_PI / 180.0;
+  // The vertices at their starting positions in cells of two radii (an output edge where the
+  // radius is half of one): every vertex within kRings cells of a point is found. A vertex
+  // that moved is no longer movable, so the grid stays right for the ones that are.
+  const double cell = 2 * options.radius;
+  auto cell_of = [&](const Vec3& p) {
+    std::array<int64_t, 3> c{};
+    for (int k = 0; k < 3; ++k)  // bounded: far-off cells share a key, never overflow
+      c[static_cast<size_t>(k)] =
+          static_cast<int64_t>(std::clamp(std::floor(p[k] / cell), -0x1p52, 0x1p52));
+    return c;
+  };
+  auto key = [](const std::array<int64_t, 3>& c) {
+    return (static_cast<uint64_t>(c[0]) * 73856093u) ^ (static_cast<uint64_t>(c[1]) * 19349663u) ^
+           (static_cast<uint64_t>(c[2]) * 83492791u);
+  };
+  std::unordered_map<uint64_t, std::vector<int>> grid;
   for (int round = 0;; ++round) {  // the count after a round is the next round's start
     const auto points =
         quality::MeshDistance(mesh, options.radius).uncovered(input, options.max_points);
@@ -61,12 +80,25 @@ CoverResult cover(TriMesh& mesh, const TriMesh& input, const CoverOptions& optio
     r.uncovered_after = static_cast<int64_t>(points.size());
     if (points.empty() || round == options.rounds) break;
     if (!guard && options.guard_intersections) guard.emplace(mesh);
+    if (grid.empty())
+      for (VertexHandle v : mesh.vertices())
+        if (movable(v) && std::isfinite(mesh.point(v).squaredNorm()))
+          grid[key(cell_of(mesh.point(v)))].push_back(v.idx());
     int64_t moved_now = 0;
     for (const Vec3& x : points) {
-      // The nearest movable vertices, nearest first (a few points: a scan of the vertices).
+      // The nearest movable vertices within kRings cells, nearest first.
       std::vector<std::pair<double, int>> near;
-      for (VertexHandle v : mesh.vertices())
-        if (movable(v)) near.emplace_back((mesh.point(v) - x).squaredNorm(), v.idx());
+      const auto c = cell_of(x);
+      for (int64_t i = -kRings; i <= kRings; ++i)
+        for (int64_t j = -kRings; j <= kRings; ++j)
+          for (int64_t l = -kRings; l <= kRings; ++l) {
+            const auto it = grid.find(key({c[0] + i, c[1] + j, c[2] + l}));
+            if (it == grid.end()) continue;
+            for (const int vi : it->second) {
+              const VertexHandle v(vi);
+              if (movable(v)) near.emplace_back((mesh.point(v) - x).squaredNorm(), vi);
+            }
+          }
       const auto k =
           std::min<size_t>(near.size(), static_cast<size_t>(std::max(options.candidates, 1)));
       std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
