@@ -233,8 +233,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 // tip_defect_deg (off by default): the decimated spot's horn tips (angle defects of 266-270 deg
 // within half a mean edge) are kept, and its input vertices come within half a mean edge of the
-// output, where the default cuts the tips (0.85 h; CGAL 0.70 h). The price is the angle there:
-// a kept tip's triangles share its 90-94 deg of total angle (38.8 -> 29.4 deg when measured).
+// output, where the default cuts the tips (0.63 h after cover_input, 0.85 h before; CGAL
+// 0.70 h). The price is the angle there: a kept tip's triangles share its 90-94 deg of total
+// angle (38.8 -> 29.4 deg when measured).
 // The job's thread count changes nothing but time: the CLI's defaults with --adapt on 1, 2 and
 // 3 threads give the same output bytes and the same metrics (elapsed times aside) on meshes
 // that exercise every stage: repair, features and intersections (teapot), a coarse decimated
