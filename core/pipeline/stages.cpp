@@ -296,7 +296,9 @@ void cover_input(TriMesh& mesh, StageContext& ctx) {
   co.min_angle_deg = last.min_angle_deg;
   co.guard_intersections = ctx.options.guard_intersections;
   if (!locked.empty()) co.locked = &locked;
-  co.surface = in;
+  // Part-way moves go onto the WALF: only where the job's points do (linear and Walton-Meek
+  // jobs take whole moves onto input vertices alone, which lie on those surfaces too).
+  if (o.projection == Projection::walf) co.surface = in;
   const auto r = adapt::cover(mesh, input, co);
   if (r.moved == 0) return;
   ctx.report(mesh, last.stage, last.iteration);
