@@ -1,4 +1,5 @@
 #include "core/adapt/adapt.h"
+#include "core/adapt/detail/guards.h"
 #include "core/adapt/detail/passes.h"
 
 #include <algorithm>
@@ -22,6 +23,8 @@
 
 namespace remesh::adapt {
 namespace {
+
+using detail::turns_over;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -96,16 +99,6 @@ double curve_turn(const TriMesh& mesh, VertexHandle v) {
     if (features::is_feature(mesh, h) && k++ < 2) ends[k - 1] = mesh.to_vertex_handle(h);
   if (k != 2) return 2 * M_PI;
   return turning_angle(mesh.point(ends[0]), mesh.point(v), mesh.point(ends[1]));
-}
-
-/// Normals of a new triangle and of the one it replaces within kGuardCone of each other: a
-/// local operation must not turn a triangle over (nor nearly), wherever the neighbourhood's
-/// normals point (at a crease or a sharp tip they point every way).
-constexpr double kGuardCos = 0.5;  // 60 deg
-
-bool turns_over(const Vec3& n_new, const Vec3& n_old) {
-  const double l = n_new.norm() * n_old.norm();
-  return !(l > 0) || n_new.dot(n_old) < kGuardCos * l;
 }
 
 /// Whether p, the surface point placed to split edge (xa, xb), lies within half the edge's

@@ -1,22 +1,24 @@
 #include "core/adapt/cover.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <optional>
-#include <unordered_map>
 #include <utility>
+#include <vector>
 
+#include "core/adapt/detail/guards.h"
+#include "core/fitting/vertex_grid.h"
+#include "core/geometry/angles.h"
 #include "core/quality/intersection_guard.h"
 #include "core/quality/mesh_distance.h"
-#include "core/quality/quality.h"
 #include "core/quality/self_intersection.h"
 
 namespace remesh::adapt {
 namespace {
 
-constexpr int64_t kRings = 2;     ///< cells searched either way of a point's cell
-constexpr double kTurnCos = 0.5;  ///< a moved triangle turns by at most 60 deg (as a split's)
+/// Output vertices farther than this many radii (two output edges, the radius being half of
+/// one) from an input vertex are not tried for it.
+constexpr double kReachRadii = 4;
 
 /// Whether moving v to x passes the guards; the mesh is left unchanged.
 bool move_allowed(const TriMesh& mesh, VertexHandle v, const Vec3& x, double min_angle_rad,
@@ -29,13 +31,9 @@ bool move_allowed(const TriMesh& mesh, VertexHandle v, const Vec3& x, double min
     for (int k = 0; k < 3; ++k)
       if (t.vertices[k] == v.idx()) t.points[k] = x;
     const auto& p = t.points;
-    const Vec3 n_new = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double l = n_new.norm() * n_old.norm();
-    if (!(l > 0) || n_new.dot(n_old) < kTurnCos * l) return false;
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 a = (p[(k + 1) % 3] - p[k]).normalized(), b = (p[(k + 2) % 3] - p[k]).normalized();
-      if (std::acos(std::clamp(a.dot(b), -1.0, 1.0)) < min_angle_rad) return false;
-    }
+    if (detail::turns_over((p[1] - p[0]).cross(p[2] - p[0]), n_old)) return false;
+    for (const double a : geometry::triangle_angles(p[0], p[1], p[2]))
+      if (a < min_angle_rad) return false;
     made.push_back(t);
     replaced.push_back(f);
   }
@@ -57,22 +55,8 @@ CoverResult cover(TriMesh& mesh, const TriMesh& input, const CoverOptions& optio
              (*options.locked)[v.idx()]);
   };
   const double min_angle_rad = options.min_angle_deg * M_PI / 180.0;
-  // The vertices at their starting positions in cells of two radii (an output edge where the
-  // radius is half of one): every vertex within kRings cells of a point is found. A vertex
-  // that moved is no longer movable, so the grid stays right for the ones that are.
-  const double cell = 2 * options.radius;
-  auto cell_of = [&](const Vec3& p) {
-    std::array<int64_t, 3> c{};
-    for (int k = 0; k < 3; ++k)  // bounded: far-off cells share a key, never overflow
-      c[static_cast<size_t>(k)] =
-          static_cast<int64_t>(std::clamp(std::floor(p[k] / cell), -0x1p52, 0x1p52));
-    return c;
-  };
-  auto key = [](const std::array<int64_t, 3>& c) {
-    return (static_cast<uint64_t>(c[0]) * 73856093u) ^ (static_cast<uint64_t>(c[1]) * 19349663u) ^
-           (static_cast<uint64_t>(c[2]) * 83492791u);
-  };
-  std::unordered_map<uint64_t, std::vector<int>> grid;
+  const double reach2 = kReachRadii * kReachRadii * options.radius * options.radius;
+  const auto candidates = static_cast<size_t>(std::max(options.candidates, 1));
   for (int round = 0;; ++round) {  // the count after a round is the next round's start
     const auto points =
         quality::MeshDistance(mesh, options.radius).uncovered(input, options.max_points);
@@ -80,30 +64,22 @@ CoverResult cover(TriMesh& mesh, const TriMesh& input, const CoverOptions& optio
     r.uncovered_after = static_cast<int64_t>(points.size());
     if (points.empty() || round == options.rounds) break;
     if (!guard && options.guard_intersections) guard.emplace(mesh);
-    if (grid.empty())
-      for (VertexHandle v : mesh.vertices())
-        if (movable(v) && std::isfinite(mesh.point(v).squaredNorm()))
-          grid[key(cell_of(mesh.point(v)))].push_back(v.idx());
+    // The vertices movable at the round's start, in a grid of cells of two radii.
+    std::vector<Vec3> at;
+    std::vector<int> id;
+    for (VertexHandle v : mesh.vertices())
+      if (movable(v)) at.push_back(mesh.point(v)), id.push_back(v.idx());
+    const fitting::VertexGrid grid(at, 2 * options.radius);
+    std::vector<int> near;
     int64_t moved_now = 0;
     for (const Vec3& x : points) {
-      // The nearest movable vertices within kRings cells, nearest first.
-      std::vector<std::pair<double, int>> near;
-      const auto c = cell_of(x);
-      for (int64_t i = -kRings; i <= kRings; ++i)
-        for (int64_t j = -kRings; j <= kRings; ++j)
-          for (int64_t l = -kRings; l <= kRings; ++l) {
-            const auto it = grid.find(key({c[0] + i, c[1] + j, c[2] + l}));
-            if (it == grid.end()) continue;
-            for (const int vi : it->second) {
-              const VertexHandle v(vi);
-              if (movable(v)) near.emplace_back((mesh.point(v) - x).squaredNorm(), vi);
-            }
-          }
-      const auto k =
-          std::min<size_t>(near.size(), static_cast<size_t>(std::max(options.candidates, 1)));
-      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
-      for (size_t i = 0; i < k; ++i) {
-        const VertexHandle v(near[i].second);
+      // The nearest movable ones within reach, nearest first (those moved this round skipped).
+      grid.nearest(x, static_cast<int>(candidates + static_cast<size_t>(moved_now)), near);
+      size_t tried = 0;
+      for (const int i : near) {
+        const VertexHandle v(id[static_cast<size_t>(i)]);
+        if (!movable(v)) continue;
+        if (tried++ == candidates || (at[static_cast<size_t>(i)] - x).squaredNorm() > reach2) break;
         std::optional<Vec3> to;
         for (const double t : {1.0, 0.75, 0.5}) {
           if (t < 1 && !options.surface) break;

@@ -99,8 +99,8 @@ void run_optimize_stage(TriMesh& mesh, StageContext& context);
 /// Takes back what the optimize or adapt stage cut off [ours]: output vertices move onto the
 /// input vertices over half an edge (the input's mean edge, or the adapt stage's target when
 /// coarser) from the mesh (adapt::cover, every move guarded; no angle below the mesh's
-/// smallest); not with a sizing tolerance, curved output or evolve. When any moved, the mesh is measured again as
-/// the last record's stage and iteration. Measured on stanford-bunny's rims (a hole's flat
+/// smallest); not with a sizing tolerance, curved output or evolve. When any moved, the mesh
+/// is measured again as the last record's stage and iteration. Measured on stanford-bunny's rims (a hole's flat
 /// fill meets the scan at 85 deg, too short a piece to be a crease): an input vertex 0.65 mean
 /// edges from the output.
 void cover_input(TriMesh& mesh, StageContext& context);
