@@ -1,6 +1,7 @@
 #include "core/fitting/surface_fitter.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -354,9 +355,36 @@ Location SurfaceFitter::Impl::locate_impl(int near, const Vec3& p) const {
     if (best_out <= kTau) break;
   }
   if (!(best_out <= kTau)) {  // 2-ring: keep the best
+    // Each face once [ours]: the neighbours' fans overlap (a valence-6 2-ring lists 36 faces,
+    // 12 of them new), and testing a face again cannot change the best (ties keep the first),
+    // so skipping the repeats gives the same location. Rings of more than kDedup faces (lat-long
+    // poles) are tested as listed.
+    constexpr int kDedup = 96;
+    int listed = 0;
     for (int k = adj.vv_offset[near]; k < adj.vv_offset[near + 1]; ++k) {
       const int nb = adj.vv[k];
-      for (int q = adj.vf_offset[nb]; q < adj.vf_offset[nb + 1]; ++q) test(adj.vf[q]);
+      listed += adj.vf_offset[nb + 1] - adj.vf_offset[nb];
+    }
+    const int ring1 = adj.vf_offset[near + 1] - adj.vf_offset[near];
+    if (listed + ring1 <= kDedup) {
+      std::array<int, kDedup> seen;
+      std::copy(adj.vf.begin() + adj.vf_offset[near], adj.vf.begin() + adj.vf_offset[near + 1],
+                seen.begin());
+      int n_seen = ring1;
+      for (int k = adj.vv_offset[near]; k < adj.vv_offset[near + 1]; ++k) {
+        const int nb = adj.vv[k];
+        for (int q = adj.vf_offset[nb]; q < adj.vf_offset[nb + 1]; ++q) {
+          const int f = adj.vf[q];
+          if (std::find(seen.begin(), seen.begin() + n_seen, f) != seen.begin() + n_seen) continue;
+          seen[static_cast<size_t>(n_seen++)] = f;
+          test(f);
+        }
+      }
+    } else {
+      for (int k = adj.vv_offset[near]; k < adj.vv_offset[near + 1]; ++k) {
+        const int nb = adj.vv[k];
+        for (int q = adj.vf_offset[nb]; q < adj.vf_offset[nb + 1]; ++q) test(adj.vf[q]);
+      }
     }
   }
   if (best_face < 0) {
