@@ -104,6 +104,36 @@ std::vector<std::pair<int, int>> intersecting(const TriMesh& mesh, quality::Self
   return r;
 }
 
+using Pairs = std::vector<std::pair<int, int>>;
+
+/// The face pairs that intersect at positions `at` (the mesh's connectivity as it is), counted
+/// when first asked for [ours]: a move that leaves no intersecting pair adds none, whatever
+/// intersected before, so on a mesh without intersections (most) the count before a move is
+/// never needed. Measured on the 100k lat-long sphere: one full count of its 200k faces less an
+/// optimization iteration, with the same pairs wherever a count is made.
+class PairsAt {
+ public:
+  explicit PairsAt(Pairs known) : pairs_(std::move(known)), known_(true) {}
+  explicit PairsAt(const std::vector<Vec3>& at) : at_(&at) {}
+  const Pairs& get(TriMesh& mesh) {
+    if (known_) return pairs_;
+    // On a hierarchy of its own, so the caller's stays fitted to the current positions, which
+    // come back exactly.
+    std::vector<Vec3> now(mesh.n_vertices());
+    for (auto v : mesh.vertices()) now[v.idx()] = mesh.point(v), mesh.set_point(v, (*at_)[v.idx()]);
+    quality::SelfIntersectionIndex index(mesh);
+    pairs_ = intersecting(mesh, index);
+    for (auto v : mesh.vertices()) mesh.set_point(v, now[v.idx()]);
+    known_ = true;
+    return pairs_;
+  }
+
+ private:
+  const std::vector<Vec3>* at_ = nullptr;
+  Pairs pairs_;
+  bool known_ = false;
+};
+
 /// After vertices moved from `old` [ours]: while more face pairs intersect than at the old
 /// positions (`before`), the moved vertices of every intersecting pair with a face that
 /// intersected nothing before go back half way (all the way after four halvings), and then,
@@ -113,18 +143,22 @@ std::vector<std::pair<int, int>> intersecting(const TriMesh& mesh, quality::Self
 /// where the input itself intersects (suzanne's eyes in its head, a teapot's spout through
 /// its body) the intersection curve may move with the vertices; holding every vertex there
 /// left poor triangles (suzanne 13.8 -> 5.2 deg). @return the pairs at the final positions.
-std::vector<std::pair<int, int>> put_back_new_intersections(
-    TriMesh& mesh, const std::vector<Vec3>& old, const std::vector<std::pair<int, int>>& before,
-    quality::SelfIntersectionIndex& index) {
-  std::vector<char> involved(mesh.n_faces(), 0);
-  for (const auto& [f, g] : before) involved[static_cast<size_t>(f)] = involved[static_cast<size_t>(g)] = 1;
+Pairs put_back_new_intersections(TriMesh& mesh, const std::vector<Vec3>& old, PairsAt& before,
+                                 quality::SelfIntersectionIndex& index) {
+  std::vector<char> involved;
   std::vector<int> halvings(mesh.n_vertices(), 0);
   for (bool pairwise = false;;) {
     auto now = intersecting(mesh, index);
-    if (now.size() <= before.size()) return now;
+    if (now.empty()) return now;
+    const Pairs& was = before.get(mesh);
+    if (now.size() <= was.size()) return now;
+    if (involved.empty()) {
+      involved.assign(mesh.n_faces(), 0);
+      for (const auto& [f, g] : was) involved[static_cast<size_t>(f)] = involved[static_cast<size_t>(g)] = 1;
+    }
     bool changed = false;
     for (const auto& pair : now) {
-      if (pairwise ? std::binary_search(before.begin(), before.end(), pair)
+      if (pairwise ? std::binary_search(was.begin(), was.end(), pair)
                    : involved[static_cast<size_t>(pair.first)] && involved[static_cast<size_t>(pair.second)])
         continue;
       for (const int fi : {pair.first, pair.second})
@@ -162,9 +196,10 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
   // connectivity, so one hierarchy over the faces serves every count until the energy flips.
   std::optional<quality::SelfIntersectionIndex> index;
   if (options.guard_intersections) index.emplace(mesh);
-  const auto intersecting_before =
-      index ? intersecting(mesh, *index) : std::vector<std::pair<int, int>>{};
-  auto intersecting_now = intersecting_before;  // at the current positions (when guarded)
+  PairsAt intersecting_before = index && options.expect_intersections
+                                    ? PairsAt(intersecting(mesh, *index))
+                                    : PairsAt(old);
+  PairsAt intersecting_now = intersecting_before;  // at the current positions (when guarded)
   // Feature vertices do not take the surface step: they slide along their curves below.
   const bool features = features::count_feature_edges(mesh) > 0;
   std::vector<char> locked = features::locked_vertices(mesh);
@@ -187,7 +222,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
                                     /*guard_folds=*/true);
       r.max_displacement = s.max_displacement;
       if (options.guard_intersections)
-        intersecting_now = put_back_new_intersections(mesh, old, intersecting_before, *index);
+        intersecting_now = PairsAt(put_back_new_intersections(mesh, old, intersecting_before, *index));
     } else {
       auto step = step_options;
       step.threads = options.threads;
@@ -203,7 +238,7 @@ OptimizeIterationResult optimize_iteration(TriMesh& mesh, const OptimizeOptions&
             guard_angles &&
             put_back_worse_angles(mesh, old, angles_before, options.guard_angles_below_deg) > 0;
         if (options.guard_intersections && (round == 0 || reset))
-          intersecting_now = put_back_new_intersections(mesh, old, intersecting_before, *index);
+          intersecting_now = PairsAt(put_back_new_intersections(mesh, old, intersecting_before, *index));
         if (!reset) break;
       }
     }

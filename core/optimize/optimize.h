@@ -26,6 +26,10 @@ struct OptimizeOptions {
   /// intersecting pair go back after the step and after the feature slide, and flips check
   /// their new triangles (quality::IntersectionGuard).
   bool guard_intersections = true;
+  /// A hint of cost, never of result: the mesh likely has intersecting pairs (the job's input
+  /// has), so those before the moves are counted up front on the iteration's hierarchy;
+  /// otherwise they are counted only when a move leaves an intersecting pair.
+  bool expect_intersections = false;
   double smoothing_below_deg = 5;   ///< min angle below this: §7 smoothing instead (§4.8)
   double strict_accept_deg = 27;    ///< min angle at or above this: accept only improvements
   /// The variational step's moves that make a triangle's smallest angle worse than it was,

@@ -161,6 +161,7 @@ void adapt_and_optimize(TriMesh& mesh, const JobOptions& options, const AdaptPas
   // Splits and contractions renumber the vertices: no hints.
   auto oo = stage_optimize_options(options, reference, /*hints=*/false);
   oo.curves = pass.curves;
+  oo.expect_intersections = pass.expect_intersections;
   if (pass.guarded) oo.guard_angles_below_deg = kGuardedAngleDeg;
   const fitting::ReconstructionFactory surfaces =
       reference ? fitting::reference_reconstruction(
@@ -238,6 +239,7 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
   std::unique_ptr<fitting::SurfaceFitter> own;
   const fitting::SurfaceFitter* reference = stage_reference(mesh, ctx, /*same_vertices=*/false, own);
   auto oo = stage_optimize_options(ctx.options, reference, /*hints=*/false);
+  oo.expect_intersections = ctx.input_intersects();
   // Feature vertices slide along the stage input's feature curves.
   const features::FeatureCurves curves(mesh, ctx.options.degree);
   oo.curves = &curves;
@@ -287,7 +289,8 @@ void run_adapt_stage(TriMesh& mesh, StageContext& ctx, double input_mean_edge) {
                        .max_vertices = static_cast<int64_t>(max_vertices),
                        .curves = &curves,
                        .sizing = sizing ? &*sizing : nullptr,
-                       .tolerance = tolerance};
+                       .tolerance = tolerance,
+                       .expect_intersections = oo.expect_intersections};
   // An attempt of n iterations from the stage's input. When none of its states passes the
   // floor, the stage tries once more with every split and contraction guarded [ours]:
   // suzanne's (47 sharp "folds" by the neighbourhood rule) first pass made 68 and was undone,

@@ -83,6 +83,10 @@ void StageContext::record_again(IterationMetrics m, const std::string& stage, in
   if (progress) progress(result.history.back());
 }
 
+bool StageContext::input_intersects() const {
+  return !result.history.empty() && result.history.front().self_intersections.value_or(0) > 0;
+}
+
 void StageContext::time_stage(const std::string& stage, double seconds, int iterations) {
   result.timings.push_back({stage, seconds, iterations});
 }
@@ -238,6 +242,7 @@ void run_optimize_stage(TriMesh& mesh, StageContext& ctx) {
   std::unique_ptr<fitting::SurfaceFitter> own;
   auto oo = stage_optimize_options(ctx.options,
                                    stage_reference(mesh, ctx, /*same_vertices=*/true, own));
+  oo.expect_intersections = ctx.input_intersects();
   std::deque<double> energies;
   int done = 0;
   int64_t fallbacks = 0;

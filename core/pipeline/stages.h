@@ -53,6 +53,9 @@ struct StageContext {
   void record_again(IterationMetrics m, const std::string& stage, int iteration);
   /// Appends a StageTiming.
   void time_stage(const std::string& stage, double seconds, int iterations);
+  /// Whether the job's input has self-intersecting pairs (its record's count), the hint
+  /// optimize::OptimizeOptions::expect_intersections.
+  bool input_intersects() const;
 };
 
 /// The best state a stage has seen: fewest folds, then the largest minimum angle. Stages
@@ -134,6 +137,8 @@ struct AdaptPass {
   double tolerance = 0;
   /// Every split and contraction guarded (adapt::AdaptOptions::guarded).
   bool guarded = false;
+  /// optimize::OptimizeOptions::expect_intersections (a hint of cost).
+  bool expect_intersections = false;
   /// No split or contraction within frozen_radius of these points (adapt::AdaptOptions::frozen).
   std::vector<Vec3> frozen_at;
   double frozen_radius = 0;
