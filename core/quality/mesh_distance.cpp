@@ -39,22 +39,35 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
 
 MeshDistance::MeshDistance(const TriMesh& mesh, double radius)
     : radius_(radius), cell_(kCellRadii * radius) {
-  tris_.reserve(mesh.n_faces());
+  std::vector<FaceHandle> live;
+  live.reserve(mesh.n_faces());
+  for (auto f : mesh.faces())
+    if (!mesh.status(f).deleted()) live.push_back(f);
+  tris_.resize(live.size());
+  // The (cell, triangle) entries in fixed chunks of triangles on the job's threads, joined in
+  // chunk order: the list a serial loop makes, on any number of threads.
+  constexpr int64_t kChunk = 4096;
+  const auto n = static_cast<int64_t>(live.size());
+  std::vector<std::vector<std::pair<long long, int>>> parts(static_cast<size_t>((n + kChunk - 1) / kChunk));
+  parallel_chunks(n, 0, kChunk, [&](int64_t b, int64_t e, int) {
+    auto& part = parts[static_cast<size_t>(b / kChunk)];
+    for (int64_t i = b; i < e; ++i) {
+      std::array<Vec3, 3>& t = tris_[static_cast<size_t>(i)];
+      size_t k = 0;
+      for (auto v : mesh.fv_range(live[static_cast<size_t>(i)])) t[k++] = mesh.point(v);
+      const Vec3 lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]), hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
+      const auto a = cell(lo), c = cell(hi);
+      for (long x = a[0]; x <= c[0]; ++x)
+        for (long y = a[1]; y <= c[1]; ++y)
+          for (long z = a[2]; z <= c[2]; ++z) part.emplace_back(key({x, y, z}), static_cast<int>(i));
+    }
+  });
   std::vector<std::pair<long long, int>> entries;
-  entries.reserve(4 * mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    if (mesh.status(f).deleted()) continue;
-    std::array<Vec3, 3> t;
-    size_t k = 0;
-    for (auto v : mesh.fv_range(f)) t[k++] = mesh.point(v);
-    const int id = static_cast<int>(tris_.size());
-    tris_.push_back(t);
-    const Vec3 lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]), hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
-    const auto a = cell(lo), b = cell(hi);
-    for (long x = a[0]; x <= b[0]; ++x)
-      for (long y = a[1]; y <= b[1]; ++y)
-        for (long z = a[2]; z <= b[2]; ++z) entries.emplace_back(key({x, y, z}), id);
-  }
+  size_t total = 0;
+  for (const auto& part : parts) total += part.size();
+  entries.reserve(total);
+  for (const auto& part : parts) entries.insert(entries.end(), part.begin(), part.end());
+  std::vector<std::vector<std::pair<long long, int>>>().swap(parts);
   parallel_sort(entries, 0);  // equivalent entries are equal: the same order on any threads
   ids_.reserve(entries.size());
   for (size_t i = 0; i < entries.size(); ++i) {
@@ -118,11 +131,23 @@ bool MeshDistance::within(const Vec3& p) const {
 bool MeshDistance::covers(const TriMesh& other) const { return uncovered(other, 1).empty(); }
 
 std::vector<Vec3> MeshDistance::uncovered(const TriMesh& other, size_t limit) const {
+  // Blocks of vertices tested on the job's threads, then taken in vertex order: the first
+  // `limit` uncovered ones, as a serial scan finds them (which stops as soon as it has them).
+  constexpr int64_t kBlock = 16384, kChunk = 1024;
   std::vector<Vec3> out;
-  for (auto v : other.vertices()) {
-    if (out.size() >= limit) break;
-    if (!other.status(v).deleted() && !other.is_isolated(v) && !within(other.point(v)))
-      out.push_back(other.point(v));
+  const auto nv = static_cast<int64_t>(other.n_vertices());
+  std::vector<char> far(static_cast<size_t>(std::min(nv, kBlock)));
+  for (int64_t start = 0; start < nv && out.size() < limit; start += kBlock) {
+    const int64_t n = std::min(kBlock, nv - start);
+    parallel_chunks(n, 0, kChunk, [&](int64_t b, int64_t e, int) {
+      for (int64_t i = b; i < e; ++i) {
+        const VertexHandle v(static_cast<int>(start + i));
+        far[static_cast<size_t>(i)] =
+            !other.status(v).deleted() && !other.is_isolated(v) && !within(other.point(v));
+      }
+    });
+    for (int64_t i = 0; i < n && out.size() < limit; ++i)
+      if (far[static_cast<size_t>(i)]) out.push_back(other.point(VertexHandle(static_cast<int>(start + i))));
   }
   return out;
 }
