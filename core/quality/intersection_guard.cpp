@@ -283,8 +283,9 @@ FoldChange fold_change(const TriMesh& mesh, std::span<const FaceHandle> replaced
         if (std::find(made[i].vertices.begin(), made[i].vertices.end(), v) != made[i].vertices.end())
           out.push_back(-static_cast<int>(i) - 1);
   };
+  std::vector<int> around;  // (one buffer for every face's neighbourhood)
   auto folded = [&](int id, bool after) {
-    std::vector<int> around;
+    around.clear();
     for (const int v : vertices_of(id)) fan(v, after, around);
     std::sort(around.begin(), around.end());
     around.erase(std::unique(around.begin(), around.end()), around.end());
