@@ -5,6 +5,8 @@
 // its own at the old positions.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "core/optimize/optimize.h"
 #include "core/quality/self_intersection.h"
 #include "core/shapes/generators.h"
