@@ -5,5 +5,6 @@ target_sources(remesh_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/reconstruction.cpp
   ${CMAKE_CURRENT_LIST_DIR}/stencil.cpp
   ${CMAKE_CURRENT_LIST_DIR}/surface_fitter.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/surface_fitter_locate.cpp
   ${CMAKE_CURRENT_LIST_DIR}/vertex_grid.cpp
   ${CMAKE_CURRENT_LIST_DIR}/walton.cpp)
